@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.22)
+
+# The version lives in one place: include/phm/core/version.hpp.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/include/phm/core/version.hpp" _phm_version_header)
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX MATCH "#define PHM_VERSION_${part} ([0-9]+)" _ "${_phm_version_header}")
+  set(_phm_version_${part} "${CMAKE_MATCH_1}")
+endforeach()
+
+project(phm
+  VERSION "${_phm_version_MAJOR}.${_phm_version_MINOR}.${_phm_version_PATCH}"
+  DESCRIPTION "Physics-aided prognostics and health management for servo-driven robot joints"
+  LANGUAGES CXX)
+
+include(cmake/prelude.cmake)
+include(cmake/variables.cmake)
+include(cmake/dependencies.cmake)
+include(cmake/warnings.cmake)
+
+# ---- The library ------------------------------------------------------------------
+# Header-mostly: templates live in include/phm; src/ holds the compiled part (file
+# formats, FFTW plans, explicit instantiations). Every src/<module>/*.cpp belongs to it.
+file(GLOB_RECURSE phm_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.cpp")
+add_library(phm_phm ${phm_sources})
+add_library(phm::phm ALIAS phm_phm)
+set_target_properties(phm_phm PROPERTIES
+  OUTPUT_NAME phm
+  EXPORT_NAME phm
+  VERSION "${PROJECT_VERSION}"
+  SOVERSION "${PROJECT_VERSION_MAJOR}"
+  POSITION_INDEPENDENT_CODE ON)
+target_compile_features(phm_phm PUBLIC cxx_std_20)
+target_include_directories(phm_phm ${phm_warning_guard} PUBLIC
+  "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_link_libraries(phm_phm
+  PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE FFTW3::fftw3 FFTW3::fftw3f)
+phm_set_warnings(phm_phm)
+
+# ---- The command line tool --------------------------------------------------------
+if(PHM_BUILD_TOOLS)
+  add_subdirectory(examples/phm)
+endif()
+
+if(PHM_INSTALL)
+  include(cmake/install-rules.cmake)
+endif()
+
+if(PHM_DEVELOPER_MODE)
+  include(cmake/dev-mode.cmake)
+endif()

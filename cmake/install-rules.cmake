@@ -1,0 +1,24 @@
+include(CMakePackageConfigHelpers)
+
+set(phm_install_cmakedir "${CMAKE_INSTALL_LIBDIR}/cmake/phm")
+
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}" COMPONENT phm_development)
+install(TARGETS phm_phm EXPORT phmTargets
+  ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT phm_development
+  LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT phm_runtime
+  RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT phm_runtime
+  INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+if(PHM_BUILD_TOOLS)
+  install(TARGETS phm_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT phm_runtime)
+endif()
+
+install(EXPORT phmTargets NAMESPACE phm:: DESTINATION "${phm_install_cmakedir}" COMPONENT phm_development)
+configure_package_config_file(cmake/phmConfig.cmake.in "${PROJECT_BINARY_DIR}/phmConfig.cmake"
+  INSTALL_DESTINATION "${phm_install_cmakedir}")
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/phmConfigVersion.cmake"
+  COMPATIBILITY SameMajorVersion)
+install(FILES
+  "${PROJECT_BINARY_DIR}/phmConfig.cmake"
+  "${PROJECT_BINARY_DIR}/phmConfigVersion.cmake"
+  "${PROJECT_SOURCE_DIR}/cmake/FindFFTW3.cmake"
+  DESTINATION "${phm_install_cmakedir}" COMPONENT phm_development)

@@ -1,0 +1,10 @@
+# Strict warnings for our own targets; errors only in developer mode, never for consumers.
+function(phm_set_warnings target)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wconversion -Wshadow
+                                             -Wno-sign-conversion)
+    if(PHM_DEVELOPER_MODE)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
+  endif()
+endfunction()

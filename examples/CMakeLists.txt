@@ -1,0 +1,10 @@
+# Each examples/<name>.cpp is one documented program (built in developer mode only).
+file(GLOB phm_examples CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+foreach(source IN LISTS phm_examples)
+  get_filename_component(name "${source}" NAME_WE)
+  add_executable(example_${name} "${source}")
+  set_target_properties(example_${name} PROPERTIES OUTPUT_NAME "${name}"
+                        RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")
+  target_link_libraries(example_${name} PRIVATE phm::phm)
+  phm_set_warnings(example_${name})
+endforeach()

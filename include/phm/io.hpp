@@ -1,0 +1,98 @@
+// phm::io — the file formats of phm (docs/file_formats.md):
+//  * signals, features, scores: CSV with one header row, one observation per row;
+//    numbers are written in the shortest form that reads back to the same double;
+//  * models and configurations: JSON objects with a "format" name and a "version".
+// Every writer goes through write_file_atomic(): the content goes to a temporary file
+// next to the target, which is renamed over it only when complete, so a failure never
+// leaves a half-written output behind.
+#ifndef PHM_IO_HPP
+#define PHM_IO_HPP
+
+#include <phm/core.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace phm::io {
+
+/// A CSV file in memory: named columns, each either numeric or text.
+/// A column is numeric when every one of its cells parses completely as a number.
+class Table {
+ public:
+  Table() = default;
+
+  [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
+  [[nodiscard]] std::size_t cols() const noexcept { return names_.size(); }
+  [[nodiscard]] const std::vector<std::string>& names() const noexcept { return names_; }
+
+  [[nodiscard]] bool has(std::string_view name) const noexcept;
+  /// Position of column `name`. @throws phm::invalid_argument listing the available columns.
+  [[nodiscard]] std::size_t index(std::string_view name) const;
+  [[nodiscard]] bool is_numeric(std::size_t column) const;
+
+  /// Values of numeric column `name`. @throws phm::invalid_argument if missing or text.
+  [[nodiscard]] Vector column(std::string_view name) const;
+  /// Cells of column `name` as text (numeric columns are formatted).
+  [[nodiscard]] std::vector<std::string> text(std::string_view name) const;
+  /// N x names.size() matrix of the given numeric columns, in that order.
+  [[nodiscard]] Matrix matrix(const std::vector<std::string>& names) const;
+  /// Every numeric column except those listed in `exclude`, with their names.
+  [[nodiscard]] std::vector<std::string> numeric_names(const std::vector<std::string>& exclude = {}) const;
+
+  /// Append a column. The first column fixes the row count; later ones must match it.
+  void add_column(std::string name, const Eigen::Ref<const Vector>& values);
+  void add_column(std::string name, std::vector<std::string> cells);
+  /// Append every column of `values`, named by `names`.
+  void add_columns(const std::vector<std::string>& names, const Eigen::Ref<const Matrix>& values);
+
+ private:
+  struct Column {
+    bool numeric = true;
+    std::vector<double> values;      // when numeric
+    std::vector<std::string> cells;  // when text
+  };
+  void check_new_column(const std::string& name, std::size_t length) const;
+  const Column& get(std::string_view name) const;
+
+  std::size_t rows_ = 0;
+  std::vector<std::string> names_;
+  std::vector<Column> columns_;
+};
+
+/// Parse CSV text. `source` names the input in error messages (a path or "<stdin>").
+/// @throws phm::invalid_argument on an empty input, a missing or duplicated header name,
+///         or a row whose field count differs from the header's (with its line number).
+[[nodiscard]] Table parse_csv(std::string_view text, std::string_view source = "<csv>");
+/// Read and parse a CSV file. @throws phm::runtime_error if it cannot be read.
+[[nodiscard]] Table read_csv(const std::filesystem::path& path);
+/// Format as CSV (header row, then one row per observation).
+[[nodiscard]] std::string format_csv(const Table& table);
+/// Write a CSV file atomically.
+void write_csv(const std::filesystem::path& path, const Table& table);
+
+/// Shortest decimal text that reads back as exactly `value`.
+[[nodiscard]] std::string format_number(double value);
+
+/// Whole file as a string. @throws phm::runtime_error naming the path.
+[[nodiscard]] std::string read_file(const std::filesystem::path& path);
+/// Write `content` to `path` through a temporary file and a rename.
+/// @throws phm::runtime_error naming the path; the target is untouched on failure.
+void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+/// Read a JSON file. @throws phm::invalid_argument on malformed JSON (with the position).
+[[nodiscard]] nlohmann::json read_json(const std::filesystem::path& path);
+/// Write pretty-printed JSON atomically.
+void write_json(const std::filesystem::path& path, const nlohmann::json& value);
+
+/// Check that `doc` is an object with "format" == `format` and an integer "version" not
+/// above `max_version`; returns the version. `where` prefixes error messages.
+int check_format(const nlohmann::json& doc, std::string_view format, int max_version, std::string_view where);
+
+}  // namespace phm::io
+
+#endif  // PHM_IO_HPP

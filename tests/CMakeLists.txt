@@ -1,0 +1,38 @@
+# One Catch2 main, compiled once, linked into one test binary per module.
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(phm_catch_main STATIC support/catch_main.cpp)
+target_link_libraries(phm_catch_main PUBLIC Catch2::Catch2)
+target_include_directories(phm_catch_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(phm_catch_main PUBLIC PHM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# tests/<module>/*.cpp -> phm_<module>_tests; a new module only adds its folder.
+file(GLOB phm_test_dirs LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(module IN LISTS phm_test_dirs)
+  if(module MATCHES "^(support|package|data)$" OR NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${module}")
+    continue()
+  endif()
+  file(GLOB module_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp")
+  if(NOT module_sources)
+    continue()
+  endif()
+  set(target phm_${module}_tests)
+  add_executable(${target} ${module_sources})
+  target_link_libraries(${target} PRIVATE phm::phm phm_catch_main)
+  phm_set_warnings(${target})
+  catch_discover_tests(${target} TEST_PREFIX "${module}: " PROPERTIES LABELS "${module}"
+                       DISCOVERY_MODE PRE_TEST)
+endforeach()
+
+# The installed package, consumed by a tiny project through find_package(phm).
+if(PHM_INSTALL AND NOT PHM_SANITIZE)
+  add_test(NAME "package: consumer builds against the installed tree"
+    COMMAND "${CMAKE_COMMAND}"
+      -DPHM_BUILD_DIR=${PROJECT_BINARY_DIR}
+      -DPHM_CONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package
+      -DPHM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
+      -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake")
+  set_tests_properties("package: consumer builds against the installed tree" PROPERTIES LABELS package)
+endif()

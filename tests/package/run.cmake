@@ -1,0 +1,34 @@
+# Installs the build tree to a scratch prefix, then configures, builds and runs the
+# consumer project against it with nothing but find_package(phm REQUIRED).
+set(prefix "${PHM_WORK_DIR}/prefix")
+file(REMOVE_RECURSE "${PHM_WORK_DIR}")
+execute_process(COMMAND "${CMAKE_COMMAND}" --install "${PHM_BUILD_DIR}" --prefix "${prefix}"
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(rc)
+  message(FATAL_ERROR "cmake --install failed (${rc})")
+endif()
+foreach(file include/phm/phm.hpp lib/cmake/phm/phmConfig.cmake lib/cmake/phm/phmConfigVersion.cmake bin/phm)
+  if(NOT EXISTS "${prefix}/${file}")
+    message(FATAL_ERROR "the install tree lacks ${file}")
+  endif()
+endforeach()
+execute_process(COMMAND "${CMAKE_COMMAND}" -S "${PHM_CONSUMER_SOURCE}" -B "${PHM_WORK_DIR}/build"
+                        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                        -DCMAKE_BUILD_TYPE=Release
+                RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "configuring the consumer failed (${rc})")
+endif()
+execute_process(COMMAND "${CMAKE_COMMAND}" --build "${PHM_WORK_DIR}/build" RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "building the consumer failed (${rc})")
+endif()
+execute_process(COMMAND "${PHM_WORK_DIR}/build/consumer" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message(STATUS "consumer printed: ${out}")
+if(rc OR NOT out MATCHES "phm ")
+  message(FATAL_ERROR "the consumer failed (${rc}): ${out}")
+endif()
+execute_process(COMMAND "${prefix}/bin/phm" --version RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(rc OR NOT out MATCHES "[0-9]+\\.[0-9]+\\.[0-9]+")
+  message(FATAL_ERROR "the installed phm tool failed (${rc}): ${out}")
+endif()
