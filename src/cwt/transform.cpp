@@ -1,0 +1,446 @@
+// Cwt<Scalar>: FFTW plans made once, one r2c FFT per signal, one inverse c2c FFT per scale
+// (at full length M, or at M/D for the multi-rate frames). Explicitly instantiated for
+// double and float at the end of this file.
+#include <phm/cwt/transform.hpp>
+
+#include "fftw.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <thread>
+#include <utility>
+
+namespace phm::cwt {
+
+namespace detail {
+std::mutex& fftw_planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace detail
+
+Index efficient_fft_length(Index n) {
+  PHM_CHECK(n >= 1, "phm::cwt::efficient_fft_length", "length must be >= 1, got ", n);
+  if (n < 8) return n;
+  static constexpr Index mantissas[] = {8, 9, 10, 12, 14, 15};
+  Index best = std::numeric_limits<Index>::max();
+  for (Index power = 1; power <= n; power *= 2) {
+    for (const Index m : mantissas) {
+      const Index candidate = m * power;
+      if (candidate >= n && candidate < best) best = candidate;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+using detail::AlignedArray;
+using detail::Fftw;
+
+/// Index of the padded sample at offset t from the first signal sample (t may lie outside
+/// [0, N)), for the mirror paddings.
+Index mirror_index(Index t, Index n, bool repeat_edge) {
+  if (n == 1) return 0;
+  const Index period = repeat_edge ? 2 * n : 2 * n - 2;
+  Index r = t % period;
+  if (r < 0) r += period;
+  if (r >= n) r = repeat_edge ? period - 1 - r : period - r;
+  return r;
+}
+
+}  // namespace
+
+template <class Scalar>
+struct Cwt<Scalar>::Impl {
+  using Complex = std::complex<Scalar>;
+  using F = Fftw<Scalar>;
+
+  struct Band {
+    Index k_lo = 0;                // first stored bin
+    Index k_hi = -1;               // last stored bin (k_hi < k_lo: empty)
+    std::vector<Scalar> filter;    // c(s)·|ψ̂(s ω_k)|/M for k in [k_lo, k_hi]
+    Index decimation = 1;          // multi-rate factor D (divides M)
+    std::size_t plan_slot = 0;     // inverse plan of length M/D
+  };
+
+  Index n = 0;
+  Index m = 0;
+  Index pad = 0;
+  CwtOptions options;
+  Vector scales;
+  Vector frequencies;
+  Vector coi;
+  bool analytic = true;
+  Complex phase{1, 0};  // constant phase of ψ̂* (DOG: conj(−i^m)); 1 for the analytic wavelets
+  std::vector<Band> bands;
+  typename F::Plan forward = nullptr;
+  std::vector<std::pair<Index, typename F::Plan>> inverse;  // (length, plan); slot 0 = length M
+
+  Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts);
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
+    if (forward) F::destroy(forward);
+    for (auto& [length, plan] : inverse) F::destroy(plan);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  std::size_t plan_for(Index length, unsigned flags) {
+    for (std::size_t i = 0; i < inverse.size(); ++i)
+      if (inverse[i].first == length) return i;
+    AlignedArray<Complex, Scalar> in(static_cast<std::size_t>(length));
+    AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(length));
+    auto plan = F::plan_backward(static_cast<int>(length), detail::as_fftw(in.data()), detail::as_fftw(out.data()), flags);
+    if (plan == nullptr)
+      phm::detail::raise<runtime_error>("phm::cwt::Cwt: FFTW could not plan an inverse FFT of length ", length);
+    inverse.emplace_back(length, plan);
+    return inverse.size() - 1;
+  }
+
+  void check_signal(const Eigen::Ref<const VectorX<Scalar>>& signal, const char* where) const {
+    PHM_CHECK(signal.size() == n, where, "signal has ", signal.size(), " samples but the transform was built for ", n);
+    check_all_finite(signal, where, "signal");
+  }
+
+  void fill_padded(const Scalar* x, Scalar* buffer) const {
+    double mean = 0.0;
+    if (options.remove_mean) {
+      for (Index i = 0; i < n; ++i) mean += static_cast<double>(x[i]);
+      mean /= static_cast<double>(n);
+    }
+    const auto mean_s = static_cast<Scalar>(mean);
+    for (Index i = 0; i < n; ++i) buffer[pad + i] = x[i] - mean_s;
+    for (Index i = 0; i < m; ++i) {
+      const Index t = i - pad;
+      if (t >= 0 && t < n) continue;
+      switch (options.padding) {
+        case Padding::zero:
+        case Padding::periodic: buffer[i] = Scalar(0); break;
+        case Padding::reflect: buffer[i] = x[mirror_index(t, n, false)] - mean_s; break;
+        case Padding::symmetric: buffer[i] = x[mirror_index(t, n, true)] - mean_s; break;
+      }
+    }
+  }
+
+  /// Runs the transform of `x`, calling consume(j, out, decimation, length, scratch) for every
+  /// scale j with out[i] = W at padded position i·decimation, i < length. Scales are shared
+  /// among the threads; consume must only write data belonging to scale j.
+  template <class Consume>
+  void execute(const Scalar* x, bool multirate, Consume&& consume) const {
+    AlignedArray<Scalar, Scalar> real(static_cast<std::size_t>(m));
+    AlignedArray<Complex, Scalar> spectrum(static_cast<std::size_t>(m / 2 + 1));
+    fill_padded(x, real.data());
+    F::execute_r2c(forward, real.data(), detail::as_fftw(spectrum.data()));
+
+    const auto scale_count = static_cast<Index>(bands.size());
+    const auto work = [&](Index first, Index step) {
+      AlignedArray<Complex, Scalar> z(static_cast<std::size_t>(m));
+      AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m));
+      std::fill(z.data(), z.data() + m, Complex(0, 0));
+      std::vector<Scalar> scratch;
+      for (Index j = first; j < scale_count; j += step) {
+        const Band& band = bands[static_cast<std::size_t>(j)];
+        const Index decimation = multirate ? band.decimation : 1;
+        const Index length = m / decimation;
+        const auto plan = inverse[multirate ? band.plan_slot : 0].second;
+        const Scalar* f = band.filter.data();
+        if (decimation == 1 && analytic) {
+          for (Index k = band.k_lo; k <= band.k_hi; ++k) z[k] = spectrum[k] * f[k - band.k_lo];
+        } else {
+          for (Index k = band.k_lo; k <= band.k_hi; ++k) {
+            Complex y = spectrum[k] * f[k - band.k_lo];
+            if (!analytic) {
+              y *= phase;
+              if (k != 0 && 2 * k != m) z[(m - k) % length] += std::conj(y);
+            }
+            z[k % length] += y;
+          }
+        }
+        F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(out.data()));
+        consume(j, static_cast<const Complex*>(out.data()), decimation, length, scratch);
+        for (Index k = band.k_lo; k <= band.k_hi; ++k) {
+          z[k % length] = Complex(0, 0);
+          if (!analytic) z[(m - k) % length] = Complex(0, 0);
+        }
+      }
+    };
+    Index threads = options.threads == 0 ? static_cast<Index>(std::max(1u, std::thread::hardware_concurrency()))
+                                         : options.threads;
+    threads = std::min(threads, scale_count);
+    if (threads <= 1) {
+      work(0, 1);
+      return;
+    }
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(threads - 1));
+    for (Index t = 1; t < threads; ++t) pool.emplace_back(work, t, threads);
+    work(0, threads);
+    for (auto& thread : pool) thread.join();
+  }
+};
+
+template <class Scalar>
+Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts)
+    : n(signal_length), options(opts), scales(scales_in) {
+  constexpr const char* where = "phm::cwt::Cwt";
+  PHM_CHECK(n >= 1, where, "signal_length must be >= 1, got ", n);
+  PHM_CHECK(n <= (Index{1} << 28), where, "signal_length ", n, " is too large (at most 2^28 samples)");
+  PHM_CHECK(scales.size() >= 1, where, "scales must not be empty");
+  const double fs = options.sampling_rate;
+  PHM_CHECK(std::isfinite(fs) && fs > 0.0, where, "options.sampling_rate must be finite and > 0 Hz, got ", fs);
+  PHM_CHECK(std::isfinite(options.pad_efolding_times) && options.pad_efolding_times >= 0.0, where,
+            "options.pad_efolding_times must be finite and >= 0, got ", options.pad_efolding_times);
+  PHM_CHECK(options.band_tolerance > 0.0 && options.band_tolerance < 1e-3, where,
+            "options.band_tolerance must be in (0, 1e-3), got ", options.band_tolerance);
+  PHM_CHECK(std::isfinite(options.multirate_oversampling) && options.multirate_oversampling >= 1.0, where,
+            "options.multirate_oversampling must be finite and >= 1, got ", options.multirate_oversampling);
+  PHM_CHECK(options.threads >= 0, where, "options.threads must be >= 0 (0 = hardware), got ", options.threads);
+  const Wavelet& wavelet = options.wavelet;
+  const double min_scale = wavelet.peak_frequency() / (std::numbers::pi * fs);  // peak at Nyquist
+  for (Index j = 0; j < scales.size(); ++j) {
+    PHM_CHECK(std::isfinite(scales[j]) && scales[j] > 0.0, where, "scales[", j, "] must be finite and > 0 s, got ",
+              scales[j]);
+    PHM_CHECK(scales[j] >= min_scale * (1.0 - 1e-12), where, "scales[", j, "] = ", scales[j],
+              " s has its peak frequency ", scale_to_frequency(wavelet, scales[j]), " Hz above the Nyquist frequency ",
+              0.5 * fs, " Hz (smallest scale ", min_scale, " s)");
+  }
+  analytic = wavelet.analytic();
+  frequencies = frequencies_of(wavelet, scales);
+
+  // Padding and FFT length.
+  const double s_max = scales.maxCoeff();
+  if (options.padding == Padding::periodic) {
+    pad = 0;
+    m = n;
+  } else {
+    const double p = std::ceil(options.pad_efolding_times * wavelet.coi_factor() * s_max * fs);
+    PHM_CHECK(p < 1e9, where, "padding of ", p, " samples is too large (largest scale ", s_max, " s)");
+    pad = static_cast<Index>(p);
+    m = efficient_fft_length(n + 2 * pad);
+  }
+  PHM_CHECK(m <= std::numeric_limits<int>::max(), where, "FFT length ", m, " exceeds FFTW's int range");
+
+  // Cone of influence (TC98 §3g): e-folding time coi_factor·s equals the distance to the edge.
+  coi.resize(n);
+  for (Index i = 0; i < n; ++i)
+    coi[i] = options.padding == Padding::periodic
+                 ? std::numeric_limits<double>::infinity()
+                 : static_cast<double>(std::min(i, n - 1 - i)) / (fs * wavelet.coi_factor());
+
+  // Constant phase of ψ̂*: the DOG spectrum is −i^m |ψ̂| for ω > 0.
+  const std::complex<double> at_peak = wavelet.fourier(wavelet.peak_frequency(), options.normalization);
+  const std::complex<double> ph = std::conj(at_peak / std::abs(at_peak));
+  phase = Complex(static_cast<Scalar>(ph.real()), static_cast<Scalar>(ph.imag()));
+
+  const unsigned flags = options.planner == PlannerEffort::measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+  std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
+  {
+    AlignedArray<Scalar, Scalar> in(static_cast<std::size_t>(m));
+    AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m / 2 + 1));
+    forward = F::plan_r2c(static_cast<int>(m), in.data(), detail::as_fftw(out.data()), flags);
+    if (forward == nullptr) phm::detail::raise<runtime_error>(where, ": FFTW could not plan a forward FFT of length ", m);
+  }
+  plan_for(m, flags);
+
+  const Wavelet::Band stored = wavelet.band(options.band_tolerance);
+  const Wavelet::Band significant = wavelet.band(1e-4);
+  const double bins_per_u = static_cast<double>(m) / (2.0 * std::numbers::pi * fs);  // k = u·M/(2π s f_s)
+  const double nyquist_bin = static_cast<double>(m / 2);
+  bands.resize(static_cast<std::size_t>(scales.size()));
+  for (Index j = 0; j < scales.size(); ++j) {
+    Band& band = bands[static_cast<std::size_t>(j)];
+    const double s = scales[j];
+    const double per_unit = bins_per_u / s;
+    band.k_lo = static_cast<Index>(std::max(0.0, std::ceil(stored.lo * per_unit)));
+    band.k_hi = static_cast<Index>(std::min(nyquist_bin, std::floor(stored.hi * per_unit)));
+    const double norm = (options.normalization == Normalization::l2 ? std::sqrt(2.0 * std::numbers::pi * s * fs) : 1.0) /
+                        static_cast<double>(m);
+    for (Index k = band.k_lo; k <= band.k_hi; ++k) {
+      double value = std::abs(wavelet.fourier(static_cast<double>(k) / per_unit, options.normalization)) * norm;
+      if (2 * k == m) {
+        // Nyquist bin: the mean of ψ̂*(+π) and ψ̂*(−π) (analytic: half; DOG: the real part).
+        value *= analytic ? 0.5 : std::abs(ph.real());
+      }
+      band.filter.push_back(static_cast<Scalar>(value));
+    }
+    // Multi-rate decimation from the significant bandwidth (in bins).
+    const double width = analytic ? (std::min(significant.hi * per_unit, nyquist_bin) - significant.lo * per_unit)
+                                  : 2.0 * std::min(significant.hi * per_unit, nyquist_bin);
+    const double needed = std::max(1.0, options.multirate_oversampling * width);
+    Index d = 1;
+    while (m % (2 * d) == 0 && static_cast<double>(m / (2 * d)) >= needed) d *= 2;
+    band.decimation = d;
+    band.plan_slot = plan_for(m / d, flags);
+  }
+}
+
+template <class Scalar>
+Cwt<Scalar>::Cwt(Index signal_length, const Eigen::Ref<const Vector>& scales, const CwtOptions& options)
+    : impl_(std::make_unique<Impl>(signal_length, scales, options)) {}
+
+template <class Scalar>
+Cwt<Scalar> Cwt<Scalar>::from_frequency_range(Index signal_length, double fmin, double fmax, double voices,
+                                              const CwtOptions& options) {
+  return Cwt(signal_length,
+             scales_from_frequency_range(options.wavelet, fmin, fmax, voices, options.sampling_rate), options);
+}
+
+template <class Scalar>
+Cwt<Scalar>::~Cwt() = default;
+template <class Scalar>
+Cwt<Scalar>::Cwt(Cwt&&) noexcept = default;
+template <class Scalar>
+Cwt<Scalar>& Cwt<Scalar>::operator=(Cwt&&) noexcept = default;
+
+template <class Scalar>
+Index Cwt<Scalar>::signal_length() const noexcept { return impl_->n; }
+template <class Scalar>
+Index Cwt<Scalar>::scale_count() const noexcept { return impl_->scales.size(); }
+template <class Scalar>
+Index Cwt<Scalar>::fft_length() const noexcept { return impl_->m; }
+template <class Scalar>
+Index Cwt<Scalar>::pad_left() const noexcept { return impl_->pad; }
+template <class Scalar>
+const Vector& Cwt<Scalar>::scales() const noexcept { return impl_->scales; }
+template <class Scalar>
+const Vector& Cwt<Scalar>::frequencies() const noexcept { return impl_->frequencies; }
+template <class Scalar>
+const Vector& Cwt<Scalar>::coi() const noexcept { return impl_->coi; }
+template <class Scalar>
+const CwtOptions& Cwt<Scalar>::options() const noexcept { return impl_->options; }
+
+template <class Scalar>
+Vector Cwt<Scalar>::fourier_periods() const {
+  return impl_->scales * impl_->options.wavelet.fourier_factor();
+}
+
+template <class Scalar>
+Index Cwt<Scalar>::multirate_length(Index j) const {
+  PHM_CHECK(j >= 0 && j < scale_count(), "phm::cwt::Cwt::multirate_length", "scale index ", j, " out of range [0, ",
+            scale_count(), ")");
+  return impl_->m / impl_->bands[static_cast<std::size_t>(j)].decimation;
+}
+
+template <class Scalar>
+Scalogram<Scalar> Cwt<Scalar>::transform(const Eigen::Ref<const VectorX<Scalar>>& signal) const {
+  const Impl& im = *impl_;
+  im.check_signal(signal, "phm::cwt::Cwt::transform");
+  const VectorX<Scalar> x = signal;  // contiguous
+  Scalogram<Scalar> result;
+  result.coefficients.resize(im.n, scale_count());
+  result.scales = im.scales;
+  result.frequencies = im.frequencies;
+  result.coi = im.coi;
+  im.execute(x.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, std::vector<Scalar>&) {
+    std::copy(out + im.pad, out + im.pad + im.n, result.coefficients.col(j).data());
+  });
+  return result;
+}
+
+template <class Scalar>
+MatrixX<Scalar> Cwt<Scalar>::magnitude(const Eigen::Ref<const VectorX<Scalar>>& signal) const {
+  const Impl& im = *impl_;
+  im.check_signal(signal, "phm::cwt::Cwt::magnitude");
+  const VectorX<Scalar> x = signal;
+  MatrixX<Scalar> result(im.n, scale_count());
+  im.execute(x.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, std::vector<Scalar>&) {
+    Scalar* column = result.col(j).data();
+    for (Index i = 0; i < im.n; ++i) column[i] = std::abs(out[im.pad + i]);
+  });
+  return result;
+}
+
+template <class Scalar>
+std::vector<Scalogram<Scalar>> Cwt<Scalar>::transform_batch(const Eigen::Ref<const MatrixX<Scalar>>& signals) const {
+  PHM_CHECK(signals.rows() == impl_->n, "phm::cwt::Cwt::transform_batch", "signals have ", signals.rows(),
+            " rows (samples) but the transform was built for ", impl_->n);
+  std::vector<Scalogram<Scalar>> out;
+  out.reserve(static_cast<std::size_t>(signals.cols()));
+  for (Index b = 0; b < signals.cols(); ++b) out.push_back(transform(signals.col(b)));
+  return out;
+}
+
+template <class Scalar>
+Frames<Scalar> Cwt<Scalar>::frames(const Eigen::Ref<const VectorX<Scalar>>& signal, const FrameOptions& options) const {
+  constexpr const char* where = "phm::cwt::Cwt::frames";
+  const Impl& im = *impl_;
+  im.check_signal(signal, where);
+  PHM_CHECK(options.window_length >= 1, where, "window_length must be >= 1, got ", options.window_length);
+  PHM_CHECK(options.hop >= 1, where, "hop must be >= 1, got ", options.hop);
+  PHM_CHECK(options.window_length <= im.n, where, "window_length ", options.window_length,
+            " exceeds the signal length ", im.n);
+  const Index windows = (im.n - options.window_length) / options.hop + 1;
+  const Index wl = options.window_length;
+
+  // Linear-interpolation weights of the decimated samples for each window, per decimation D:
+  // sample n sits at padded position q = n + pad between decimated points ⌊q/D⌋ and ⌊q/D⌋+1.
+  struct Weights {
+    Index j_min = 0;                 // first decimated index used by any window
+    Index j_max = 0;                 // last (may exceed the inverse length: wraps)
+    std::vector<Index> first;        // per window: first decimated index
+    std::vector<Index> offset;       // per window: start in `w`
+    std::vector<Index> count;
+    std::vector<double> w;
+  };
+  std::map<Index, Weights> weights;
+  for (const auto& band : im.bands) {
+    const Index d = options.multirate ? band.decimation : 1;
+    if (weights.count(d)) continue;
+    Weights& wt = weights[d];
+    std::vector<double> local;
+    for (Index w = 0; w < windows; ++w) {
+      const Index a = w * options.hop + im.pad;
+      const Index j0 = a / d;
+      const Index j1 = (a + wl - 1) / d + 1;
+      local.assign(static_cast<std::size_t>(j1 - j0 + 1), 0.0);
+      for (Index q = a; q < a + wl; ++q) {
+        const double frac = static_cast<double>(q % d) / static_cast<double>(d);
+        local[static_cast<std::size_t>(q / d - j0)] += (1.0 - frac) / static_cast<double>(wl);
+        local[static_cast<std::size_t>(q / d - j0 + 1)] += frac / static_cast<double>(wl);
+      }
+      Index count = j1 - j0 + 1;
+      while (count > 1 && local[static_cast<std::size_t>(count - 1)] == 0.0) --count;
+      wt.first.push_back(j0);
+      wt.offset.push_back(static_cast<Index>(wt.w.size()));
+      wt.count.push_back(count);
+      wt.w.insert(wt.w.end(), local.begin(), local.begin() + count);
+      if (w == 0) wt.j_min = j0;
+      wt.j_max = std::max(wt.j_max, j0 + count - 1);
+    }
+  }
+
+  Frames<Scalar> result;
+  result.values.resize(windows, scale_count());
+  result.scales = im.scales;
+  result.frequencies = im.frequencies;
+  result.window_start.resize(windows);
+  for (Index w = 0; w < windows; ++w) result.window_start[w] = w * options.hop;
+
+  const VectorX<Scalar> x = signal;
+  im.execute(x.data(), options.multirate,
+             [&](Index j, const std::complex<Scalar>* out, Index d, Index length, std::vector<Scalar>& g) {
+               const Weights& wt = weights.at(d);
+               g.resize(static_cast<std::size_t>(wt.j_max - wt.j_min + 1));
+               for (Index i = wt.j_min; i <= wt.j_max; ++i)
+                 g[static_cast<std::size_t>(i - wt.j_min)] = std::log1p(std::abs(out[i % length]));
+               for (Index w = 0; w < windows; ++w) {
+                 const double* wp = wt.w.data() + wt.offset[static_cast<std::size_t>(w)];
+                 const Scalar* gp = g.data() + (wt.first[static_cast<std::size_t>(w)] - wt.j_min);
+                 double sum = 0.0;
+                 for (Index i = 0; i < wt.count[static_cast<std::size_t>(w)]; ++i)
+                   sum += wp[i] * static_cast<double>(gp[i]);
+                 result.values(w, j) = static_cast<Scalar>(sum);
+               }
+             });
+  return result;
+}
+
+template class Cwt<double>;
+template class Cwt<float>;
+
+}  // namespace phm::cwt
