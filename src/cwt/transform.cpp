@@ -6,10 +6,16 @@
 #include "fftw.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <map>
+#include <memory>
+#include <mutex>
+#include <tuple>
 #include <numbers>
 #include <thread>
 #include <utility>
@@ -51,6 +57,31 @@ Index mirror_index(Index t, Index n, bool repeat_edge) {
   if (r < 0) r += period;
   if (r >= n) r = repeat_edge ? period - 1 - r : period - r;
   return r;
+}
+
+/// In place: v[i] <- log(1 + sqrt(v[i])) for v[i] >= 0 (v holds |W|²). A branch-free log that
+/// the compiler vectorizes (glibc's log is a scalar call): z = 1 + |W| = 2^e·m with m in
+/// [1, 2), log m = 2 atanh(s) = 2(s + s³/3 + … + s³⁷/37), s = (m−1)/(m+1) in [0, 1/3]
+/// (truncation < 1e-19), plus the log1p rounding correction (|W| − (z − 1))/z. Absolute
+/// error ~1e-15 (tested against std::log1p).
+template <class Scalar>
+void log1p_sqrt_inplace(Scalar* v, Index count) {
+  constexpr double ln2 = std::numbers::ln2;
+  // Eigen's sqrt is vectorized (std::sqrt may set errno, which blocks vectorization).
+  auto a = Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>(v, count);
+  a = a.sqrt();
+  for (Index i = 0; i < count; ++i) {
+    const double y = static_cast<double>(v[i]);
+    const double z = 1.0 + y;
+    const auto bits = std::bit_cast<std::uint64_t>(z);
+    const double m = std::bit_cast<double>((bits & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);
+    const double e = std::bit_cast<double>(0x4330000000000000ULL | (bits >> 52)) - (4503599627370496.0 + 1023.0);
+    const double s = (m - 1.0) / (m + 1.0);
+    const double s2 = s * s;
+    double p = 1.0 / 37.0;
+    for (int k = 17; k >= 0; --k) p = p * s2 + 1.0 / (2.0 * k + 1.0);
+    v[i] = static_cast<Scalar>(e * ln2 + 2.0 * s * p + (y - (z - 1.0)) / z);
+  }
 }
 
 }  // namespace
@@ -100,6 +131,80 @@ struct Cwt<Scalar>::Impl {
       phm::detail::raise<runtime_error>("phm::cwt::Cwt: FFTW could not plan an inverse FFT of length ", length);
     inverse.emplace_back(length, plan);
     return inverse.size() - 1;
+  }
+
+  /// Pooling weights of the decimated samples of every window, per decimation D. Sample n
+  /// sits at padded position q = n + pad, between decimated points i = ⌊q/D⌋ and i + 1, and is
+  /// interpolated by the 4-point Lagrange cubic through i − 1 … i + 2 (plain mean when D = 1).
+  struct Weights {
+    Index j_min = 0;            // first decimated index used by any window (may be −1: wraps)
+    Index j_max = 0;            // last (may reach the inverse length: wraps)
+    std::vector<Index> first;   // per window: first decimated index
+    std::vector<Index> offset;  // per window: start in `w`
+    std::vector<Index> count;
+    std::vector<double> w;
+  };
+  using WeightSet = std::map<Index, Weights>;
+
+  mutable std::mutex pooling_mutex;
+  mutable std::map<std::tuple<Index, Index, bool>, std::shared_ptr<const WeightSet>> pooling_cache;
+
+  std::shared_ptr<const WeightSet> pooling_weights(Index wl, Index hop, Index windows, bool multirate) const {
+    const auto key = std::make_tuple(wl, hop, multirate);
+    {
+      std::lock_guard<std::mutex> lock(pooling_mutex);
+      const auto it = pooling_cache.find(key);
+      if (it != pooling_cache.end()) return it->second;
+    }
+    auto set = std::make_shared<WeightSet>();
+    const double inv = 1.0 / static_cast<double>(wl);
+    for (const auto& band : bands) {
+      const Index d = multirate ? band.decimation : 1;
+      if (set->count(d)) continue;
+      Weights& wt = (*set)[d];
+      // Cubic weights for the D sub-positions f = r/D, r = 0 … D−1.
+      std::vector<std::array<double, 4>> cubic(static_cast<std::size_t>(d));
+      for (Index r = 0; r < d; ++r) {
+        const double f = static_cast<double>(r) / static_cast<double>(d);
+        cubic[static_cast<std::size_t>(r)] = {inv * (-f * (f - 1.0) * (f - 2.0) / 6.0),
+                                              inv * ((f + 1.0) * (f - 1.0) * (f - 2.0) / 2.0),
+                                              inv * (-(f + 1.0) * f * (f - 2.0) / 2.0),
+                                              inv * ((f + 1.0) * f * (f - 1.0) / 6.0)};
+      }
+      for (Index w = 0; w < windows; ++w) {
+        const Index a = w * hop + pad;
+        const Index j0 = d == 1 ? a : a / d - 1;
+        const Index j1 = d == 1 ? a + wl - 1 : (a + wl - 1) / d + 2;
+        const auto base = wt.w.size();
+        wt.w.resize(base + static_cast<std::size_t>(j1 - j0 + 1), 0.0);
+        double* local = wt.w.data() + base;
+        if (d == 1) {
+          std::fill(local, local + wl, inv);
+        } else {
+          Index i = a / d;
+          Index r = a % d;
+          for (Index q = a; q < a + wl; ++q) {
+            const auto& c = cubic[static_cast<std::size_t>(r)];
+            double* at = local + (i - 1 - j0);
+            at[0] += c[0];
+            at[1] += c[1];
+            at[2] += c[2];
+            at[3] += c[3];
+            if (++r == d) {
+              r = 0;
+              ++i;
+            }
+          }
+        }
+        wt.first.push_back(j0);
+        wt.offset.push_back(static_cast<Index>(base));
+        wt.count.push_back(j1 - j0 + 1);
+        if (w == 0) wt.j_min = j0;
+        wt.j_max = std::max(wt.j_max, j1);
+      }
+    }
+    std::lock_guard<std::mutex> lock(pooling_mutex);
+    return pooling_cache.emplace(key, std::move(set)).first->second;
   }
 
   void check_signal(const Eigen::Ref<const VectorX<Scalar>>& signal, const char* where) const {
@@ -152,20 +257,31 @@ struct Cwt<Scalar>::Impl {
         if (decimation == 1 && analytic) {
           for (Index k = band.k_lo; k <= band.k_hi; ++k) z[k] = spectrum[k] * f[k - band.k_lo];
         } else {
+          // Fold bin k (and its mirror M − k for the real DOG) onto k mod L; indices advance
+          // incrementally (no integer division in the loop).
+          Index r = band.k_lo % length;
+          Index mirror = (m - band.k_lo) % length;
           for (Index k = band.k_lo; k <= band.k_hi; ++k) {
             Complex y = spectrum[k] * f[k - band.k_lo];
             if (!analytic) {
               y *= phase;
-              if (k != 0 && 2 * k != m) z[(m - k) % length] += std::conj(y);
+              if (k != 0 && 2 * k != m) z[mirror] += std::conj(y);
             }
-            z[k % length] += y;
+            z[r] += y;
+            if (++r == length) r = 0;
+            mirror = (mirror == 0 ? length : mirror) - 1;
           }
         }
         F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(out.data()));
         consume(j, static_cast<const Complex*>(out.data()), decimation, length, scratch);
-        for (Index k = band.k_lo; k <= band.k_hi; ++k) {
-          z[k % length] = Complex(0, 0);
-          if (!analytic) z[(m - k) % length] = Complex(0, 0);
+        if (band.k_hi - band.k_lo + 1 >= length || !analytic) {
+          std::fill(z.data(), z.data() + length, Complex(0, 0));
+        } else {
+          Index r = band.k_lo % length;
+          for (Index k = band.k_lo; k <= band.k_hi; ++k) {
+            z[r] = Complex(0, 0);
+            if (++r == length) r = 0;
+          }
         }
       }
     };
@@ -350,7 +466,8 @@ MatrixX<Scalar> Cwt<Scalar>::magnitude(const Eigen::Ref<const VectorX<Scalar>>& 
   MatrixX<Scalar> result(im.n, scale_count());
   im.execute(x.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, std::vector<Scalar>&) {
     Scalar* column = result.col(j).data();
-    for (Index i = 0; i < im.n; ++i) column[i] = std::abs(out[im.pad + i]);
+    for (Index i = 0; i < im.n; ++i) column[i] = std::norm(out[im.pad + i]);
+    result.col(j) = result.col(j).cwiseSqrt();
   });
   return result;
 }
@@ -377,42 +494,7 @@ Frames<Scalar> Cwt<Scalar>::frames(const Eigen::Ref<const VectorX<Scalar>>& sign
   const Index windows = (im.n - options.window_length) / options.hop + 1;
   const Index wl = options.window_length;
 
-  // Linear-interpolation weights of the decimated samples for each window, per decimation D:
-  // sample n sits at padded position q = n + pad between decimated points ⌊q/D⌋ and ⌊q/D⌋+1.
-  struct Weights {
-    Index j_min = 0;                 // first decimated index used by any window
-    Index j_max = 0;                 // last (may exceed the inverse length: wraps)
-    std::vector<Index> first;        // per window: first decimated index
-    std::vector<Index> offset;       // per window: start in `w`
-    std::vector<Index> count;
-    std::vector<double> w;
-  };
-  std::map<Index, Weights> weights;
-  for (const auto& band : im.bands) {
-    const Index d = options.multirate ? band.decimation : 1;
-    if (weights.count(d)) continue;
-    Weights& wt = weights[d];
-    std::vector<double> local;
-    for (Index w = 0; w < windows; ++w) {
-      const Index a = w * options.hop + im.pad;
-      const Index j0 = a / d;
-      const Index j1 = (a + wl - 1) / d + 1;
-      local.assign(static_cast<std::size_t>(j1 - j0 + 1), 0.0);
-      for (Index q = a; q < a + wl; ++q) {
-        const double frac = static_cast<double>(q % d) / static_cast<double>(d);
-        local[static_cast<std::size_t>(q / d - j0)] += (1.0 - frac) / static_cast<double>(wl);
-        local[static_cast<std::size_t>(q / d - j0 + 1)] += frac / static_cast<double>(wl);
-      }
-      Index count = j1 - j0 + 1;
-      while (count > 1 && local[static_cast<std::size_t>(count - 1)] == 0.0) --count;
-      wt.first.push_back(j0);
-      wt.offset.push_back(static_cast<Index>(wt.w.size()));
-      wt.count.push_back(count);
-      wt.w.insert(wt.w.end(), local.begin(), local.begin() + count);
-      if (w == 0) wt.j_min = j0;
-      wt.j_max = std::max(wt.j_max, j0 + count - 1);
-    }
-  }
+  const auto weights = im.pooling_weights(wl, options.hop, windows, options.multirate);
 
   Frames<Scalar> result;
   result.values.resize(windows, scale_count());
@@ -424,10 +506,14 @@ Frames<Scalar> Cwt<Scalar>::frames(const Eigen::Ref<const VectorX<Scalar>>& sign
   const VectorX<Scalar> x = signal;
   im.execute(x.data(), options.multirate,
              [&](Index j, const std::complex<Scalar>* out, Index d, Index length, std::vector<Scalar>& g) {
-               const Weights& wt = weights.at(d);
-               g.resize(static_cast<std::size_t>(wt.j_max - wt.j_min + 1));
-               for (Index i = wt.j_min; i <= wt.j_max; ++i)
-                 g[static_cast<std::size_t>(i - wt.j_min)] = std::log1p(std::abs(out[i % length]));
+               const auto& wt = weights->at(d);
+               const Index count = wt.j_max - wt.j_min + 1;
+               g.resize(static_cast<std::size_t>(count));
+               for (Index i = wt.j_min, r = (wt.j_min % length + length) % length; i <= wt.j_max; ++i) {
+                 g[static_cast<std::size_t>(i - wt.j_min)] = std::norm(out[r]);
+                 if (++r == length) r = 0;
+               }
+               log1p_sqrt_inplace(g.data(), count);
                for (Index w = 0; w < windows; ++w) {
                  const double* wp = wt.w.data() + wt.offset[static_cast<std::size_t>(w)];
                  const Scalar* gp = g.data() + (wt.first[static_cast<std::size_t>(w)] - wt.j_min);

@@ -53,7 +53,7 @@ struct CwtOptions {
   /// Multi-rate frames: a scale's product is inverse-transformed at length M/D where D is the
   /// largest power of two dividing M with M/D >= multirate_oversampling × (bins where
   /// |ψ̂| >= 1e-4·peak). Larger = more accurate and slower (see docs/cwt.md for the error).
-  double multirate_oversampling = 4.0;
+  double multirate_oversampling = 3.0;
   Index threads = 1;                         ///< threads over scales; 0 = hardware concurrency
   PlannerEffort planner = PlannerEffort::estimate;
 };
@@ -68,7 +68,8 @@ struct Scalogram {
   /// coi_n = min(n, N−1−n) / (f_s · coi_factor) (TC98 §3g; +inf for periodic padding).
   Vector coi;
 
-  [[nodiscard]] MatrixX<Scalar> magnitude() const { return coefficients.cwiseAbs(); }
+  /// |W| as sqrt(re² + im²) (the same arithmetic as Cwt::magnitude, so the two agree bit for bit).
+  [[nodiscard]] MatrixX<Scalar> magnitude() const { return coefficients.cwiseAbs2().cwiseSqrt(); }
   [[nodiscard]] MatrixX<Scalar> power() const { return coefficients.cwiseAbs2(); }
   /// True when coefficient (n, j) lies inside the cone of influence (edge-affected).
   [[nodiscard]] bool in_coi(Index n, Index j) const { return scales[j] > coi[n]; }
