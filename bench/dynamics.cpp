@@ -1,0 +1,69 @@
+// Benchmarks of phm::dynamics. The headline figure is simulated seconds per wall-clock
+// second for the reference scenario: all ten modes of Table 2, 20 s each at 1 kHz with exact
+// friction events, on ONE thread (issue 8 goal: < 0.5 s, i.e. > 400 simulated s/s).
+// bench/peers/dynamics_peer.py runs the same model in SciPy and prints the ratios.
+#include <phm/dynamics.hpp>
+
+#include <benchmark/benchmark.h>
+
+namespace dyn = phm::dynamics;
+
+static void BM_reference_scenario(benchmark::State& state) {
+  dyn::ScenarioOptions o;
+  o.threads = static_cast<unsigned>(state.range(0));
+  const auto modes = dyn::paper_modes();
+  std::size_t steps = 0, events = 0;
+  for (auto _ : state) {
+    auto records = dyn::run_scenario(dyn::Drivetrain{}, modes, o);
+    steps = 0;
+    events = 0;
+    for (const auto& r : records) {
+      steps += r.stats.steps;
+      events += r.stats.events;
+    }
+    benchmark::DoNotOptimize(records.data());
+  }
+  state.counters["simulated_s_per_s"] =
+      benchmark::Counter(static_cast<double>(modes.size()) * o.duration * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["events"] = static_cast<double>(events);
+}
+BENCHMARK(BM_reference_scenario)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// One mode, 20 s, no noise; range(0) = mode index, range(1) = −log10(rel_tol).
+static void BM_mode(benchmark::State& state) {
+  const auto modes = dyn::paper_modes();
+  const dyn::Drivetrain d = dyn::apply_mode(dyn::Drivetrain{}, modes[static_cast<std::size_t>(state.range(0))]);
+  dyn::SimulationOptions o;
+  o.integrator.rel_tol = std::pow(10.0, -static_cast<double>(state.range(1)));
+  o.integrator.abs_tol = o.integrator.rel_tol * 1e-2;
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    auto tr = dyn::simulate(d, o);
+    steps = tr.stats.steps;
+    benchmark::DoNotOptimize(tr.alpha.data());
+  }
+  state.counters["simulated_s_per_s"] =
+      benchmark::Counter(o.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_mode)->Args({0, 8})->Args({9, 8})->Args({9, 6})->Args({9, 10})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The regularized (approximate) friction law, 2 s of M0: shows its stiffness cost.
+static void BM_regularized(benchmark::State& state) {
+  dyn::Drivetrain d;
+  d.friction.law = dyn::FrictionLaw::regularized;
+  d.friction.regularization_speed = std::pow(10.0, -static_cast<double>(state.range(0)));
+  dyn::SimulationOptions o;
+  o.duration = 2;
+  for (auto _ : state) {
+    auto tr = dyn::simulate(d, o);
+    benchmark::DoNotOptimize(tr.alpha.data());
+  }
+  state.counters["simulated_s_per_s"] =
+      benchmark::Counter(o.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_regularized)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
