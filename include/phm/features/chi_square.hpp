@@ -1,0 +1,34 @@
+// phm::features — the χ² distribution for Mahalanobis thresholds: regularized incomplete
+// gamma functions, cdf and quantile (implemented here; no external special-function library).
+#ifndef PHM_FEATURES_CHI_SQUARE_HPP
+#define PHM_FEATURES_CHI_SQUARE_HPP
+
+namespace phm::features {
+
+/**
+ * @brief Regularized lower incomplete gamma P(a, x) = γ(a, x) / Γ(a).
+ *
+ * Power series for x < a + 1, Lentz's continued fraction for Q = 1 − P otherwise
+ * (Abramowitz & Stegun 6.5.29 and 6.5.31); relative accuracy ≈ 1e-14.
+ * @throws phm::invalid_argument if a <= 0, x < 0 or either is not finite.
+ */
+[[nodiscard]] double regularized_gamma_p(double a, double x);
+/// Regularized upper incomplete gamma Q(a, x) = 1 − P(a, x), accurate in the upper tail.
+[[nodiscard]] double regularized_gamma_q(double a, double x);
+
+/// χ²(dof) cumulative distribution P(dof/2, x/2). @throws on dof <= 0 or non-finite arguments.
+[[nodiscard]] double chi_square_cdf(double x, double dof);
+
+/**
+ * @brief χ²(dof) quantile: the x with chi_square_cdf(x, dof) = p.
+ *
+ * Newton's method on the cdf (the upper-tail form Q for p > 1/2), safeguarded by bisection
+ * on a bracket found by doubling, iterated until the step is below 4 ε x. Returns 0 for p = 0 and
+ * +∞ for p = 1. Used for the Mahalanobis threshold D² ≤ χ²_d(level).
+ * @throws phm::invalid_argument if p is outside [0, 1] or dof is not positive and finite.
+ */
+[[nodiscard]] double chi_square_quantile(double p, double dof);
+
+}  // namespace phm::features
+
+#endif  // PHM_FEATURES_CHI_SQUARE_HPP

@@ -1,0 +1,118 @@
+// phm::features χ² distribution: incomplete gamma functions, cdf, quantile.
+#include <phm/features/chi_square.hpp>
+
+#include <phm/core.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace phm::features {
+
+namespace {
+
+constexpr double eps = std::numeric_limits<double>::epsilon();
+
+void check_gamma_args(double a, double x, const char* where) {
+  PHM_CHECK(std::isfinite(a) && a > 0.0, where, "shape a must be positive and finite, got ", a);
+  PHM_CHECK(!std::isnan(x) && x >= 0.0, where, "x must be >= 0, got ", x);
+}
+
+/// log of the common prefactor x^a e^{−x} / Γ(a).
+double log_prefactor(double a, double x) { return a * std::log(x) - x - std::lgamma(a); }
+
+/// P(a, x) by its power series Σ x^n / (a (a+1) … (a+n)) (A&S 6.5.29); converges fast for x < a + 1.
+double gamma_p_series(double a, double x) {
+  double term = 1.0 / a;
+  double sum = term;
+  for (int n = 1; n < 10000; ++n) {
+    term *= x / (a + n);
+    sum += term;
+    if (std::abs(term) < std::abs(sum) * eps) break;
+  }
+  return sum * std::exp(log_prefactor(a, x));
+}
+
+/// Q(a, x) by the continued fraction of A&S 6.5.31, evaluated with the modified Lentz method.
+double gamma_q_fraction(double a, double x) {
+  constexpr double tiny = 1e-300;
+  double b = x + 1.0 - a;
+  double c = 1.0 / tiny;
+  double d = 1.0 / b;
+  double h = d;
+  for (int i = 1; i < 10000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < eps) break;
+  }
+  return std::exp(log_prefactor(a, x)) * h;
+}
+
+}  // namespace
+
+double regularized_gamma_p(double a, double x) {
+  check_gamma_args(a, x, "phm::features::regularized_gamma_p");
+  if (x == 0.0) return 0.0;
+  if (std::isinf(x)) return 1.0;
+  return x < a + 1.0 ? gamma_p_series(a, x) : 1.0 - gamma_q_fraction(a, x);
+}
+
+double regularized_gamma_q(double a, double x) {
+  check_gamma_args(a, x, "phm::features::regularized_gamma_q");
+  if (x == 0.0) return 1.0;
+  if (std::isinf(x)) return 0.0;
+  return x < a + 1.0 ? 1.0 - gamma_p_series(a, x) : gamma_q_fraction(a, x);
+}
+
+double chi_square_cdf(double x, double dof) {
+  constexpr const char* where = "phm::features::chi_square_cdf";
+  PHM_CHECK(std::isfinite(dof) && dof > 0.0, where, "degrees of freedom must be positive and finite, got ", dof);
+  PHM_CHECK(!std::isnan(x), where, "x must not be NaN");
+  if (x <= 0.0) return 0.0;
+  return regularized_gamma_p(dof / 2.0, x / 2.0);
+}
+
+double chi_square_quantile(double p, double dof) {
+  constexpr const char* where = "phm::features::chi_square_quantile";
+  PHM_CHECK(std::isfinite(dof) && dof > 0.0, where, "degrees of freedom must be positive and finite, got ", dof);
+  PHM_CHECK(p >= 0.0 && p <= 1.0, where, "probability p must be in [0, 1], got ", p);
+  if (p == 0.0) return 0.0;
+  if (p == 1.0) return std::numeric_limits<double>::infinity();
+  const double a = dof / 2.0;
+  const bool upper = p > 0.5;
+  const double q = 1.0 - p;  // exact for p > 1/2 (Sterbenz)
+  // f is increasing in x and vanishes at the quantile; for p > 1/2 the upper tail keeps precision.
+  const auto f = [&](double x) {
+    return upper ? q - regularized_gamma_q(a, x / 2.0) : regularized_gamma_p(a, x / 2.0) - p;
+  };
+  const auto density = [&](double x) {
+    return std::exp((a - 1.0) * std::log(x) - x / 2.0 - a * std::log(2.0) - std::lgamma(a));
+  };
+  double lo = 0.0;
+  double hi = std::max(dof, 1.0);
+  while (f(hi) < 0.0) {
+    lo = hi;
+    hi *= 2.0;
+  }
+  double x = dof > lo && dof < hi ? dof : 0.5 * (lo + hi);
+  for (int iter = 0; iter < 500; ++iter) {
+    const double fx = f(x);
+    if (fx == 0.0) return x;
+    (fx < 0.0 ? lo : hi) = x;
+    const double dens = density(x);
+    double next = dens > 0.0 && std::isfinite(dens) ? x - fx / dens : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) <= 4.0 * eps * x || hi - lo <= 4.0 * eps * hi) return next;
+    x = next;
+  }
+  return x;
+}
+
+}  // namespace phm::features
