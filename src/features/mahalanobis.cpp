@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -14,10 +15,15 @@ namespace phm::features {
 
 namespace {
 
-bool factor_ok(const Eigen::LLT<Matrix>& llt) {
+/// Numerically positive definite: the factorization succeeded and every pivot L_ii² exceeds the
+/// rounding level D·ε·max_j Σ_jj (a smaller pivot is noise of an exactly singular matrix).
+bool factor_ok(const Eigen::LLT<Matrix>& llt, const Matrix& cov) {
   if (llt.info() != Eigen::Success) return false;
   const auto d = llt.matrixLLT().diagonal();
-  return (d.array() > 0.0).all() && d.allFinite();
+  if (!d.allFinite() || !(d.array() > 0.0).all()) return false;
+  const double floor = static_cast<double>(cov.rows()) * std::numeric_limits<double>::epsilon() *
+                       cov.diagonal().cwiseAbs().maxCoeff();
+  return d.array().square().minCoeff() > floor;
 }
 
 void check_level(double level, const char* where) {
@@ -38,7 +44,7 @@ MahalanobisModel::MahalanobisModel(Vector mean, Matrix covariance)
   PHM_CHECK(asym <= 1e-10 * covariance_.cwiseAbs().maxCoeff(), where, "covariance is not symmetric (max |Σ − Σᵀ| = ",
             asym, ")");
   llt_.compute(covariance_);
-  PHM_CHECK(factor_ok(llt_), where, "covariance is not positive definite");
+  PHM_CHECK(factor_ok(llt_, covariance_), where, "covariance is not positive definite");
 }
 
 MahalanobisModel MahalanobisModel::fit(const Eigen::Ref<const Matrix>& X, const MahalanobisOptions& options) {
@@ -62,7 +68,7 @@ MahalanobisModel MahalanobisModel::fit(const Eigen::Ref<const Matrix>& X, const 
     m.covariance_ = raw;
     m.covariance_.diagonal().array() += lambda;
     m.llt_.compute(m.covariance_);
-    if (factor_ok(m.llt_)) {
+    if (factor_ok(m.llt_, m.covariance_)) {
       m.regularization_ = lambda;
       m.regularization_raised_ = attempt > 0;
       return m;

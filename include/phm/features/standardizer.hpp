@@ -33,7 +33,10 @@ class Standardizer {
     PHM_CHECK(X.rows() > 0 && X.cols() > 0, where, "X must not be empty (got ", X.rows(), " x ", X.cols(), ")");
     check_all_finite(X.reshaped(), where, "X");
     Standardizer s;
+    // Mean with one refinement pass (the mean of the residuals), so that offset data keep the
+    // digits a plain Σx/N loses; then the population spread of the residuals.
     s.mean_ = X.colwise().mean().transpose();
+    s.mean_ += (X.rowwise() - s.mean_.transpose()).colwise().mean().transpose();
     s.scale_ = ((X.rowwise() - s.mean_.transpose()).array().square().colwise().sum() / static_cast<double>(X.rows()))
                    .sqrt()
                    .transpose();
