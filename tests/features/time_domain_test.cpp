@@ -180,6 +180,9 @@ TEST_CASE("extract: matches numpy/scipy reference values", "[features][reference
   REQUIRE(fm.rows() == expected.rows());
   // Different summation orders (numpy pairwise vs Eigen packets): agreement to ~1e-13.
   CHECK(phm_test::max_rel_error(fm.values, expected) < 1e-12);
+  // Spectral features against numpy.fft.rfft (FFT vs direct DFT rounding: ~1e-13 relative).
+  const FeatureMatrix sp = extract(sig, {.length = length, .hop = length}, FeatureSet::extended(1000.0));
+  CHECK(phm_test::max_rel_error(sp.values.rightCols(6), phm_test::to_matrix(ref.at("spectral"))) < 1e-11);
 }
 
 TEST_CASE("extract: spectral features equal a naive DFT and sum to the variance", "[features][property]") {

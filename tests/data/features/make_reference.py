@@ -72,7 +72,18 @@ feats = np.column_stack([
     scipy.stats.skew(W, axis=1), scipy.stats.kurtosis(W, axis=1, fisher=False),
     rms / abs_mean, peak / abs_mean, peak / np.sqrt(np.abs(W)).mean(axis=1) ** 2,
 ])
-out["features"] = {"length": L, "signal": sig.tolist(), "values": feats.tolist(),
+# One-sided power spectrum of the mean-removed windows (numpy rfft), fs = 1 kHz, default bands.
+fs, edges = 1000.0, [0.0, 25.0, 50.0, 100.0, 200.0, 500.0]
+spec = np.abs(np.fft.rfft(W - mean[:, None], axis=1)) ** 2
+c = np.full(spec.shape[1], 2.0)
+c[0] = 1.0
+if L % 2 == 0:
+    c[-1] = 1.0
+P = spec * c / L**2
+f = np.arange(spec.shape[1]) * fs / L
+bands = [P[:, (f >= lo) & ((f < hi) | ((hi == edges[-1]) & (f == hi)))].sum(axis=1) for lo, hi in zip(edges[:-1], edges[1:])]
+spectral = np.column_stack([(P * f).sum(axis=1) / P.sum(axis=1)] + bands)
+out["features"] = {"length": L, "signal": sig.tolist(), "values": feats.tolist(), "spectral": spectral.tolist(),
                    "names": ["mean", "rms", "std", "var", "peak_to_peak", "max", "min", "crest_factor",
                              "skewness", "kurtosis", "shape_factor", "impulse_factor", "clearance_factor"]}
 
