@@ -1,0 +1,155 @@
+// Private to src/gmm: the blocked log-density kernel shared by scoring and EM.
+#ifndef PHM_SRC_GMM_KERNEL_HPP
+#define PHM_SRC_GMM_KERNEL_HPP
+
+#include <phm/gmm/gaussian_mixture.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <thread>
+#include <vector>
+
+namespace phm::gmm::detail {
+
+/// Rows per block: the block's centred data (B x d) stays in L1/L2 for d up to ~16.
+inline constexpr Index block_rows = 256;
+
+[[nodiscard]] inline Index n_blocks(Index n) noexcept { return (n + block_rows - 1) / block_rows; }
+
+[[nodiscard]] inline unsigned resolve_threads(unsigned threads) noexcept {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  return threads;
+}
+
+/// Number of workers parallel_blocks() will use.
+[[nodiscard]] inline Index n_workers(Index blocks, unsigned threads) noexcept {
+  return std::max<Index>(1, std::min<Index>(static_cast<Index>(threads), blocks));
+}
+
+/// Run fn(worker, block) for every block in [0, blocks): contiguous ranges on n_workers() threads.
+/// Each block's work is independent, so the outcome never depends on the thread count.
+template <class Fn>
+void parallel_blocks(Index blocks, unsigned threads, Fn&& fn) {
+  const Index t = n_workers(blocks, threads);
+  if (t <= 1) {
+    for (Index b = 0; b < blocks; ++b) fn(Index{0}, b);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(t - 1));
+  auto range = [&](Index i) {
+    const Index lo = blocks * i / t, hi = blocks * (i + 1) / t;
+    for (Index b = lo; b < hi; ++b) fn(i, b);
+  };
+  for (Index i = 1; i < t; ++i) pool.emplace_back(range, i);
+  range(0);
+  for (auto& th : pool) th.join();
+}
+
+/// Centred block D (column-major B x d, leading dimension B) of rows [start, start+B) minus mean.
+inline void centre_block(const double* X, Index ldx, Index start, Index B, Index d, const double* mean_row,
+                         Index mean_stride, double* __restrict D) {
+  for (Index j = 0; j < d; ++j) {
+    const double* __restrict x = X + j * ldx + start;
+    const double m = mean_row[j * mean_stride];
+    double* __restrict out = D + j * B;
+    for (Index i = 0; i < B; ++i) out[i] = x[i] - m;
+  }
+}
+
+/// q_i = ‖(x_i − μ)ᵀ U‖² for an upper-triangular U (U Uᵀ = Σ⁻¹), from the centred block D.
+inline void quad_full(const double* __restrict D, Index B, Index d, const Matrix& U, double* __restrict t,
+                      double* __restrict q) {
+  for (Index i = 0; i < B; ++i) q[i] = 0.0;
+  for (Index j = 0; j < d; ++j) {
+    const double u0 = U(0, j);
+    for (Index i = 0; i < B; ++i) t[i] = D[i] * u0;
+    for (Index l = 1; l <= j; ++l) {
+      const double u = U(l, j);
+      const double* __restrict Dl = D + l * B;
+      for (Index i = 0; i < B; ++i) t[i] += Dl[i] * u;
+    }
+    for (Index i = 0; i < B; ++i) q[i] += t[i] * t[i];
+  }
+}
+
+/// q_i = Σ_j (D_ij / σ_j)² for diagonal / spherical components (inv_sd: 1/σ_j, stride `stride`).
+inline void quad_diag(const double* __restrict D, Index B, Index d, const double* inv_sd, Index stride,
+                      double* __restrict q) {
+  for (Index i = 0; i < B; ++i) q[i] = 0.0;
+  for (Index j = 0; j < d; ++j) {
+    const double p = inv_sd[j * stride];
+    const double* __restrict Dj = D + j * B;
+    for (Index i = 0; i < B; ++i) {
+      const double y = Dj[i] * p;
+      q[i] += y * y;
+    }
+  }
+}
+
+/// Scratch buffers of one block evaluation.
+struct BlockScratch {
+  std::vector<double> D, t;
+  void ensure(Index d) {
+    D.resize(static_cast<std::size_t>(block_rows * d));
+    t.resize(static_cast<std::size_t>(block_rows));
+  }
+};
+
+/// out(:, k) = log π_k + log N(x; μ_k, Σ_k) (or the squared Mahalanobis distance when
+/// `mahalanobis`) for the rows [start, start+B); out is column-major B x K with leading dim B.
+inline void block_log_prob(const GaussianMixture& m, const double* X, Index ldx, Index start, Index B,
+                           BlockScratch& s, double* out, bool mahalanobis = false) {
+  const Index d = m.n_features(), K = m.n_components();
+  const Matrix& means = m.means();
+  const auto type = m.covariance_type();
+  const Vector& c = m.detail_log_constants();
+  for (Index k = 0; k < K; ++k) {
+    centre_block(X, ldx, start, B, d, means.data() + k, means.outerStride(), s.D.data());
+    double* q = out + k * B;
+    if (type == CovarianceType::full || type == CovarianceType::tied) {
+      const Matrix& U = m.detail_precision_factors()[type == CovarianceType::tied ? 0 : static_cast<std::size_t>(k)];
+      quad_full(s.D.data(), B, d, U, s.t.data(), q);
+    } else {
+      const Matrix& p = m.detail_inverse_sd();
+      quad_diag(s.D.data(), B, d, p.data() + k, p.outerStride(), q);
+    }
+    if (!mahalanobis) {
+      const double ck = c[k];
+      for (Index i = 0; i < B; ++i) q[i] = ck - 0.5 * q[i];
+    }
+  }
+}
+
+/// Row-wise log-sum-exp of the B x K block `lp`; when `resp` is given, also the
+/// responsibilities exp(lp − lse) (column-major B x K).
+inline void block_log_sum_exp(const double* lp, Index B, Index K, double* lse, double* resp) {
+  for (Index i = 0; i < B; ++i) {
+    double mx = lp[i];
+    for (Index k = 1; k < K; ++k) mx = std::max(mx, lp[i + k * B]);
+    if (!std::isfinite(mx)) {  // every component gives density 0 (or a NaN slipped in)
+      lse[i] = mx;
+      if (resp)
+        for (Index k = 0; k < K; ++k) resp[i + k * B] = 1.0 / static_cast<double>(K);
+      continue;
+    }
+    double sum = 0.0;
+    if (resp) {
+      for (Index k = 0; k < K; ++k) {
+        const double e = std::exp(lp[i + k * B] - mx);
+        resp[i + k * B] = e;
+        sum += e;
+      }
+      const double inv = 1.0 / sum;
+      for (Index k = 0; k < K; ++k) resp[i + k * B] *= inv;
+    } else {
+      for (Index k = 0; k < K; ++k) sum += std::exp(lp[i + k * B] - mx);
+    }
+    lse[i] = mx + std::log(sum);
+  }
+}
+
+}  // namespace phm::gmm::detail
+
+#endif  // PHM_SRC_GMM_KERNEL_HPP
