@@ -305,9 +305,12 @@ void block_stats(const GaussianMixture& m, const ConstRef& X, const Vector& w, I
     st.s.col(k).noalias() = D.transpose() * r;
     auto rwD = ws.rwD.topRows(B);
     rwD = D.array().colwise() * r.array();
-    if (full)
-      st.S[static_cast<std::size_t>(k)].noalias() = rwD.transpose() * D;
-    else
+    if (full) {
+      // Upper triangle by dot products (a GEMM this small spends its time packing), mirrored.
+      Matrix& Sk = st.S[static_cast<std::size_t>(k)];
+      for (Index j = 0; j < d; ++j)
+        for (Index l = j; l < d; ++l) Sk(j, l) = Sk(l, j) = rwD.col(j).dot(D.col(l));
+    } else
       st.S[0].col(k) = (rwD.array() * D.array()).colwise().sum().transpose();
   }
 }

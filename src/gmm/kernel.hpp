@@ -58,9 +58,10 @@ inline void centre_block(const double* X, Index ldx, Index start, Index B, Index
   }
 }
 
-/// q_i = ‖(x_i − μ)ᵀ U‖² for an upper-triangular U (U Uᵀ = Σ⁻¹), from the centred block D.
-inline void quad_full(const double* __restrict D, Index B, Index d, const Matrix& U, double* __restrict t,
-                      double* __restrict q) {
+/// q_i = ‖(x_i − μ)ᵀ U‖² for an upper-triangular U (U Uᵀ = Σ⁻¹), from the centred block D;
+/// any dimension (the fallback of quad_full_fixed).
+inline void quad_full_dynamic(const double* __restrict D, Index B, Index d, const Matrix& U, double* __restrict t,
+                              double* __restrict q) {
   for (Index i = 0; i < B; ++i) q[i] = 0.0;
   for (Index j = 0; j < d; ++j) {
     const double u0 = U(0, j);
@@ -71,6 +72,57 @@ inline void quad_full(const double* __restrict D, Index B, Index d, const Matrix
       for (Index i = 0; i < B; ++i) t[i] += Dl[i] * u;
     }
     for (Index i = 0; i < B; ++i) q[i] += t[i] * t[i];
+  }
+}
+
+/// The same for a compile-time dimension: rows are taken eight at a time and the partial
+/// products stay in registers (half the loads and no stores of the dynamic version).
+template <int Dim>
+void quad_full_fixed(const double* __restrict D, Index B, const double* __restrict U, double* __restrict q) {
+  constexpr int R = 8;
+  Index i = 0;
+  for (; i + R <= B; i += R) {
+    double qa[R] = {};
+    for (int j = 0; j < Dim; ++j) {
+      double a[R];
+      const double* __restrict Uj = U + j * Dim;
+      for (int r = 0; r < R; ++r) a[r] = D[i + r] * Uj[0];
+      for (int l = 1; l <= j; ++l) {
+        const double u = Uj[l];
+        const double* __restrict Dl = D + l * B + i;
+        for (int r = 0; r < R; ++r) a[r] += Dl[r] * u;
+      }
+      for (int r = 0; r < R; ++r) qa[r] += a[r] * a[r];
+    }
+    for (int r = 0; r < R; ++r) q[i + r] = qa[r];
+  }
+  for (; i < B; ++i) {
+    double qi = 0.0;
+    for (int j = 0; j < Dim; ++j) {
+      double a = 0.0;
+      for (int l = 0; l <= j; ++l) a += D[l * B + i] * U[j * Dim + l];
+      qi += a * a;
+    }
+    q[i] = qi;
+  }
+}
+
+inline void quad_full(const double* __restrict D, Index B, Index d, const Matrix& U, double* __restrict t,
+                      double* __restrict q) {
+  switch (d) {
+    case 1: return quad_full_fixed<1>(D, B, U.data(), q);
+    case 2: return quad_full_fixed<2>(D, B, U.data(), q);
+    case 3: return quad_full_fixed<3>(D, B, U.data(), q);
+    case 4: return quad_full_fixed<4>(D, B, U.data(), q);
+    case 5: return quad_full_fixed<5>(D, B, U.data(), q);
+    case 6: return quad_full_fixed<6>(D, B, U.data(), q);
+    case 7: return quad_full_fixed<7>(D, B, U.data(), q);
+    case 8: return quad_full_fixed<8>(D, B, U.data(), q);
+    case 9: return quad_full_fixed<9>(D, B, U.data(), q);
+    case 10: return quad_full_fixed<10>(D, B, U.data(), q);
+    case 11: return quad_full_fixed<11>(D, B, U.data(), q);
+    case 12: return quad_full_fixed<12>(D, B, U.data(), q);
+    default: return quad_full_dynamic(D, B, d, U, t, q);
   }
 }
 
@@ -134,17 +186,23 @@ inline void block_log_sum_exp(const double* lp, Index B, Index K, double* lse, d
         for (Index k = 0; k < K; ++k) resp[i + k * B] = 1.0 / static_cast<double>(K);
       continue;
     }
+    // Terms more than 50 below the maximum (e^-50 ≈ 2e-22) cannot change the sum in double
+    // precision; the maximum's own term is exactly 1. Both skip an exp().
     double sum = 0.0;
     if (resp) {
       for (Index k = 0; k < K; ++k) {
-        const double e = std::exp(lp[i + k * B] - mx);
+        const double z = lp[i + k * B] - mx;
+        const double e = z == 0.0 ? 1.0 : (z < -50.0 ? 0.0 : std::exp(z));
         resp[i + k * B] = e;
         sum += e;
       }
       const double inv = 1.0 / sum;
       for (Index k = 0; k < K; ++k) resp[i + k * B] *= inv;
     } else {
-      for (Index k = 0; k < K; ++k) sum += std::exp(lp[i + k * B] - mx);
+      for (Index k = 0; k < K; ++k) {
+        const double z = lp[i + k * B] - mx;
+        sum += z == 0.0 ? 1.0 : (z < -50.0 ? 0.0 : std::exp(z));
+      }
     }
     lse[i] = mx + std::log(sum);
   }
