@@ -41,7 +41,6 @@ void SequenceSet::add(const Eigen::Ref<const Matrix>& frames, double target, int
   PHM_CHECK(frames.rows() >= 1, where, "a sequence needs at least one frame");
   check_all_finite(frames.reshaped(), where, "frames");
   check_finite(target, where, "target");
-  data_.reserve(data_.size() + static_cast<std::size_t>(frames.size()));
   for (Index t = 0; t < frames.rows(); ++t)
     for (Index j = 0; j < frames.cols(); ++j) data_.push_back(frames(t, j));
   offsets_.push_back(offsets_.back() + frames.rows());

@@ -1,0 +1,265 @@
+// `phm lstm train` and `phm lstm predict`: the CWT–LSTM regressor on sequence CSV files.
+//
+// Sequence CSV (docs/lstm.md): one row per frame, frames of a sequence on consecutive rows.
+//   sequence  id of the sequence (number or text); a new id starts a new sequence
+//   target    the sequence's target, repeated on each of its rows (train: required)
+//   group     optional integer (e.g. the mode): the validation split is taken per group
+//   split     optional text train|validation|test: if present it decides the split
+//   step      optional frame index, ignored
+//   every other numeric column is a feature, in file order.
+#include "command.hpp"
+
+#include <phm/features/standardizer.hpp>
+#include <phm/io.hpp>
+#include <phm/lstm.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace lstm = phm::lstm;
+using phm::Index;
+
+struct SequenceCsv {
+  lstm::SequenceSet set;
+  std::vector<std::string> ids;       // per sequence
+  std::vector<std::string> splits;    // per sequence ("" without a split column)
+  std::vector<std::string> features;  // feature column names
+  bool has_target = false;
+  bool has_group = false;
+};
+
+SequenceCsv read_sequences(const std::string& path, bool need_target) {
+  const auto table = phm::io::read_csv(path);
+  const std::string where = "phm lstm: " + path;
+  PHM_CHECK(table.has("sequence"), where.c_str(), "missing column \"sequence\" (see `phm lstm --help`)");
+  SequenceCsv out;
+  out.has_target = table.has("target");
+  out.has_group = table.has("group");
+  PHM_CHECK(out.has_target || !need_target, where.c_str(), "missing column \"target\"");
+  out.features = table.numeric_names({"sequence", "target", "group", "split", "step"});
+  PHM_CHECK(!out.features.empty(), where.c_str(), "no numeric feature columns");
+  const auto ids = table.text("sequence");
+  const phm::Matrix frames = table.matrix(out.features);
+  const phm::Vector target = out.has_target ? table.column("target") : phm::Vector::Zero(static_cast<Index>(table.rows()));
+  const phm::Vector group = out.has_group ? table.column("group") : phm::Vector::Zero(static_cast<Index>(table.rows()));
+  const auto split = table.has("split") ? table.text("split") : std::vector<std::string>(table.rows());
+  out.set = lstm::SequenceSet(static_cast<Index>(out.features.size()));
+  std::size_t first = 0;
+  while (first < table.rows()) {
+    std::size_t last = first + 1;
+    while (last < table.rows() && ids[last] == ids[first]) ++last;
+    const auto f = static_cast<Index>(first);
+    const auto n = static_cast<Index>(last - first);
+    for (std::size_t r = first; r < last; ++r) {
+      PHM_CHECK(target[static_cast<Index>(r)] == target[f], where.c_str(), "sequence \"", ids[first],
+                "\" has different targets on its rows (row ", r + 2, ")");
+      PHM_CHECK(split[r] == split[first], where.c_str(), "sequence \"", ids[first], "\" has different splits (row ",
+                r + 2, ")");
+    }
+    const double g = group[f];
+    PHM_CHECK(g == std::floor(g) && std::abs(g) < 1e9, where.c_str(), "group must be an integer, got ", g);
+    out.set.add(frames.middleRows(f, n), target[f], static_cast<int>(g));
+    out.ids.push_back(ids[first]);
+    out.splits.push_back(split[first]);
+    first = last;
+  }
+  return out;
+}
+
+struct TrainArgs {
+  std::string in, out, history, init;
+  std::size_t epochs = 60;
+  Index batch = 32;
+  double lr = 1e-3;
+  std::uint64_t seed = phm::default_seed;
+  std::uint64_t init_seed = phm::default_seed;
+  bool no_shuffle = false;
+  Index hidden = 32;
+  Index layers = 1;
+  std::size_t patience = 10;
+  double validation_fraction = 0.15;
+  double clip = 1.0;
+  bool standardize = false;
+  bool quiet = false;
+};
+
+void run_train(const TrainArgs& a) {
+  phm::cli::Progress progress(a.quiet);
+  phm::cli::Stopwatch clock;
+  const auto data = read_sequences(a.in, true);
+  std::vector<Index> train_idx, val_idx;
+  if (!data.splits.empty() && !data.splits.front().empty()) {
+    for (Index n = 0; n < data.set.size(); ++n) {
+      const auto& s = data.splits[static_cast<std::size_t>(n)];
+      PHM_CHECK(s == "train" || s == "validation" || s == "test", "phm lstm train",
+                "split must be train, validation or test, got \"", s, "\"");
+      if (s == "train") train_idx.push_back(n);
+      if (s == "validation") val_idx.push_back(n);
+    }
+  } else {
+    const auto split = lstm::chronological_split(data.set, {.train_fraction = 1.0,
+                                                            .validation_fraction = a.validation_fraction});
+    train_idx = split.train;
+    val_idx = split.validation;
+  }
+  PHM_CHECK(!train_idx.empty(), "phm lstm train", "no training sequences in ", a.in);
+  auto train_set = data.set.subset(train_idx);
+  auto val_set = data.set.subset(val_idx);
+
+  std::optional<phm::features::Standardizer> scaler;
+  if (a.standardize) {
+    phm::Matrix all(0, train_set.feature_count());
+    Index rows = 0;
+    for (Index n = 0; n < train_set.size(); ++n) rows += train_set.length(n);
+    all.resize(rows, train_set.feature_count());
+    Index r = 0;
+    for (Index n = 0; n < train_set.size(); ++n) {
+      all.middleRows(r, train_set.length(n)) = train_set.frames(n);
+      r += train_set.length(n);
+    }
+    scaler = phm::features::Standardizer::fit(all);
+    auto rescale = [&](const lstm::SequenceSet& s) {
+      lstm::SequenceSet o(s.feature_count());
+      for (Index n = 0; n < s.size(); ++n) o.add(scaler->transform(s.frames(n)), s.target(n), s.group(n));
+      return o;
+    };
+    train_set = rescale(train_set);
+    val_set = rescale(val_set);
+  }
+
+  lstm::Model<double> model;
+  if (!a.init.empty()) {
+    model = lstm::load<double>(a.init);
+    PHM_CHECK(model.config().input_size == train_set.feature_count(), "phm lstm train", "--init model expects ",
+              model.config().input_size, " features but ", a.in, " has ", train_set.feature_count());
+  } else {
+    model = lstm::Model<double>({.input_size = train_set.feature_count(), .hidden_size = a.hidden, .num_layers = a.layers},
+                                a.init_seed);
+  }
+  lstm::TrainOptions opt;
+  opt.max_epochs = a.epochs;
+  opt.batch_size = a.batch;
+  opt.adam.learning_rate = a.lr;
+  opt.seed = a.seed;
+  opt.shuffle = !a.no_shuffle;
+  opt.patience = a.patience;
+  opt.clip_norm = a.clip;
+  opt.on_epoch = [&](const lstm::EpochReport& r) { progress("lstm train", r.epoch, a.epochs); };
+  const auto result = lstm::train(model, train_set, val_set, opt);
+  if (!a.quiet && result.history.size() < a.epochs) progress("lstm train", a.epochs, a.epochs);
+
+  auto doc = lstm::to_json(model);
+  if (scaler) doc["standardizer"] = scaler->to_json();
+  doc["features"] = data.features;
+  phm::io::write_json(a.out, doc);
+  if (!a.history.empty()) {
+    phm::io::Table h;
+    phm::Vector epoch(static_cast<Index>(result.history.size())), tl(epoch.size()), vl(epoch.size()), gn(epoch.size());
+    for (std::size_t k = 0; k < result.history.size(); ++k) {
+      const auto i = static_cast<Index>(k);
+      epoch[i] = static_cast<double>(result.history[k].epoch);
+      tl[i] = result.history[k].train_loss;
+      vl[i] = result.history[k].validation_loss;
+      gn[i] = result.history[k].gradient_norm;
+    }
+    h.add_column("epoch", epoch);
+    h.add_column("train_loss", tl);
+    h.add_column("validation_loss", vl);
+    h.add_column("gradient_norm", gn);
+    phm::io::write_csv(a.history, h);
+  }
+  if (!a.quiet) {
+    const char* reason = result.reason == lstm::StopReason::early_stopping ? "early stopping"
+                         : result.reason == lstm::StopReason::max_epochs   ? "max epochs"
+                                                                           : "non-finite gradient";
+    std::fprintf(stderr, "[lstm train] %zu train / %zu validation sequences, %zu epochs (%s), best epoch %zu, "
+                 "best validation loss %.6g\n",
+                 train_idx.size(), val_idx.size(), result.history.size(), reason, result.best_epoch,
+                 result.best_validation_loss);
+    progress.stage_done("lstm train", clock.seconds());
+  }
+}
+
+void run_predict(const std::string& weights, const std::string& in, const std::string& out, bool quiet) {
+  phm::cli::Stopwatch clock;
+  const auto doc = phm::io::read_json(weights);
+  const auto model = lstm::model_from_json<double>(doc);
+  auto data = read_sequences(in, false);
+  PHM_CHECK(data.set.feature_count() == model.config().input_size, "phm lstm predict", in, " has ",
+            data.set.feature_count(), " features but the model expects ", model.config().input_size);
+  if (doc.contains("features")) {
+    const auto names = doc["features"].get<std::vector<std::string>>();
+    PHM_CHECK(names == data.features, "phm lstm predict", "the feature columns of ", in,
+              " differ from those the model was trained on");
+  }
+  lstm::SequenceSet set = data.set;
+  if (doc.contains("standardizer")) {
+    const auto scaler = phm::features::Standardizer::from_json(doc["standardizer"]);
+    set = lstm::SequenceSet(data.set.feature_count());
+    for (Index n = 0; n < data.set.size(); ++n)
+      set.add(scaler.transform(data.set.frames(n)), data.set.target(n), data.set.group(n));
+  }
+  const phm::Vector pred = model.predict(set);
+  phm::io::Table t;
+  t.add_column("sequence", data.ids);
+  if (data.has_group) {
+    phm::Vector g(set.size());
+    for (Index n = 0; n < set.size(); ++n) g[n] = set.group(n);
+    t.add_column("group", g);
+  }
+  if (data.has_target) t.add_column("target", set.targets());
+  t.add_column("predicted", pred);
+  phm::io::write_csv(out, t);
+  if (!quiet) phm::cli::Progress(false).stage_done("lstm predict", clock.seconds());
+}
+
+void setup_lstm(CLI::App& app) {
+  auto* cmd = app.add_subcommand("lstm", "Train an LSTM regressor on sequences, or predict with one (paper section 6).\n"
+                                         "Sequence CSV: columns sequence, target, [group], [split], [step], features...");
+  cmd->require_subcommand(1);
+
+  auto args = std::make_shared<TrainArgs>();
+  auto* tr = cmd->add_subcommand("train", "Train on a sequence CSV; write weights JSON (PyTorch state_dict names)");
+  tr->add_option("--in", args->in, "sequence CSV")->required()->check(CLI::ExistingFile);
+  tr->add_option("--out", args->out, "weights JSON to write")->required();
+  tr->add_option("--history", args->history, "loss history CSV to write (epoch, train_loss, validation_loss, gradient_norm)");
+  tr->add_option("--init", args->init, "start from these weights (JSON from phm or a PyTorch state_dict dump)")
+      ->check(CLI::ExistingFile);
+  tr->add_option("--epochs", args->epochs, "maximum epochs")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--batch", args->batch, "mini-batch size")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--lr", args->lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--seed", args->seed, "shuffling seed")->capture_default_str();
+  tr->add_option("--init-seed", args->init_seed, "initialisation seed (ignored with --init)")->capture_default_str();
+  tr->add_flag("--no-shuffle", args->no_shuffle, "keep the file order in every epoch");
+  tr->add_option("--hidden", args->hidden, "LSTM hidden units")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--layers", args->layers, "stacked LSTM layers")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--patience", args->patience, "early-stopping patience in epochs (0: never stop early)")
+      ->capture_default_str();
+  tr->add_option("--validation-fraction", args->validation_fraction,
+                 "without a split column: last fraction of each group held out for validation (0: none)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  tr->add_option("--clip", args->clip, "global gradient-norm clipping (0: off)")->capture_default_str();
+  tr->add_flag("--standardize", args->standardize, "z-score features with the training frames' statistics (stored)");
+  tr->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  tr->callback([args] { run_train(*args); });
+
+  auto weights = std::make_shared<std::string>();
+  auto in = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
+  auto* pr = cmd->add_subcommand("predict", "Predict every sequence of a CSV; write sequence,[group],[target],predicted");
+  pr->add_option("--weights", *weights, "weights JSON")->required()->check(CLI::ExistingFile);
+  pr->add_option("--in", *in, "sequence CSV (target optional)")->required()->check(CLI::ExistingFile);
+  pr->add_option("--out", *out, "predictions CSV to write")->required();
+  pr->add_flag("-q,--quiet", *quiet, "no timing on stderr");
+  pr->callback([=] { run_predict(*weights, *in, *out, *quiet); });
+}
+
+}  // namespace
+
+PHM_CLI_COMMAND(lstm, 60, setup_lstm)
