@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -376,4 +377,20 @@ TEST_CASE("Cwt: efficient FFT lengths are m*2^k with m in {8,9,10,12,14,15}", "[
     CHECK(m >= n);
     CHECK(m <= n * 6 / 5 + 8);  // at most 20 % longer (the 10·2^k -> 12·2^k gap)
   }
+}
+
+TEST_CASE("Cwt: one const transform used from several threads at once gives the same results", "[cwt][unit]") {
+  const Index n = 3000;
+  const auto cwt = Cwt<double>::from_frequency_range(n, 2.0, 400.0, 8.0);
+  std::vector<Vector> inputs;
+  std::vector<Matrix> expected;
+  for (std::uint64_t k = 0; k < 4; ++k) {
+    inputs.push_back(random_signal(n, 100 + k));
+    expected.push_back(cwt.frames(inputs.back()).values);
+  }
+  std::vector<Matrix> got(4);
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < 4; ++k) threads.emplace_back([&, k] { got[k] = cwt.frames(inputs[k]).values; });
+  for (auto& t : threads) t.join();
+  for (std::size_t k = 0; k < 4; ++k) CHECK(got[k] == expected[k]);
 }
