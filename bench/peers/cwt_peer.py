@@ -11,11 +11,14 @@ a = s*fs in samples; the NumPy TC98 code pads with zeros to the next power of tw
 'frames' = the transform followed by the mean of log(1+|W|) over 100-sample windows.
 With the phm CLI path as argv[2], also times `phm cwt` end to end (CSV in -> CSV out)
 against numpy.loadtxt + pywt + numpy.savetxt doing the same job.
-Prints: case, peer time, phm time, ratio (peer / phm). Best of several repeats.
+Prints: case, peer time, phm time, ratio (peer / phm). Times are CPU times (Google Benchmark's
+cpu_time; getrusage for Python and for the CLI child process), best of several repeats: the
+machine is shared, and CPU time is much less disturbed by other load than wall time.
 """
 import json
 import math
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -40,13 +43,21 @@ def scales_seconds(fmin, fmax, voices=8.0):
     return W0 / (2 * np.pi * f)
 
 
+def cpu_seconds():
+    """CPU time of this process and its finished children (user + system): on a shared,
+    loaded machine CPU time is far steadier than wall time."""
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
 def best_of(fn, repeats=5, budget=8.0):
     best = float("inf")
     start = time.perf_counter()
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = cpu_seconds()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, cpu_seconds() - t0)
         if time.perf_counter() - start > budget:
             break
     return best
@@ -82,7 +93,7 @@ def pool(coef, window=100):
 def run_bench(binary):
     out = subprocess.run([binary, "--benchmark_format=json", "--benchmark_min_time=0.3"],
                          check=True, capture_output=True, text=True).stdout
-    return {b["name"]: b["real_time"] * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+    return {b["name"]: b["cpu_time"] * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
             for b in json.loads(out)["benchmarks"]}
 
 

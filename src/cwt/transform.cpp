@@ -61,8 +61,8 @@ Index mirror_index(Index t, Index n, bool repeat_edge) {
 
 /// In place: v[i] <- log(1 + sqrt(v[i])) for v[i] >= 0 (v holds |W|²). A branch-free log that
 /// the compiler vectorizes (glibc's log is a scalar call): z = 1 + |W| = 2^e·m with m in
-/// [1, 2), log m = 2 atanh(s) = 2(s + s³/3 + … + s³⁷/37), s = (m−1)/(m+1) in [0, 1/3]
-/// (truncation < 1e-19), plus the log1p rounding correction (|W| − (z − 1))/z. Absolute
+/// [1/√2, √2), log m = 2 atanh(s) = 2(s + s³/3 + … + s²¹/21), s = (m−1)/(m+1), |s| <= 0.1716
+/// (truncation < 1e-17), plus the log1p rounding correction (|W| − (z − 1))/z. Absolute
 /// error ~1e-15 (tested against std::log1p).
 template <class Scalar>
 void log1p_sqrt_inplace(Scalar* v, Index count) {
@@ -73,13 +73,16 @@ void log1p_sqrt_inplace(Scalar* v, Index count) {
   for (Index i = 0; i < count; ++i) {
     const double y = static_cast<double>(v[i]);
     const double z = 1.0 + y;
-    const auto bits = std::bit_cast<std::uint64_t>(z);
-    const double m = std::bit_cast<double>((bits & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);
-    const double e = std::bit_cast<double>(0x4330000000000000ULL | (bits >> 52)) - (4503599627370496.0 + 1023.0);
+    // Range reduction with integer arithmetic only (vectorizes): shift the mantissa so that
+    // m falls in [1/√2, √2) and e absorbs the difference (the musl/fdlibm log trick).
+    const std::uint64_t u = std::bit_cast<std::uint64_t>(z) + (0x3FF0000000000000ULL - 0x3FE6A09E667F3BCDULL);
+    const double e = std::bit_cast<double>(0x4330000000000000ULL | (u >> 52)) - (4503599627370496.0 + 1023.0);
+    const double m = std::bit_cast<double>((u & 0x000FFFFFFFFFFFFFULL) + 0x3FE6A09E667F3BCDULL);
     const double s = (m - 1.0) / (m + 1.0);
     const double s2 = s * s;
-    double p = 1.0 / 37.0;
-    for (int k = 17; k >= 0; --k) p = p * s2 + 1.0 / (2.0 * k + 1.0);
+    const double p =
+        1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9 + s2 * (1.0 / 11 + s2 * (1.0 / 13 +
+        s2 * (1.0 / 15 + s2 * (1.0 / 17 + s2 * (1.0 / 19 + s2 * (1.0 / 21))))))))));
     v[i] = static_cast<Scalar>(e * ln2 + 2.0 * s * p + (y - (z - 1.0)) / z);
   }
 }
