@@ -2,6 +2,7 @@
 //   <what>/<N>x<S>  with <what> in
 //     transform  complex coefficients (Cwt::transform), double
 //     transform_f32  same in float
+//     transform_into  transform into a reused Scalogram (no allocation per call)
 //     magnitude  |W| without keeping complex coefficients
 //     floor      the FFTW floor: one r2c FFT of the padded length M plus one inverse c2c FFT of
 //                length M per scale, on preallocated arrays (what no FFT-based CWT can beat)
@@ -48,6 +49,17 @@ void bench_transform(benchmark::State& state, Case c) {
     benchmark::DoNotOptimize(w.coefficients.data());
   }
   state.counters["M"] = static_cast<double>(cwt.fft_length());
+}
+
+template <class Scalar>
+void bench_transform_into(benchmark::State& state, Case c) {
+  const auto cwt = phm::cwt::Cwt<Scalar>::from_frequency_range(c.n, c.fmin, c.fmax, 8.0);
+  const phm::VectorX<Scalar> x = test_signal(c.n).cast<Scalar>();
+  phm::cwt::Scalogram<Scalar> w;
+  for (auto _ : state) {
+    cwt.transform_into(x, w);
+    benchmark::DoNotOptimize(w.coefficients.data());
+  }
 }
 
 void bench_magnitude(benchmark::State& state, Case c) {
@@ -98,6 +110,7 @@ int register_all() {
     const Case cc = c;
     benchmark::RegisterBenchmark(("transform/" + tag).c_str(), [cc](benchmark::State& s) { bench_transform<double>(s, cc); });
     benchmark::RegisterBenchmark(("transform_f32/" + tag).c_str(), [cc](benchmark::State& s) { bench_transform<float>(s, cc); });
+    benchmark::RegisterBenchmark(("transform_into/" + tag).c_str(), [cc](benchmark::State& s) { bench_transform_into<double>(s, cc); });
     benchmark::RegisterBenchmark(("magnitude/" + tag).c_str(), [cc](benchmark::State& s) { bench_magnitude(s, cc); });
     benchmark::RegisterBenchmark(("floor/" + tag).c_str(), [cc](benchmark::State& s) { bench_floor(s, cc); });
     benchmark::RegisterBenchmark(("frames_full/" + tag).c_str(), [cc](benchmark::State& s) { bench_frames(s, cc, false); });

@@ -136,6 +136,7 @@ def main():
             ("pywt fft vs phm transform f32 " + tag, t_pywt, phm["transform_f32/" + tag]),
             ("numpy TC98 vs phm transform " + tag, t_tc98, phm["transform/" + tag]),
             ("FFTW floor vs phm transform " + tag, phm["floor/" + tag], phm["transform/" + tag]),
+            ("FFTW floor vs phm transform_into " + tag, phm["floor/" + tag], phm["transform_into/" + tag]),
             ("pywt+pool vs phm frames full " + tag, t_pool, phm["frames_full/" + tag]),
             ("pywt+pool vs phm frames multirate " + tag, t_pool, phm["frames_multirate/" + tag]),
         ]

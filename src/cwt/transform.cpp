@@ -447,10 +447,16 @@ Index Cwt<Scalar>::multirate_length(Index j) const {
 
 template <class Scalar>
 Scalogram<Scalar> Cwt<Scalar>::transform(const Eigen::Ref<const VectorX<Scalar>>& signal) const {
+  Scalogram<Scalar> result;
+  transform_into(signal, result);
+  return result;
+}
+
+template <class Scalar>
+void Cwt<Scalar>::transform_into(const Eigen::Ref<const VectorX<Scalar>>& signal, Scalogram<Scalar>& result) const {
   const Impl& im = *impl_;
   im.check_signal(signal, "phm::cwt::Cwt::transform");
   const VectorX<Scalar> x = signal;  // contiguous
-  Scalogram<Scalar> result;
   result.coefficients.resize(im.n, scale_count());
   result.scales = im.scales;
   result.frequencies = im.frequencies;
@@ -458,7 +464,6 @@ Scalogram<Scalar> Cwt<Scalar>::transform(const Eigen::Ref<const VectorX<Scalar>>
   im.execute(x.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, std::vector<Scalar>&) {
     std::copy(out + im.pad, out + im.pad + im.n, result.coefficients.col(j).data());
   });
-  return result;
 }
 
 template <class Scalar>

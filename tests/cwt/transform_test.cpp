@@ -394,3 +394,16 @@ TEST_CASE("Cwt: one const transform used from several threads at once gives the 
   for (auto& t : threads) t.join();
   for (std::size_t k = 0; k < 4; ++k) CHECK(got[k] == expected[k]);
 }
+
+TEST_CASE("Cwt: transform_into reuses the result and equals transform", "[cwt][unit]") {
+  const Index n = 777;
+  const auto cwt = Cwt<double>::from_frequency_range(n, 2.0, 400.0, 8.0);
+  phm::cwt::Scalogram<double> s;
+  const Vector a = random_signal(n, 31);
+  const Vector b = random_signal(n, 32);
+  cwt.transform_into(a, s);
+  const auto* storage = s.coefficients.data();
+  cwt.transform_into(b, s);
+  CHECK(s.coefficients.data() == storage);
+  CHECK(s.coefficients == cwt.transform(b).coefficients);
+}

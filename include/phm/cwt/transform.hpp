@@ -129,6 +129,9 @@ class Cwt {
 
   /// Complex coefficients of one signal (N samples, finite).
   [[nodiscard]] Scalogram<Scalar> transform(const Eigen::Ref<const VectorX<Scalar>>& signal) const;
+  /// Same as transform(), into `result`, reusing its storage when the sizes already match
+  /// (no allocation and no page faults for repeated transforms of equal-length signals).
+  void transform_into(const Eigen::Ref<const VectorX<Scalar>>& signal, Scalogram<Scalar>& result) const;
   /// |W| (N × S) without keeping the complex coefficients.
   [[nodiscard]] MatrixX<Scalar> magnitude(const Eigen::Ref<const VectorX<Scalar>>& signal) const;
   /// One transform per column of `signals` (N × B).
