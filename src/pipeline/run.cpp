@@ -1,0 +1,328 @@
+// phm::pipeline::run — the stages of the paper, in order (docs/reproduce.md).
+#include <phm/io.hpp>
+#include <phm/pipeline.hpp>
+#include <phm/prognostics.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+namespace phm::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void report(const ProgressCallback& progress, std::string_view stage, std::size_t done, std::size_t total) {
+  if (progress) progress(stage, done, total);
+}
+
+/// §3: the simulated modes, transient dropped, noise added (phm::dynamics).
+void simulate(const Config& config, std::vector<ModeResult>& modes, const ProgressCallback& progress) {
+  auto scenario = config.simulation.scenario;
+  scenario.threads = config.threads;
+  auto records = dynamics::run_scenario(config.simulation.drivetrain, config.simulation.modes, scenario, progress);
+  for (auto& rec : records) {
+    ModeResult m;
+    m.name = rec.name;
+    m.healthy = rec.healthy;
+    m.t = std::move(rec.t);
+    m.alpha = std::move(rec.alpha);
+    m.integration = rec.stats;
+    modes.push_back(std::move(m));
+  }
+}
+
+/// The user's recorded signal, cut into segments at every change of label.
+void load_input(const SignalInput& in, std::vector<ModeResult>& modes) {
+  const auto table = io::read_csv(in.csv);
+  const Vector signal = table.column(in.column);
+  const auto labels = table.text(in.label_column);
+  PHM_CHECK(signal.size() > 0, "input.csv", "'", in.csv, "' has no rows");
+  check_all_finite(signal, "input.csv", ("column '" + in.column + "'").c_str());
+  const std::set<std::string> healthy(in.healthy_labels.begin(), in.healthy_labels.end());
+  for (const auto& h : healthy)
+    PHM_CHECK(std::find(labels.begin(), labels.end(), h) != labels.end(), "input.healthy_labels",
+              "label '", h, "' does not occur in column '", in.label_column, "' of '", in.csv, "'");
+  const auto skip = static_cast<Index>(std::llround(in.skip_seconds * in.sample_rate));
+  std::map<std::string, int> seen;
+  Index begin = 0;
+  const auto n = signal.size();
+  for (Index i = 1; i <= n; ++i) {
+    if (i < n && labels[static_cast<std::size_t>(i)] == labels[static_cast<std::size_t>(begin)]) continue;
+    const std::string& label = labels[static_cast<std::size_t>(begin)];
+    const int occurrence = ++seen[label];
+    const Index first = begin + skip;
+    if (first < i) {
+      ModeResult m;
+      m.name = occurrence == 1 ? label : label + " (" + std::to_string(occurrence) + ")";
+      m.healthy = healthy.count(label) > 0;
+      m.alpha = signal.segment(first, i - first);
+      m.t = Vector::LinSpaced(i - first, static_cast<double>(first), static_cast<double>(i - 1)) / in.sample_rate;
+      modes.push_back(std::move(m));
+    }
+    begin = i;
+  }
+}
+
+Matrix stack(const std::vector<ModeResult>& modes, bool healthy_only, Index cols,
+             const std::function<const Matrix&(const ModeResult&)>& get) {
+  Index rows = 0;
+  for (const auto& m : modes)
+    if (!healthy_only || m.healthy) rows += get(m).rows();
+  Matrix out(rows, cols);
+  Index r = 0;
+  for (const auto& m : modes) {
+    if (healthy_only && !m.healthy) continue;
+    out.middleRows(r, get(m).rows()) = get(m);
+    r += get(m).rows();
+  }
+  return out;
+}
+
+Vector concat(const std::vector<ModeResult>& modes, bool healthy_only, const std::function<const Vector&(const ModeResult&)>& get) {
+  Index rows = 0;
+  for (const auto& m : modes)
+    if (!healthy_only || m.healthy) rows += get(m).size();
+  Vector out(rows);
+  Index r = 0;
+  for (const auto& m : modes) {
+    if (healthy_only && !m.healthy) continue;
+    out.segment(r, get(m).size()) = get(m);
+    r += get(m).size();
+  }
+  return out;
+}
+
+/// §4: features, standardization, PCA, the Mahalanobis baseline and its false-alarm rates.
+void features_stage(const Config& config, double fs, Results& res) {
+  const auto set = config.features.extended ? features::FeatureSet::extended(fs)
+                                            : features::FeatureSet::paper();
+  for (auto& m : res.modes) m.features = features::extract(m.alpha, config.features.windows, set);
+  res.feature_names = res.modes.front().features.names;
+  const auto d = static_cast<Index>(res.feature_names.size());
+  const Matrix healthy = stack(res.modes, true, d, [](const ModeResult& m) -> const Matrix& { return m.features.values; });
+  PHM_CHECK(healthy.rows() > 2 * d, "phm::pipeline::run", "the healthy modes give ", healthy.rows(),
+            " windows, too few for ", d, " features (need more than ", 2 * d, ")");
+  res.scaler = features::Standardizer::fit(healthy);
+  const Matrix z_healthy = res.scaler.transform(healthy);
+  res.pca = features::Pca::fit(z_healthy);
+  const Index pcs = std::min<Index>(2, res.pca.n_components());
+  res.mahalanobis = features::MahalanobisModel::fit(z_healthy);
+  res.mahalanobis_threshold = res.mahalanobis.threshold(config.features.mahalanobis_level);
+  res.mahalanobis_false_alarm_in_sample =
+      features::false_alarm_rate(res.mahalanobis, z_healthy, config.features.mahalanobis_level);
+
+  // Held-out false alarms: the last `holdout_fraction` of every healthy mode is scored by a
+  // Gaussian fitted on the rest (chronological, like the LSTM split).
+  std::vector<Matrix> fit_parts, held_parts;
+  Index n_fit = 0, n_held = 0;
+  for (const auto& m : res.modes) {
+    if (!m.healthy) continue;
+    const Matrix z = res.scaler.transform(m.features.values);
+    const auto held = static_cast<Index>(std::floor(config.features.holdout_fraction * static_cast<double>(z.rows())));
+    fit_parts.push_back(z.topRows(z.rows() - held));
+    held_parts.push_back(z.bottomRows(held));
+    n_fit += z.rows() - held;
+    n_held += held;
+  }
+  Matrix z_fit(n_fit, d), z_held(n_held, d);
+  for (std::size_t i = 0, a = 0, b = 0; i < fit_parts.size(); ++i) {
+    z_fit.middleRows(static_cast<Index>(a), fit_parts[i].rows()) = fit_parts[i];
+    z_held.middleRows(static_cast<Index>(b), held_parts[i].rows()) = held_parts[i];
+    a += static_cast<std::size_t>(fit_parts[i].rows());
+    b += static_cast<std::size_t>(held_parts[i].rows());
+  }
+  res.mahalanobis_false_alarm =
+      n_held > 0 ? features::false_alarm_rate(features::MahalanobisModel::fit(z_fit), z_held, config.features.mahalanobis_level)
+                 : res.mahalanobis_false_alarm_in_sample;
+
+  for (auto& m : res.modes) {
+    const Matrix z = res.scaler.transform(m.features.values);
+    m.pca_scores = res.pca.transform(z).leftCols(pcs);
+    m.mahalanobis_exceedance = features::exceedance_rate(res.mahalanobis.squared_distance(z), res.mahalanobis_threshold);
+  }
+  const Matrix healthy_scores = stack(res.modes, true, pcs, [](const ModeResult& m) -> const Matrix& { return m.pca_scores; });
+  res.pca_gaussian = features::MahalanobisModel::fit(healthy_scores);
+}
+
+/// §5: GMM-NLL (K by BIC) and Mahalanobis indicators, references (Eq. 6), Normalized-RUL (Eq. 5).
+void health_stage(const Config& config, Results& res) {
+  const auto d = static_cast<Index>(res.feature_names.size());
+  const Matrix healthy = stack(res.modes, true, d, [](const ModeResult& m) -> const Matrix& { return m.features.values; });
+  health::GmmNllOptions gopt;
+  gopt.standardize = true;
+  gopt.n_components = 0;
+  gopt.select = config.health.gmm;
+  gopt.select.fit.threads = config.threads;
+  const auto gmm_hi = health::GmmNllIndicator::fit(healthy, gopt);
+  const auto maha_hi = health::MahalanobisIndicator::fit(healthy, {});
+  res.selection = *gmm_hi.selection();
+  res.gmm = gmm_hi.model();
+  for (auto& m : res.modes) {
+    m.hi_gmm = gmm_hi.evaluate(m.features.values);
+    m.hi_mahalanobis = maha_hi.evaluate(m.features.values);
+  }
+  const Vector hh_gmm = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_gmm; });
+  const Vector hh_maha = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_mahalanobis; });
+  res.reference_gmm = health::HealthReference::from_healthy(hh_gmm, config.health.k_sigma);
+  res.reference_mahalanobis = health::HealthReference::from_healthy(hh_maha, config.health.k_sigma);
+  std::vector<int> labels, order, healthy_modes;
+  for (std::size_t k = 0; k < res.modes.size(); ++k) {
+    auto& m = res.modes[k];
+    m.rul_gmm = res.reference_gmm.normalized_rul(m.hi_gmm);
+    m.rul_mahalanobis = res.reference_mahalanobis.normalized_rul(m.hi_mahalanobis);
+    m.median_hi_gmm = health::median(m.hi_gmm);
+    m.median_hi_mahalanobis = health::median(m.hi_mahalanobis);
+    m.mode_rul_gmm = res.reference_gmm.normalized_rul(m.median_hi_gmm);
+    m.mode_rul_mahalanobis = res.reference_mahalanobis.normalized_rul(m.median_hi_mahalanobis);
+    labels.insert(labels.end(), static_cast<std::size_t>(m.hi_gmm.size()), static_cast<int>(k));
+    order.push_back(static_cast<int>(k));
+    if (m.healthy) healthy_modes.push_back(static_cast<int>(k));
+  }
+  const Vector all_gmm = concat(res.modes, false, [](const ModeResult& m) -> const Vector& { return m.hi_gmm; });
+  const Vector all_maha = concat(res.modes, false, [](const ModeResult& m) -> const Vector& { return m.hi_mahalanobis; });
+  if (res.modes.size() >= 2 && healthy_modes.size() < res.modes.size()) {
+    res.quality_gmm = health::quality_metrics(all_gmm, labels, order, healthy_modes);
+    res.quality_mahalanobis = health::quality_metrics(all_maha, labels, order, healthy_modes);
+  }
+}
+
+/// §6 input side: per-window CWT frames over each mode's whole kept signal.
+void cwt_stage(const Config& config, double fs, Results& res, const ProgressCallback& progress) {
+  const auto& p = config.prognostics;
+  auto options = p.cwt;
+  options.sampling_rate = fs;
+  options.threads = static_cast<Index>(config.threads);
+  const auto offset = config.features.windows.offset;
+  std::map<Index, cwt::Cwt<double>> transforms;  // one plan per distinct signal length
+  std::size_t done = 0;
+  for (auto& m : res.modes) {
+    const Index n = m.alpha.size() - offset;
+    auto it = transforms.find(n);
+    if (it == transforms.end())
+      it = transforms.emplace(n, cwt::Cwt<double>::from_frequency_range(n, p.fmin, p.fmax, p.voices, options)).first;
+    const auto frames = it->second.frames(m.alpha.tail(n), {.window_length = config.features.windows.length,
+                                                            .hop = config.features.windows.hop,
+                                                            .multirate = p.multirate});
+    m.frames = frames.values;
+    res.frequencies = frames.frequencies;
+    // Frames and feature windows tile the same samples; keep the common count.
+    const Index rows = std::min(m.frames.rows(), m.features.rows());
+    m.frames.conservativeResize(rows, Eigen::NoChange);
+    report(progress, "cwt", ++done, res.modes.size());
+  }
+}
+
+template <class Scalar>
+void train_and_predict(const Config& config, Results& res, const lstm::SequenceSet& all, const lstm::Split& split,
+                       const ProgressCallback& progress) {
+  const auto& p = config.prognostics;
+  auto model_config = p.model;
+  model_config.input_size = all.feature_count();
+  lstm::Model<Scalar> model(model_config, p.model_seed);
+  auto train_options = p.train;
+  const std::size_t max_epochs = train_options.max_epochs;
+  train_options.on_epoch = [&](const lstm::EpochReport& e) { report(progress, "lstm", e.epoch, max_epochs); };
+  res.training = lstm::train(model, all.subset(split.train), all.subset(split.validation), train_options);
+  res.history = res.training.history;
+  res.lstm_weights = lstm::to_json(model);
+  const Vector predicted = model.predict(all);
+  const auto test = all.subset(split.test);
+  const Vector test_pred = model.predict(test);
+  const Vector test_true = test.targets();
+  res.test_rmse = prognostics::rmse(test_pred, test_true);
+  res.test_mae = prognostics::mae(test_pred, test_true);
+  std::vector<int> role(static_cast<std::size_t>(all.size()), 0);
+  for (const Index i : split.validation) role[static_cast<std::size_t>(i)] = 1;
+  for (const Index i : split.test) role[static_cast<std::size_t>(i)] = 2;
+  // Sequences were appended mode after mode; hand each mode its slice.
+  Index first = 0;
+  for (auto& m : res.modes) {
+    const Index count = m.sequence_target.size();
+    m.sequence_prediction = predicted.segment(first, count);
+    m.sequence_split.assign(role.begin() + first, role.begin() + first + count);
+    m.median_prediction = health::median(m.sequence_prediction);
+    std::vector<double> test_values;
+    for (Index i = 0; i < count; ++i)
+      if (m.sequence_split[static_cast<std::size_t>(i)] == 2) test_values.push_back(m.sequence_prediction[i]);
+    m.median_test_prediction =
+        test_values.empty() ? m.median_prediction
+                            : health::median(Eigen::Map<const Vector>(test_values.data(), static_cast<Index>(test_values.size())));
+    first += count;
+  }
+  res.lstm_trained = true;
+}
+
+/// §6: sequences of frames → targets from §5 → chronological split → LSTM.
+void lstm_stage(const Config& config, Results& res, const ProgressCallback& progress) {
+  const auto& p = config.prognostics;
+  lstm::SequenceSet all(res.modes.front().frames.cols());
+  for (std::size_t k = 0; k < res.modes.size(); ++k) {
+    auto& m = res.modes[k];
+    const Vector targets = m.rul_gmm.head(m.frames.rows());
+    const auto seqs = lstm::make_sequences(m.frames, targets, p.sequences, static_cast<int>(k));
+    m.sequence_target = seqs.targets();
+    m.sequence_start = Vector::LinSpaced(seqs.size(), 0.0, static_cast<double>((seqs.size() - 1) * p.sequences.stride));
+    all.append(seqs);
+  }
+  const auto split = lstm::chronological_split(all, p.split);
+  res.train_sequences = static_cast<Index>(split.train.size());
+  res.validation_sequences = static_cast<Index>(split.validation.size());
+  res.test_sequences = static_cast<Index>(split.test.size());
+  PHM_CHECK(!split.train.empty() && !split.test.empty(), "phm::pipeline::run",
+            "the split leaves no training or no test sequences (", split.train.size(), " train, ", split.test.size(),
+            " test); use longer signals or other lstm fractions");
+  if (p.single_precision) train_and_predict<float>(config, res, all, split, progress);
+  else train_and_predict<double>(config, res, all, split, progress);
+}
+
+}  // namespace
+
+Results run(const Config& config, const ProgressCallback& progress) {
+  const auto start = Clock::now();
+  Results res;
+  res.config = config;
+
+  auto t = Clock::now();
+  double fs = config.simulation.scenario.sample_rate;
+  if (config.input) {
+    load_input(*config.input, res.modes);
+    fs = config.input->sample_rate;
+  } else {
+    simulate(config, res.modes, progress);
+  }
+  PHM_CHECK(!res.modes.empty(), "phm::pipeline::run", "no modes to process");
+  PHM_CHECK(std::any_of(res.modes.begin(), res.modes.end(), [](const ModeResult& m) { return m.healthy; }),
+            "phm::pipeline::run", "no healthy mode: mark at least one mode (or input label) as healthy");
+  res.times.simulate = seconds_since(t);
+
+  t = Clock::now();
+  features_stage(config, fs, res);
+  res.times.features = seconds_since(t);
+  report(progress, "features", 1, 1);
+
+  t = Clock::now();
+  health_stage(config, res);
+  res.times.gmm_health = seconds_since(t);
+  report(progress, "gmm", 1, 1);
+
+  t = Clock::now();
+  cwt_stage(config, fs, res, progress);
+  res.times.cwt = seconds_since(t);
+
+  if (config.run_lstm) {
+    t = Clock::now();
+    lstm_stage(config, res, progress);
+    res.times.lstm = seconds_since(t);
+  }
+  res.times.total = seconds_since(start);
+  return res;
+}
+
+}  // namespace phm::pipeline
