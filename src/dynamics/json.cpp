@@ -295,8 +295,9 @@ std::vector<Mode> modes_from_json(const json& j, std::string_view path_view) {
   if (j.is_object()) {
     (void)io::check_format(j, "phm.modes", 1, path);
     for (auto it = j.begin(); it != j.end(); ++it)
-      if (it.key() != "format" && it.key() != "version" && it.key() != "modes")
-        phm::detail::raise<invalid_argument>(path, ".", it.key(), ": unknown key (known keys: format, version, modes)");
+      if (it.key() != "format" && it.key() != "version" && it.key() != "modes" && it.key() != "source")
+        phm::detail::raise<invalid_argument>(path, ".", it.key(),
+                                             ": unknown key (known keys: format, version, source, modes)");
     if (!j.contains("modes")) phm::detail::raise<invalid_argument>(path, ".modes: is required");
     list = &j["modes"];
   }

@@ -145,8 +145,15 @@ std::vector<ModeRecord> run_scenario(const Drivetrain& base, const std::vector<M
       cv.wait(lock, [&] { return done > reported; });
       const std::size_t now = done;
       lock.unlock();
-      for (std::size_t r = reported + 1; r <= now; ++r)
-        if (progress) progress("simulate", r, modes.size());
+      for (std::size_t r = reported + 1; r <= now; ++r) {
+        if (!progress) continue;
+        try {
+          progress("simulate", r, modes.size());
+        } catch (...) {  // never leave the workers unjoined; rethrown below
+          std::lock_guard guard(mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
       reported = now;
       lock.lock();
     }
