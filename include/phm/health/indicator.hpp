@@ -1,0 +1,126 @@
+// phm::health indicators: GMM negative log-likelihood (Eq. (3) of the paper) and the
+// one-Gaussian Mahalanobis baseline (paper §4), behind one interface.
+#ifndef PHM_HEALTH_INDICATOR_HPP
+#define PHM_HEALTH_INDICATOR_HPP
+
+#include <phm/core.hpp>
+#include <phm/features/standardizer.hpp>
+#include <phm/gmm.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <optional>
+#include <string_view>
+
+namespace phm::health {
+
+/**
+ * @brief A health indicator fitted on healthy feature windows: HI(x) per row of X, larger is
+ *        less healthy. X holds the *raw* features (N x d, rows are windows); an indicator that
+ *        was fitted with standardisation applies its stored Standardizer first.
+ */
+class HealthIndicator {
+ public:
+  virtual ~HealthIndicator() = default;
+  /// "gmm_nll" or "mahalanobis".
+  [[nodiscard]] virtual std::string_view name() const noexcept = 0;
+  /// HI of every row. @throws phm::invalid_argument on a column-count mismatch or non-finite X.
+  [[nodiscard]] virtual Vector evaluate(const Eigen::Ref<const Matrix>& X) const = 0;
+  /// Number of features the indicator expects.
+  [[nodiscard]] virtual Index n_features() const noexcept = 0;
+  /// {"format": "phm.health.<name>", "version": 1, "standardizer": {...} or null, ...}.
+  [[nodiscard]] virtual nlohmann::json to_json() const = 0;
+  /// The healthy-data scaler, when the indicator standardises.
+  [[nodiscard]] const std::optional<features::Standardizer>& standardizer() const noexcept { return scaler_; }
+
+ protected:
+  HealthIndicator() = default;
+  explicit HealthIndicator(std::optional<features::Standardizer> scaler) : scaler_(std::move(scaler)) {}
+  /// Validated, standardised copy of X.
+  [[nodiscard]] Matrix prepare(const Eigen::Ref<const Matrix>& X, const char* where) const;
+
+  std::optional<features::Standardizer> scaler_;
+};
+
+/// Settings of GmmNllIndicator::fit(). Defaults: SPEC.md (standardise, full covariances,
+/// K chosen by BIC over 1..8, 5 restarts, reg_covar 1e-6, seed 42).
+struct GmmNllOptions {
+  bool standardize = true;
+  /// 0: choose K with gmm::select over `select`'s grid; > 0: fit exactly this K.
+  Index n_components = 0;
+  gmm::SelectOptions select{};
+};
+
+/**
+ * @brief HI(x) = −log p(z), z the standardised x, p the GMM fitted on healthy windows
+ *        (Eq. (3) of the paper; Yu 2011's "NLLP").
+ */
+class GmmNllIndicator final : public HealthIndicator {
+ public:
+  GmmNllIndicator(gmm::GaussianMixture model, std::optional<features::Standardizer> scaler);
+
+  /// Fit the scaler (optional) and the mixture on the healthy rows of X.
+  [[nodiscard]] static GmmNllIndicator fit(const Eigen::Ref<const Matrix>& X_healthy, const GmmNllOptions& options = {});
+
+  [[nodiscard]] std::string_view name() const noexcept override { return "gmm_nll"; }
+  [[nodiscard]] Vector evaluate(const Eigen::Ref<const Matrix>& X) const override;
+  [[nodiscard]] Index n_features() const noexcept override { return model_.n_features(); }
+  [[nodiscard]] nlohmann::json to_json() const override;
+  [[nodiscard]] static GmmNllIndicator from_json(const nlohmann::json& doc);
+
+  [[nodiscard]] const gmm::GaussianMixture& model() const noexcept { return model_; }
+  /// The BIC curve and chosen fit when K was selected (empty when K was fixed or loaded).
+  [[nodiscard]] const std::optional<gmm::SelectionResult>& selection() const noexcept { return selection_; }
+  /// EM outcome of the kept fit (when fitted here).
+  [[nodiscard]] const std::optional<gmm::FitResult>& fit_result() const noexcept { return fit_; }
+
+ private:
+  gmm::GaussianMixture model_;
+  std::optional<gmm::SelectionResult> selection_;
+  std::optional<gmm::FitResult> fit_;
+};
+
+/// Settings of MahalanobisIndicator::fit().
+struct MahalanobisOptions {
+  bool standardize = true;
+  /// 0: maximum-likelihood covariance (1/N, scikit-learn EmpiricalCovariance); 1: unbiased.
+  int ddof = 0;
+};
+
+/**
+ * @brief HI(x) = D²(z) = (z − μ)ᵀ Σ⁻¹ (z − μ) for one Gaussian fitted on the healthy windows
+ *        (SPEC's Mahalanobis baseline), computed as ‖L⁻¹(z − μ)‖² with Σ = L Lᵀ.
+ */
+class MahalanobisIndicator final : public HealthIndicator {
+ public:
+  /// @throws phm::invalid_argument when the covariance is not positive definite.
+  MahalanobisIndicator(Vector mean, Matrix covariance, std::optional<features::Standardizer> scaler);
+
+  /// @throws phm::invalid_argument on fewer than d + 1 rows or a singular healthy covariance.
+  [[nodiscard]] static MahalanobisIndicator fit(const Eigen::Ref<const Matrix>& X_healthy,
+                                                const MahalanobisOptions& options = {});
+
+  [[nodiscard]] std::string_view name() const noexcept override { return "mahalanobis"; }
+  [[nodiscard]] Vector evaluate(const Eigen::Ref<const Matrix>& X) const override;
+  [[nodiscard]] Index n_features() const noexcept override { return mean_.size(); }
+  [[nodiscard]] nlohmann::json to_json() const override;
+  [[nodiscard]] static MahalanobisIndicator from_json(const nlohmann::json& doc);
+
+  [[nodiscard]] const Vector& mean() const noexcept { return mean_; }
+  [[nodiscard]] const Matrix& covariance() const noexcept { return covariance_; }
+  /// χ²(d) quantile: the D² threshold with false-alarm rate 1 − p for known μ, Σ (SPEC: p = 0.95).
+  [[nodiscard]] double chi2_threshold(double p = 0.95) const;
+
+ private:
+  Vector mean_;
+  Matrix covariance_;
+  Matrix chol_;  // lower L
+};
+
+/// Either indicator from its JSON document (dispatch on "format").
+[[nodiscard]] std::unique_ptr<HealthIndicator> indicator_from_json(const nlohmann::json& doc);
+
+}  // namespace phm::health
+
+#endif  // PHM_HEALTH_INDICATOR_HPP
