@@ -1,0 +1,231 @@
+// `phm gmm`: fit a Gaussian mixture to the rows of a features CSV and score rows with it
+// (paper §5, Eqs. (2)–(3)).
+//
+//   phm gmm fit --in features.csv --components 4 --covariance full --seed 42 --out model.json
+//   phm gmm fit --in features.csv --label-column mode --healthy M0,M1,M2 --select-bic 1..8 --standardize --out m.json
+//   phm gmm score --model model.json --in features.csv --out nll.csv      (one column "nll")
+#include "command.hpp"
+
+#include <phm/features/standardizer.hpp>
+#include <phm/gmm.hpp>
+#include <phm/io.hpp>
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using phm::Index;
+using phm::Matrix;
+using phm::Vector;
+
+struct FitArgs {
+  std::string in, out;
+  std::vector<std::string> columns;
+  std::vector<std::string> exclude{"window_start", "t", "time"};
+  std::string label_column;
+  std::vector<std::string> healthy;
+  long components = 1;
+  std::string select_bic;  // "1..8"
+  std::vector<std::string> covariance{"full"};
+  long restarts = 5;
+  double reg_covar = 1e-6;
+  double tol = 1e-3;
+  long max_iter = 100;
+  std::string init = "kmeans";
+  std::uint64_t seed = phm::default_seed;
+  unsigned threads = 0;
+  bool standardize = false;
+  bool reseed = false;
+  bool quiet = false;
+};
+
+struct ScoreArgs {
+  std::string model, in, out;
+  unsigned threads = 0;
+  bool quiet = false;
+};
+
+/// Feature columns: the given ones, else every numeric column except the excluded and the label.
+std::vector<std::string> feature_columns(const phm::io::Table& t, const std::vector<std::string>& columns,
+                                         std::vector<std::string> exclude, const std::string& label) {
+  if (!columns.empty()) return columns;
+  if (!label.empty()) exclude.push_back(label);
+  auto names = t.numeric_names(exclude);
+  if (names.empty()) throw phm::invalid_argument("phm gmm: the input has no numeric feature column");
+  return names;
+}
+
+std::pair<Index, Index> parse_range(const std::string& s) {
+  const auto dots = s.find("..");
+  try {
+    if (dots == std::string::npos) {
+      const long k = std::stol(s);
+      return {k, k};
+    }
+    return {std::stol(s.substr(0, dots)), std::stol(s.substr(dots + 2))};
+  } catch (const std::exception&) {
+    throw phm::invalid_argument("phm gmm fit: --select-bic must look like 1..8, got '" + s + "'");
+  }
+}
+
+void run_fit(const FitArgs& a) {
+  using namespace phm;
+  const cli::Stopwatch clock;
+  const cli::Progress progress(a.quiet);
+  const io::Table table = io::read_csv(a.in);
+  const auto names = feature_columns(table, a.columns, a.exclude, a.label_column);
+  Matrix X = table.matrix(names);
+  if (!a.healthy.empty()) {
+    if (a.label_column.empty()) throw invalid_argument("phm gmm fit: --healthy needs --label-column");
+    const auto labels = table.text(a.label_column);
+    std::vector<Index> rows;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      if (std::find(a.healthy.begin(), a.healthy.end(), labels[i]) != a.healthy.end()) rows.push_back(static_cast<Index>(i));
+    if (rows.empty()) throw invalid_argument("phm gmm fit: no row of column '" + a.label_column + "' has a --healthy label");
+    X = Matrix(X(rows, Eigen::all));
+  }
+  if (a.restarts < 1) throw invalid_argument("phm gmm fit: --restarts must be >= 1, got " + std::to_string(a.restarts));
+  std::optional<features::Standardizer> scaler;
+  if (a.standardize) {
+    scaler = features::Standardizer::fit(X);
+    X = scaler->transform(X);
+  }
+  gmm::FitOptions fo;
+  fo.n_components = a.components;
+  fo.covariance_type = gmm::parse_covariance_type(a.covariance.front());
+  fo.n_init = a.restarts;
+  fo.reg_covar = a.reg_covar;
+  fo.tol = a.tol;
+  fo.max_iter = a.max_iter;
+  fo.init = gmm::parse_init_method(a.init);
+  if (fo.init == gmm::InitMethod::user) throw invalid_argument("phm gmm fit: --init user is not available here");
+  fo.seed = a.seed;
+  fo.threads = a.threads;
+  fo.on_collapse = a.reseed ? gmm::CollapsePolicy::reseed : gmm::CollapsePolicy::stop;
+
+  nlohmann::json doc;
+  gmm::FitResult result;
+  if (!a.select_bic.empty()) {
+    gmm::SelectOptions so;
+    std::tie(so.k_min, so.k_max) = parse_range(a.select_bic);
+    so.covariance_types.clear();
+    for (const auto& c : a.covariance) so.covariance_types.push_back(gmm::parse_covariance_type(c));
+    so.fit = fo;
+    const auto total = static_cast<std::size_t>(std::max<Index>(0, so.k_max - so.k_min + 1)) * so.covariance_types.size();
+    std::size_t done = 0;
+    so.fit.progress = [&](std::string_view, std::size_t it, std::size_t) {
+      if (it == 1) progress("gmm select", done, total);
+    };
+    gmm::SelectionResult sel = gmm::select(X, so);
+    done = total;
+    progress("gmm select", done, total);
+    nlohmann::json curve = nlohmann::json::array();
+    for (const auto& c : sel.candidates)
+      curve.push_back({{"n_components", c.n_components}, {"covariance_type", std::string(gmm::to_string(c.covariance_type))},
+                       {"ok", c.ok}, {"bic", c.ok ? nlohmann::json(c.bic) : nlohmann::json(nullptr)},
+                       {"aic", c.ok ? nlohmann::json(c.aic) : nlohmann::json(nullptr)},
+                       {"converged", c.ok && c.status == gmm::FitStatus::converged}, {"error", c.error}});
+    doc = sel.best_fit.model.to_json();
+    doc["selection"] = {{"criterion", "bic"}, {"candidates", curve}};
+    result = std::move(sel.best_fit);
+  } else {
+    fo.progress = [&](std::string_view, std::size_t it, std::size_t total) { progress("gmm em", it, total); };
+    result = gmm::fit(X, fo);
+    doc = result.model.to_json();
+  }
+  doc["columns"] = names;
+  doc["standardizer"] = scaler ? scaler->to_json() : nlohmann::json(nullptr);
+  doc["converged_"] = result.converged();
+  doc["n_iter_"] = result.n_iter;
+  doc["lower_bound_"] = result.lower_bound;
+  doc["status"] = std::string(gmm::to_string(result.status));
+  doc["n_samples"] = X.rows();
+  doc["bic"] = result.model.bic(X);
+  doc["aic"] = result.model.aic(X);
+  io::write_json(a.out, doc);
+  if (!a.quiet)
+    std::fprintf(stderr, "[gmm fit] K = %ld, %s, %s after %ld iterations, mean log-likelihood %.6g, BIC %.6g\n",
+                 static_cast<long>(result.model.n_components()),
+                 std::string(gmm::to_string(result.model.covariance_type())).c_str(),
+                 std::string(gmm::to_string(result.status)).c_str(), static_cast<long>(result.n_iter),
+                 result.lower_bound, doc["bic"].get<double>());
+  progress.stage_done("gmm fit", clock.seconds());
+}
+
+void run_score(const ScoreArgs& a) {
+  using namespace phm;
+  const cli::Stopwatch clock;
+  const cli::Progress progress(a.quiet);
+  const nlohmann::json doc = io::read_json(a.model);
+  const gmm::GaussianMixture model = gmm::GaussianMixture::from_json(doc);
+  const io::Table table = io::read_csv(a.in);
+  std::vector<std::string> names;
+  if (doc.contains("columns")) {
+    names = doc["columns"].get<std::vector<std::string>>();
+  } else {
+    names = table.numeric_names({"window_start", "t", "time"});
+    if (static_cast<Index>(names.size()) != model.n_features())
+      throw invalid_argument("phm gmm score: the model has no \"columns\" and the input has " +
+                             std::to_string(names.size()) + " numeric columns for " +
+                             std::to_string(model.n_features()) + " features");
+  }
+  Matrix X = table.matrix(names);
+  if (doc.contains("standardizer") && !doc["standardizer"].is_null())
+    X = features::Standardizer::from_json(doc["standardizer"]).transform(X);
+  const Vector nll = -model.score_samples(X, a.threads);
+  io::Table out;
+  out.add_column("nll", nll);
+  io::write_csv(a.out, out);
+  progress.stage_done("gmm score", clock.seconds());
+}
+
+void setup_gmm(CLI::App& app) {
+  auto* cmd = app.add_subcommand("gmm", "Gaussian mixture models fitted by EM (paper §5): fit, score.");
+  cmd->require_subcommand(1);
+
+  auto f = std::make_shared<FitArgs>();
+  auto* fit = cmd->add_subcommand("fit", "Fit a mixture to the rows of a features CSV and write it as JSON "
+                                         "(scikit-learn attribute names: weights_, means_, covariances_).");
+  fit->add_option("--in", f->in, "features CSV (header row, one window per row)")->required();
+  fit->add_option("--out", f->out, "model JSON (written atomically)")->required();
+  fit->add_option("--columns", f->columns, "feature columns (default: every numeric column but the excluded)")
+      ->delimiter(',');
+  fit->add_option("--exclude", f->exclude, "numeric columns that are not features")->delimiter(',')->capture_default_str();
+  fit->add_option("--label-column", f->label_column, "label column (e.g. mode); never a feature");
+  fit->add_option("--healthy", f->healthy, "fit only on rows with these labels, e.g. M0,M1,M2")->delimiter(',');
+  fit->add_option("--components", f->components, "number of components K")->capture_default_str();
+  fit->add_option("--select-bic", f->select_bic, "choose K by BIC over a range, e.g. 1..8 (SPEC)");
+  fit->add_option("--covariance", f->covariance, "full, tied, diag or spherical (a list with --select-bic)")
+      ->delimiter(',')
+      ->capture_default_str();
+  fit->add_option("--restarts", f->restarts, "EM restarts; the best lower bound wins")->capture_default_str();
+  fit->add_option("--reg-covar", f->reg_covar, "added to every covariance diagonal")->capture_default_str();
+  fit->add_option("--tol", f->tol, "convergence on the change of the mean log-likelihood")->capture_default_str();
+  fit->add_option("--max-iter", f->max_iter, "EM iterations per restart")->capture_default_str();
+  fit->add_option("--init", f->init, "kmeans, k-means++, random or random_from_data")->capture_default_str();
+  fit->add_option("--seed", f->seed, "random seed")->capture_default_str();
+  fit->add_option("--threads", f->threads, "E-step threads (0: all cores); results do not depend on it")
+      ->capture_default_str();
+  fit->add_flag("--standardize", f->standardize, "z-score the features first (scaler stored in the model)");
+  fit->add_flag("--reseed-collapsed", f->reseed, "re-seed a collapsing component instead of stopping");
+  fit->add_flag("--quiet", f->quiet, "no progress on stderr");
+  fit->callback([f] { run_fit(*f); });
+
+  auto s = std::make_shared<ScoreArgs>();
+  auto* score = cmd->add_subcommand("score", "Negative log-likelihood −log p(x) of every row (Eq. (3)): one "
+                                             "column \"nll\", one row per input row.");
+  score->add_option("--model", s->model, "model JSON from `phm gmm fit` (or a scikit-learn dump)")->required();
+  score->add_option("--in", s->in, "features CSV with the model's columns")->required();
+  score->add_option("--out", s->out, "output CSV (written atomically)")->required();
+  score->add_option("--threads", s->threads, "threads (0: all cores)")->capture_default_str();
+  score->add_flag("--quiet", s->quiet, "no progress on stderr");
+  score->callback([s] { run_score(*s); });
+}
+
+}  // namespace
+
+PHM_CLI_COMMAND(gmm, 40, setup_gmm)
