@@ -65,6 +65,9 @@ inline std::string quote(const std::string& s) {
 
 inline void labels(std::string& gp, const std::string& title, const std::string& xl, const std::string& yl, bool log_y,
                    const std::string& extra) {
+  // Every panel starts from the same settings: one panel's `extra` must not leak into the next.
+  gp += "set xtics autofreq\nset ytics autofreq\nset autoscale\nunset logscale\nset boxwidth\n"
+        "set key outside right top\n";
   gp += "set title " + quote(title) + "\nset xlabel " + quote(xl) + "\nset ylabel " + quote(yl) + "\n";
   gp += log_y ? "set logscale y\n" : "unset logscale y\n";
   gp += extra + "\n";
@@ -109,7 +112,7 @@ inline void emit(std::string& gp, const Heatmap& h, std::size_t panel) {
   }
   gp += "EOD\n";
   labels(gp, h.title, h.xlabel, h.ylabel, h.log_y, h.extra);
-  gp += "set view map\nset autoscale xyfix\nset palette rgbformulae 21,22,23\n";
+  gp += "set view map\nset autoscale xfix\nset autoscale yfix\nset palette rgbformulae 21,22,23\n";
   gp += "splot " + name + " using 1:2:3 with pm3d notitle\nunset view\nunset pm3d\nset autoscale\n";
 }
 
@@ -146,8 +149,18 @@ inline bool render_png(const std::vector<Panel>& panels, const std::filesystem::
   const int rc = std::system(command.c_str());
   std::error_code ignored;
   if (rc != 0) {
+    // Keep the reason, not the debris: the message carries gnuplot's last error line.
+    std::string log;
+    try {
+      log = io::read_file(script.string() + ".log");
+    } catch (const std::exception&) {
+    }
+    while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
+    const auto last_line = log.substr(log.find_last_of('\n') == std::string::npos ? 0 : log.find_last_of('\n') + 1);
     std::filesystem::remove(tmp_png, ignored);
-    return fail("gnuplot failed; see " + script.string() + ".log");
+    std::filesystem::remove(script, ignored);
+    std::filesystem::remove(script.string() + ".log", ignored);
+    return fail("gnuplot failed: " + last_line);
   }
   std::filesystem::rename(tmp_png, path);
   std::filesystem::remove(script, ignored);

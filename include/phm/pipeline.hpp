@@ -129,6 +129,8 @@ struct Results {
   features::MahalanobisModel pca_gaussian;   ///< one Gaussian on the healthy PCA scores (the 2-D ellipse of Fig. 5)
   gmm::SelectionResult selection;            ///< BIC curve and the chosen mixture
   gmm::GaussianMixture gmm;                  ///< the chosen mixture (on standardised features)
+  nlohmann::json gmm_indicator;              ///< the fitted GMM-NLL indicator (scaler + mixture), phm::health JSON
+  nlohmann::json mahalanobis_indicator;      ///< the fitted Mahalanobis indicator, phm::health JSON
   health::HealthReference reference_gmm, reference_mahalanobis;
   health::QualityMetrics quality_gmm, quality_mahalanobis;
   Vector frequencies;                        ///< CWT frame frequencies [Hz]

@@ -161,12 +161,17 @@ void health_stage(const Config& config, Results& res) {
   gopt.select = config.health.gmm;
   gopt.select.fit.threads = config.threads;
   const auto gmm_hi = health::GmmNllIndicator::fit(healthy, gopt);
-  const auto maha_hi = health::MahalanobisIndicator::fit(healthy, {});
   res.selection = *gmm_hi.selection();
   res.gmm = gmm_hi.model();
+  res.gmm_indicator = gmm_hi.to_json();
+  res.mahalanobis_indicator = {{"format", "phm.pipeline.mahalanobis"}, {"version", 1},
+                               {"standardizer", res.scaler.to_json()}, {"model", res.mahalanobis.to_json()}};
   for (auto& m : res.modes) {
     m.hi_gmm = gmm_hi.evaluate(m.features.values);
-    m.hi_mahalanobis = maha_hi.evaluate(m.features.values);
+    // The baseline of §4 (one Gaussian on the standardised healthy windows, regularised as
+    // documented in features/mahalanobis.hpp): peak_to_peak = max − min makes the paper's
+    // eight features exactly collinear, so an unregularised covariance is singular.
+    m.hi_mahalanobis = res.mahalanobis.squared_distance(res.scaler.transform(m.features.values));
   }
   const Vector hh_gmm = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_gmm; });
   const Vector hh_maha = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_mahalanobis; });
@@ -231,6 +236,7 @@ void train_and_predict(const Config& config, Results& res, const lstm::SequenceS
   train_options.on_epoch = [&](const lstm::EpochReport& e) { report(progress, "lstm", e.epoch, max_epochs); };
   res.training = lstm::train(model, all.subset(split.train), all.subset(split.validation), train_options);
   res.history = res.training.history;
+  report(progress, "lstm", res.history.size(), res.history.size());  // stage finished (early stopping ends before max)
   res.lstm_weights = lstm::to_json(model);
   const Vector predicted = model.predict(all);
   const auto test = all.subset(split.test);
