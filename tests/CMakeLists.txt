@@ -49,3 +49,13 @@ endforeach()
 add_library(phm_header_check OBJECT ${phm_header_tus})
 target_link_libraries(phm_header_check PRIVATE phm::phm)
 phm_set_warnings(phm_header_check)
+
+# `phm reproduce` end to end on the reduced scenario: the report folder and its files.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "reproduce: report folder of the reduced scenario"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli>
+      -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/pipeline/small.json
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce_small
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/pipeline/reproduce.cmake")
+  set_tests_properties("reproduce: report folder of the reduced scenario" PROPERTIES LABELS pipeline)
+endif()

@@ -1,0 +1,130 @@
+// Integration: the reduced reference scenario through every stage of the paper.
+#include <phm/io.hpp>
+#include <phm/pipeline.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <string>
+
+namespace {
+
+const phm::pipeline::Config& small_config() {
+  static const auto config =
+      phm::pipeline::config_from_json(phm::io::read_json(std::string(PHM_TEST_DATA_DIR) + "/pipeline/small.json"));
+  return config;
+}
+
+const phm::pipeline::Results& small_results() {
+  static const auto results = phm::pipeline::run(small_config());
+  return results;
+}
+
+}  // namespace
+
+TEST_CASE("pipeline: every stage runs on the reduced scenario and keeps the paper's invariants", "[pipeline][integration]") {
+  const auto& r = small_results();
+  REQUIRE(r.modes.size() == 6);
+  double healthy_max = -1e300;
+  for (const auto& m : r.modes) {
+    // 5 s kept at 1 kHz in windows of 100 samples.
+    REQUIRE(m.features.rows() == 50);
+    REQUIRE(m.hi_gmm.size() == 50);
+    REQUIRE(m.frames.rows() == 50);
+    REQUIRE(m.frames.cols() == r.frequencies.size());
+    REQUIRE(m.rul_gmm.minCoeff() >= 0.0);
+    REQUIRE(m.rul_gmm.maxCoeff() <= 1.0);
+    REQUIRE(m.mode_rul_gmm >= 0.0);
+    REQUIRE(m.mode_rul_gmm <= 1.0);
+    REQUIRE(m.sequence_prediction.size() == m.sequence_target.size());
+    REQUIRE(m.sequence_prediction.minCoeff() >= 0.0);  // sigmoid output
+    REQUIRE(m.sequence_prediction.maxCoeff() <= 1.0);
+    if (m.healthy) healthy_max = std::max(healthy_max, m.median_hi_gmm);
+  }
+  // The severe modes (exponentially growing disturbance on a worn bearing) score above every
+  // healthy mode, and the most severe one is the least healthy (Fig. 6-7 of the paper).
+  REQUIRE(r.modes[4].median_hi_gmm > healthy_max);
+  REQUIRE(r.modes[5].median_hi_gmm > healthy_max);
+  REQUIRE(r.modes[5].mode_rul_gmm <= r.modes[3].mode_rul_gmm);
+  // Eq. (6): HI_F = HI_H + 7 sigma_H.
+  REQUIRE(r.reference_gmm.hi_f == Approx(r.reference_gmm.hi_h + 7 * r.reference_gmm.sigma_h).epsilon(1e-12));
+  // Healthy windows sit at Normalized-RUL ~ 1 by construction: their median is HI_H.
+  REQUIRE(r.modes[0].mode_rul_gmm > 0.9);
+  REQUIRE(r.lstm_trained);
+  REQUIRE(r.test_sequences > 0);
+  REQUIRE(r.test_rmse >= r.test_mae);  // RMSE >= MAE always
+  REQUIRE(r.selection.candidates.size() == 4);
+}
+
+TEST_CASE("pipeline: same configuration, same numbers, whatever the thread count", "[pipeline][integration]") {
+  auto one = small_config();
+  one.threads = 1;
+  one.run_lstm = false;
+  auto two = one;
+  two.threads = 2;
+  const auto a = phm::pipeline::run(one), b = phm::pipeline::run(two);
+  for (std::size_t k = 0; k < a.modes.size(); ++k) {
+    REQUIRE(a.modes[k].alpha == b.modes[k].alpha);
+    REQUIRE(a.modes[k].hi_gmm == b.modes[k].hi_gmm);
+    REQUIRE(a.modes[k].frames == b.modes[k].frames);
+  }
+}
+
+TEST_CASE("pipeline: configuration round trip and clear errors", "[pipeline][unit]") {
+  const auto doc = phm::pipeline::config_to_json(small_config());
+  const auto back = phm::pipeline::config_from_json(doc);
+  REQUIRE(phm::pipeline::config_to_json(back) == doc);
+  REQUIRE(back.prognostics.model.hidden_size == 8);
+  REQUIRE(back.simulation.modes.size() == 6);
+
+  auto bad = doc;
+  bad["lstm"]["bacth"] = 3;
+  REQUIRE_THROWS_WITH(phm::pipeline::config_from_json(bad), Catch::Contains("lstm.bacth: unknown key"));
+  bad = doc;
+  bad["lstm"]["batch"] = 0;
+  REQUIRE_THROWS_WITH(phm::pipeline::config_from_json(bad), Catch::Contains("lstm.batch: must be >= 1, got 0"));
+  bad = doc;
+  bad["gmm"]["k_max"] = 0;
+  REQUIRE_THROWS_WITH(phm::pipeline::config_from_json(bad), Catch::Contains("gmm.k_max"));
+  bad = doc;
+  bad["surprise"] = true;
+  REQUIRE_THROWS_WITH(phm::pipeline::config_from_json(bad), Catch::Contains("surprise: unknown key"));
+  bad = doc;
+  bad["format"] = "phm.gmm";
+  REQUIRE_THROWS_AS(phm::pipeline::config_from_json(bad), phm::invalid_argument);
+  bad = doc;
+  bad["cwt"]["fmax"] = 1.0;
+  REQUIRE_THROWS_WITH(phm::pipeline::config_from_json(bad), Catch::Contains("cwt.fmax: must exceed fmin"));
+}
+
+TEST_CASE("pipeline: a user's recorded signal with labelled segments replaces the simulator", "[pipeline][integration]") {
+  // Segments "ok" (healthy) and "worn", built from the simulator so the test is self-contained.
+  const auto& r = small_results();
+  phm::io::Table t;
+  std::vector<std::string> label;
+  phm::Vector alpha(r.modes[0].alpha.size() + r.modes[1].alpha.size() + r.modes[5].alpha.size());
+  alpha << r.modes[0].alpha, r.modes[1].alpha, r.modes[5].alpha;
+  label.insert(label.end(), static_cast<std::size_t>(r.modes[0].alpha.size() + r.modes[1].alpha.size()), "ok");
+  label.insert(label.end(), static_cast<std::size_t>(r.modes[5].alpha.size()), "worn");
+  t.add_column("accel", alpha);
+  t.add_column("state", label);
+  const auto path = std::filesystem::temp_directory_path() / "phm_pipeline_user_signal.csv";
+  phm::io::write_csv(path, t);
+
+  auto config = small_config();
+  config.input = phm::pipeline::SignalInput{path.string(), "accel", "state", {"ok"}, 1000.0, 0.5};
+  config.run_lstm = false;
+  const auto u = phm::pipeline::run(config);
+  REQUIRE(u.modes.size() == 2);
+  REQUIRE(u.modes[0].name == "ok");
+  REQUIRE(u.modes[0].healthy);
+  REQUIRE_FALSE(u.modes[1].healthy);
+  REQUIRE(u.modes[0].alpha.size() == 10000 - 500);  // skip_seconds dropped at the segment start
+  REQUIRE(u.modes[1].median_hi_gmm > u.modes[0].median_hi_gmm);
+
+  config.input->healthy_labels = {"new"};
+  REQUIRE_THROWS_WITH(phm::pipeline::run(config), Catch::Contains("label 'new' does not occur"));
+  config.input->column = "alpha";
+  REQUIRE_THROWS_WITH(phm::pipeline::run(config), Catch::Contains("no column named 'alpha'"));
+  std::filesystem::remove(path);
+}
