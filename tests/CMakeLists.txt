@@ -59,3 +59,11 @@ if(PHM_BUILD_TOOLS)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/pipeline/reproduce.cmake")
   set_tests_properties("reproduce: report folder of the reduced scenario" PROPERTIES LABELS pipeline)
 endif()
+
+# The command line tool: help, a pipeline through every subcommand, bad input.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: subcommands, errors as one line, no partial files"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cmake")
+  set_tests_properties("cli: subcommands, errors as one line, no partial files" PROPERTIES LABELS cli)
+endif()

@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.22)  # script mode: modern policies (quoted arguments are not variables)
 # Installs the build tree to a scratch prefix, then configures, builds and runs the
 # consumer project against it with nothing but find_package(phm REQUIRED).
 set(prefix "${PHM_WORK_DIR}/prefix")

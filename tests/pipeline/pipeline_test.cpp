@@ -22,7 +22,7 @@ const phm::pipeline::Results& small_results() {
 
 }  // namespace
 
-TEST_CASE("pipeline: every stage runs on the reduced scenario and keeps the paper's invariants", "[pipeline][integration]") {
+TEST_CASE("run: every stage runs on the reduced scenario and keeps the paper's invariants", "[pipeline][integration]") {
   const auto& r = small_results();
   REQUIRE(r.modes.size() == 6);
   double healthy_max = -1e300;
@@ -56,7 +56,7 @@ TEST_CASE("pipeline: every stage runs on the reduced scenario and keeps the pape
   REQUIRE(r.selection.candidates.size() == 4);
 }
 
-TEST_CASE("pipeline: same configuration, same numbers, whatever the thread count", "[pipeline][integration]") {
+TEST_CASE("run: same configuration, same numbers, whatever the thread count", "[pipeline][integration]") {
   auto one = small_config();
   one.threads = 1;
   one.run_lstm = false;
@@ -70,7 +70,7 @@ TEST_CASE("pipeline: same configuration, same numbers, whatever the thread count
   }
 }
 
-TEST_CASE("pipeline: configuration round trip and clear errors", "[pipeline][unit]") {
+TEST_CASE("config_from_json: round trip and clear errors", "[pipeline][unit]") {
   const auto doc = phm::pipeline::config_to_json(small_config());
   const auto back = phm::pipeline::config_from_json(doc);
   REQUIRE(phm::pipeline::config_to_json(back) == doc);
@@ -97,7 +97,7 @@ TEST_CASE("pipeline: configuration round trip and clear errors", "[pipeline][uni
   REQUIRE_THROWS_WITH(phm::pipeline::config_from_json(bad), Catch::Contains("cwt.fmax: must exceed fmin"));
 }
 
-TEST_CASE("pipeline: a user's recorded signal with labelled segments replaces the simulator", "[pipeline][integration]") {
+TEST_CASE("run: a user's recorded signal with labelled segments replaces the simulator", "[pipeline][integration]") {
   // Segments "ok" (healthy) and "worn", built from the simulator so the test is self-contained.
   const auto& r = small_results();
   phm::io::Table t;

@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.22)  # script mode: modern policies (quoted arguments are not variables)
 # Runs `phm reproduce` twice on the reduced scenario and checks the report folder: every
 # file present, the tables byte-identical between runs, and bad input refused cleanly.
 file(REMOVE_RECURSE "${OUT}" "${OUT}_again")
