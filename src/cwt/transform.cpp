@@ -5,6 +5,10 @@
 
 #include "fftw.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -16,6 +20,7 @@
 #include <memory>
 #include <mutex>
 #include <tuple>
+#include <type_traits>
 #include <numbers>
 #include <thread>
 #include <utility>
@@ -88,6 +93,25 @@ void log1p_sqrt_inplace(Scalar* v, Index count) {
 }
 
 }  // namespace
+
+/// Copy n complex values to the (large, not re-read soon) output matrix. For double on SSE2,
+/// non-temporal stores skip the read-for-ownership of the destination cache lines, which
+/// halves the memory traffic of writing an N × S scalogram.
+template <class Scalar>
+void copy_streaming(const std::complex<Scalar>* from, Index n, std::complex<Scalar>* to) {
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<Scalar, double>) {
+    if (reinterpret_cast<std::uintptr_t>(to) % 16 == 0) {
+      const auto* src = reinterpret_cast<const double*>(from);
+      auto* dst = reinterpret_cast<double*>(to);
+      for (Index i = 0; i < n; ++i) _mm_stream_pd(dst + 2 * i, _mm_loadu_pd(src + 2 * i));
+      _mm_sfence();
+      return;
+    }
+  }
+#endif
+  std::copy(from, from + n, to);
+}
 
 template <class Scalar>
 struct Cwt<Scalar>::Impl {
@@ -462,7 +486,7 @@ void Cwt<Scalar>::transform_into(const Eigen::Ref<const VectorX<Scalar>>& signal
   result.frequencies = im.frequencies;
   result.coi = im.coi;
   im.execute(x.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, std::vector<Scalar>&) {
-    std::copy(out + im.pad, out + im.pad + im.n, result.coefficients.col(j).data());
+    copy_streaming(out + im.pad, im.n, result.coefficients.col(j).data());
   });
 }
 
