@@ -12,7 +12,8 @@ a = s*fs in samples; the NumPy TC98 code pads with zeros to the next power of tw
 With the phm CLI path as argv[2], also times `phm cwt` end to end (CSV in -> CSV out)
 against numpy.loadtxt + pywt + numpy.savetxt doing the same job.
 Prints: case, peer time, phm time, ratio (peer / phm). Times are CPU times (Google Benchmark's
-cpu_time; getrusage for Python and for the CLI child process), best of several repeats: the
+cpu_time, minimum of 5 repetitions; getrusage for Python and for the CLI child process, best of
+several repeats): the
 machine is shared, and CPU time is much less disturbed by other load than wall time.
 """
 import json
@@ -91,10 +92,17 @@ def pool(coef, window=100):
 
 
 def run_bench(binary):
-    out = subprocess.run([binary, "--benchmark_format=json", "--benchmark_min_time=0.3"],
-                         check=True, capture_output=True, text=True).stdout
-    return {b["name"]: b["cpu_time"] * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
-            for b in json.loads(out)["benchmarks"]}
+    """Minimum CPU time over 5 repetitions of every phm benchmark (the machine is shared)."""
+    out = subprocess.run([binary, "--benchmark_format=json", "--benchmark_min_time=0.2",
+                          "--benchmark_repetitions=5"], check=True, capture_output=True, text=True).stdout
+    best = {}
+    for b in json.loads(out)["benchmarks"]:
+        if b.get("run_type", "iteration") != "iteration":
+            continue
+        name = b.get("run_name", b["name"])
+        t = b["cpu_time"] * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+        best[name] = min(best.get(name, float("inf")), t)
+    return best
 
 
 def cli_case(phm_cli):
