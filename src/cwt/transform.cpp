@@ -415,8 +415,10 @@ Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& sca
     const double width = analytic ? (std::min(significant.hi * per_unit, nyquist_bin) - significant.lo * per_unit)
                                   : 2.0 * std::min(significant.hi * per_unit, nyquist_bin);
     const double needed = std::max(1.0, options.multirate_oversampling * width);
+    // Real wavelets (DOG) are not decimated: their |W| oscillates through zeros at the
+    // carrier, so no interpolation between decimated samples can follow it.
     Index d = 1;
-    while (m % (2 * d) == 0 && static_cast<double>(m / (2 * d)) >= needed) d *= 2;
+    while (analytic && m % (2 * d) == 0 && static_cast<double>(m / (2 * d)) >= needed) d *= 2;
     band.decimation = d;
     band.plan_slot = plan_for(m / d, flags);
   }

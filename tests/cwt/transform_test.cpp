@@ -407,3 +407,13 @@ TEST_CASE("Cwt: transform_into reuses the result and equals transform", "[cwt][u
   CHECK(s.coefficients.data() == storage);
   CHECK(s.coefficients == cwt.transform(b).coefficients);
 }
+
+TEST_CASE("Cwt: real wavelets (DOG) are never decimated by the multi-rate frames", "[cwt][unit]") {
+  const Index n = 2000;
+  const Vector x = random_signal(n, 51);
+  CwtOptions opt;
+  opt.wavelet = Wavelet::dog(3);
+  const auto cwt = Cwt<double>::from_frequency_range(n, 2.0, 400.0, 4.0, opt);
+  for (Index j = 0; j < cwt.scale_count(); ++j) CHECK(cwt.multirate_length(j) == cwt.fft_length());
+  CHECK(cwt.frames(x, {100, 100, true}).values == cwt.frames(x, {100, 100, false}).values);
+}

@@ -53,6 +53,7 @@ struct CwtOptions {
   /// Multi-rate frames: a scale's product is inverse-transformed at length M/D where D is the
   /// largest power of two dividing M with M/D >= multirate_oversampling × (bins where
   /// |ψ̂| >= 1e-4·peak). Larger = more accurate and slower (see docs/cwt.md for the error).
+  /// Real wavelets (DOG) are always evaluated at full rate.
   double multirate_oversampling = 3.0;
   Index threads = 1;                         ///< threads over scales; 0 = hardware concurrency
   PlannerEffort planner = PlannerEffort::estimate;
