@@ -26,23 +26,6 @@ struct SimulateArgs {
   unsigned threads = 0;
 };
 
-phm::io::Table record_table(const phm::dynamics::ModeRecord& r) {
-  phm::io::Table t;
-  t.add_column("t", r.t);
-  t.add_column("phi", r.phi);
-  t.add_column("omega", r.omega);
-  t.add_column("alpha", r.alpha);
-  t.add_column("alpha_clean", r.alpha_clean);
-  t.add_column("motor_phi", r.motor_phi);
-  t.add_column("motor_omega", r.motor_omega);
-  t.add_column("motor_alpha", r.motor_alpha);
-  t.add_column("drive_torque", r.drive_torque);
-  t.add_column("friction_torque", r.friction_torque);
-  t.add_column("disturbance_torque", r.disturbance_torque);
-  t.add_column("friction_mode", r.friction_mode);
-  return t;
-}
-
 void run(const SimulateArgs& a, const CLI::App& cmd) {
   namespace dyn = phm::dynamics;
   dyn::Config cfg;
@@ -91,20 +74,20 @@ void run(const SimulateArgs& a, const CLI::App& cmd) {
 
   if (!a.out_dir.empty()) {
     std::filesystem::create_directories(a.out_dir);
-    for (const auto& r : records) phm::io::write_csv(std::filesystem::path(a.out_dir) / (r.name + ".csv"), record_table(r));
+    for (const auto& r : records) phm::io::write_csv(std::filesystem::path(a.out_dir) / (r.name + ".csv"), phm::dynamics::to_table(r));
   } else if (records.size() == 1) {
-    phm::io::write_csv(a.out, record_table(records[0]));
+    phm::io::write_csv(a.out, phm::dynamics::to_table(records[0]));
   } else {
     // One file: the modes one after another, with a trailing text column "mode".
     phm::Index rows = 0;
     for (const auto& r : records) rows += r.t.size();
-    const auto first = record_table(records[0]);
+    const auto first = phm::dynamics::to_table(records[0]);
     phm::Matrix all(rows, static_cast<phm::Index>(first.cols()));
     std::vector<std::string> names;
     names.reserve(static_cast<std::size_t>(rows));
     phm::Index row = 0;
     for (const auto& r : records) {
-      const auto t = record_table(r);
+      const auto t = phm::dynamics::to_table(r);
       all.middleRows(row, r.t.size()) = t.matrix(t.names());
       row += r.t.size();
       for (phm::Index i = 0; i < r.t.size(); ++i) names.push_back(r.name);

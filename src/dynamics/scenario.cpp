@@ -100,6 +100,23 @@ ModeRecord simulate_mode(const Drivetrain& base, const Mode& mode, std::size_t m
   return r;
 }
 
+io::Table to_table(const ModeRecord& r) {
+  io::Table t;
+  t.add_column("t", r.t);
+  t.add_column("phi", r.phi);
+  t.add_column("omega", r.omega);
+  t.add_column("alpha", r.alpha);
+  t.add_column("alpha_clean", r.alpha_clean);
+  t.add_column("motor_phi", r.motor_phi);
+  t.add_column("motor_omega", r.motor_omega);
+  t.add_column("motor_alpha", r.motor_alpha);
+  t.add_column("drive_torque", r.drive_torque);
+  t.add_column("friction_torque", r.friction_torque);
+  t.add_column("disturbance_torque", r.disturbance_torque);
+  t.add_column("friction_mode", r.friction_mode);
+  return t;
+}
+
 std::vector<ModeRecord> run_scenario(const Drivetrain& base, const std::vector<Mode>& modes,
                                      const ScenarioOptions& options, const ProgressCallback& progress) {
   validate(options, "phm::dynamics::run_scenario: options");

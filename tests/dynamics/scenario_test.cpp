@@ -200,3 +200,17 @@ TEST_CASE("simulate: user callables for the drive and the disturbance", "[dynami
   CHECK((ta.alpha - tb.alpha).cwiseAbs().maxCoeff() < 1e-9);  // same model, kinks at rounding-different times
   CHECK_THROWS_WITH(drivetrain_to_json(b), Catch::Contains("cannot be written to JSON"));
 }
+
+TEST_CASE("to_table: the CSV layout of phm simulate starts with t,phi,omega,alpha", "[dynamics][unit]") {
+  ScenarioOptions o;
+  o.duration = 1.5;
+  const auto r = simulate_mode(Drivetrain{}, paper_modes()[0], 0, o);
+  const auto t = to_table(r);
+  REQUIRE(t.cols() >= 4);
+  CHECK(t.names()[0] == "t");
+  CHECK(t.names()[1] == "phi");
+  CHECK(t.names()[2] == "omega");
+  CHECK(t.names()[3] == "alpha");
+  CHECK(t.rows() == 500);
+  CHECK(t.column("alpha") == r.alpha);
+}

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 using namespace phm::dynamics;
 
@@ -93,4 +94,14 @@ TEST_CASE("BearingFriction: table interpolation, extrapolation and single-row Co
   CHECK(f.sliding_torque(123.0) == 0.03);
   f.tau_scale = {{0, 1}, {10, 2}};
   CHECK(f.scale(5) == 1.5);
+}
+
+TEMPLATE_TEST_CASE("Trapezoid: the templated source agrees in float and double", "[dynamics][unit]", float, double) {
+  const auto tr = paper_trapezoid<TestType>();
+  const auto ref = paper_trapezoid<double>();
+  for (int i = 0; i < 400; ++i) {
+    const double t = 0.001 * i + 0.0005;
+    // float: one rounding of t and of τ = t − count·period, amplified by the slope 5 N·m/s
+    CHECK(static_cast<double>(tr(static_cast<TestType>(t))) == Approx(ref(t)).margin(std::is_same_v<TestType, float> ? 1e-5 : 1e-15));
+  }
 }

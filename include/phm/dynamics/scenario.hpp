@@ -9,6 +9,7 @@
 #include <phm/core.hpp>
 #include <phm/dynamics/modes.hpp>
 #include <phm/dynamics/simulate.hpp>
+#include <phm/io.hpp>
 
 #include <cstdint>
 #include <string>
@@ -53,6 +54,11 @@ struct ModeRecord {
                                                    const ProgressCallback& progress = {});
 
 void validate(const ScenarioOptions& options, std::string_view path = "scenario");
+
+/// The record as a CSV table with the columns t, phi, omega, alpha, alpha_clean, motor_phi,
+/// motor_omega, motor_alpha, drive_torque, friction_torque, disturbance_torque, friction_mode
+/// (the layout `phm simulate` writes).
+[[nodiscard]] io::Table to_table(const ModeRecord& record);
 
 }  // namespace phm::dynamics
 

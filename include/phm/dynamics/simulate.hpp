@@ -51,7 +51,7 @@ struct Event {
 struct IntegrationStats {
   Status status = Status::ok;
   std::size_t steps = 0;            ///< accepted steps
-  std::size_t rhs_evaluations = 0;  ///< right-hand-side calls (including rejected steps and root finding)
+  std::size_t rhs_evaluations = 0;  ///< force evaluations: RHS calls (incl. rejected steps), root finding, sampling
   std::size_t events = 0;           ///< friction mode switches (state events)
   std::size_t time_events = 0;      ///< stops at input kinks
   double end_time = 0;              ///< time reached [s]
