@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 using namespace phm::dynamics;
 
@@ -154,4 +155,29 @@ TEST_CASE("simulate: frictionless two-inertia drivetrain follows the modal solut
     max_err = std::max(max_err, std::abs(tr.alpha[k] - load_alpha));
   }
   CHECK(max_err < 1e-7);  // α up to ~10 rad/s², rtol 1e-11
+}
+
+TEST_CASE("simulate: a torque step at a known kink breaks the bearing loose exactly there", "[dynamics][unit]") {
+  Drivetrain d = rigid(0.5, 0.5, 0.5);
+  d.drive.kind = DriveKind::custom;
+  d.drive.custom = [](double t) { return t < 0.5 ? 0.0 : 0.8; };
+  d.drive.custom_kinks = {0.5};
+  const Trajectory tr = simulate(d, grid(1.0, 100));
+  REQUIRE(tr.events.size() == 1);
+  CHECK(tr.events[0].time == 0.5);
+  CHECK(tr.events[0].to == FrictionMode::forward);
+  for (phm::Index k = 0; k < tr.t.size(); ++k) {
+    const double t = tr.t[k];
+    const double w = t < 0.5 ? 0.0 : 0.3 * (t - 0.5);  // (0.8 − 0.5)/J, J = 1
+    CHECK(tr.omega[k] == Approx(w).margin(1e-12));
+  }
+}
+
+TEST_CASE("simulate: nperiod and start time of the trapezoid are honoured by the kinks", "[dynamics][unit]") {
+  Trapezoid<double> tr{1.0, 0.1, 0.2, 0.1, 1.0, 2, 0.0, 0.5};
+  std::vector<double> kinks;
+  for (double t = -1; (t = tr.next_kink(t)) < 10;) kinks.push_back(t);
+  const std::vector<double> expected = {0.5, 0.6, 0.8, 0.9, 1.5, 1.6, 1.8, 1.9, 2.5};
+  REQUIRE(kinks.size() == expected.size());
+  for (std::size_t i = 0; i < kinks.size(); ++i) CHECK(kinks[i] == Approx(expected[i]).margin(1e-15));
 }

@@ -25,7 +25,7 @@ namespace phm::dynamics {
  */
 struct Mode {
   std::string name = "M0";
-  bool healthy = true;             ///< part of the healthy training set (paper: M0–M2)
+  bool healthy = false;            ///< part of the healthy training set (paper: M0–M2)
   double bearing_tau = 0.03;       ///< τb [N·m]
   TimeTable bearing_tau_schedule;  ///< rows (t [s], τb [N·m]); overrides bearing_tau when non-empty
   Disturbance disturbance{};       ///< shaft misalignment amplitude law
