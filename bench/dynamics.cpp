@@ -50,6 +50,20 @@ static void BM_mode(benchmark::State& state) {
 }
 BENCHMARK(BM_mode)->Args({0, 8})->Args({9, 8})->Args({9, 6})->Args({9, 10})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// Fixed-step mode (range(0) = step in µs), 20 s of M9, for comparison with BM_mode/9/8.
+static void BM_fixed_step(benchmark::State& state) {
+  const dyn::Drivetrain d = dyn::apply_mode(dyn::Drivetrain{}, dyn::paper_modes()[9]);
+  dyn::SimulationOptions o;
+  o.integrator.fixed_step = static_cast<double>(state.range(0)) * 1e-6;
+  for (auto _ : state) {
+    auto tr = dyn::simulate(d, o);
+    benchmark::DoNotOptimize(tr.alpha.data());
+  }
+  state.counters["simulated_s_per_s"] =
+      benchmark::Counter(o.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_fixed_step)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 /// The regularized (approximate) friction law, 2 s of M0: shows its stiffness cost.
 static void BM_regularized(benchmark::State& state) {
   dyn::Drivetrain d;

@@ -324,7 +324,8 @@ json scenario_to_json(const ScenarioOptions& o) {
             {"max_step", i.max_step},
             {"initial_step", i.initial_step},
             {"event_tol", i.event_tol},
-            {"max_steps", i.max_steps}}}};
+            {"max_steps", i.max_steps},
+            {"fixed_step", i.fixed_step}}}};
 }
 
 ScenarioOptions scenario_from_json(const json& j, std::string_view path_view) {
@@ -349,6 +350,7 @@ ScenarioOptions scenario_from_json(const json& j, std::string_view path_view) {
     i.initial_step = ir.number("initial_step", i.initial_step);
     i.event_tol = ir.number("event_tol", i.event_tol);
     i.max_steps = ir.unsigned_integer("max_steps", i.max_steps);
+    i.fixed_step = ir.number("fixed_step", i.fixed_step);
     ir.finish();
   }
   r.finish();

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <utility>
 
 namespace phm::dynamics {
 
@@ -139,9 +140,51 @@ struct Rhs {
   }
 };
 
+/// Fixed-step Dormand–Prince 5 with its continuous extension, offering the subset of the
+/// interface of odeint's dense-output stepper that run() uses (no error control).
+template <class State>
+class FixedStepDense {
+ public:
+  explicit FixedStepDense(double h) : h_(h) {}
+  void initialize(const State& x, double t, double dt) {
+    x_cur_ = x;
+    t_cur_ = t;
+    dt_ = dt;
+    deriv_ready_ = false;
+  }
+  template <class System>
+  std::pair<double, double> do_step(System system) {
+    auto& sys = static_cast<typename System::type&>(system);
+    if (!deriv_ready_) {
+      sys(x_cur_, d_cur_, t_cur_);
+      deriv_ready_ = true;
+    }
+    x_old_ = x_cur_;
+    d_old_ = d_cur_;
+    t_old_ = t_cur_;
+    stepper_.do_step(sys, x_old_, d_old_, t_old_, x_cur_, d_cur_, dt_);
+    t_cur_ = t_old_ + dt_;
+    dt_ = h_;
+    return {t_old_, t_cur_};
+  }
+  void calc_state(double t, State& x) const { stepper_.calc_state(t, x, x_old_, d_old_, t_old_, x_cur_, d_cur_, t_cur_); }
+  [[nodiscard]] const State& current_state() const noexcept { return x_cur_; }
+  [[nodiscard]] const State& previous_state() const noexcept { return x_old_; }
+  [[nodiscard]] double current_time() const noexcept { return t_cur_; }
+  [[nodiscard]] double previous_time() const noexcept { return t_old_; }
+  [[nodiscard]] double current_time_step() const noexcept { return dt_; }
+
+ private:
+  mutable odeint::runge_kutta_dopri5<State> stepper_;
+  double h_;
+  State x_cur_{}, x_old_{}, d_cur_{}, d_old_{};
+  double t_cur_ = 0, t_old_ = 0, dt_ = 0;
+  bool deriv_ready_ = false;
+};
+
 double sign_mode(double w) noexcept { return w > 0 ? 1.0 : (w < 0 ? -1.0 : 0.0); }
 
-template <std::size_t N>
+template <std::size_t N, bool Fixed>
 Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
   using State = std::array<double, N>;
   const IntegratorOptions& io = o.integrator;
@@ -198,14 +241,21 @@ Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
     ++k;
   };
 
-  auto stepper = odeint::make_dense_output(io.abs_tol, io.rel_tol, io.max_step, odeint::runge_kutta_dopri5<State>());
+  auto stepper = [&] {
+    if constexpr (Fixed)
+      return FixedStepDense<State>(io.fixed_step);
+    else
+      return odeint::make_dense_output(io.abs_tol, io.rel_tol, io.max_step, odeint::runge_kutta_dopri5<State>());
+  }();
+  // First step after a restart at an event (the fixed-step mode keeps its step).
+  const double restart_step = Fixed ? io.fixed_step : io.initial_step;
   Rhs<N> rhs{&model, mode};
   IntegrationStats& st = tr.stats;
 
   double t = 0;
   double t_next = std::min(p.next_kink(t), t_end);
   State scratch{};
-  stepper.initialize(x, t, std::min(io.initial_step, std::max(t_next - t, 0.0)));
+  stepper.initialize(x, t, std::min(restart_step, std::max(t_next - t, 0.0)));
   bool just_switched = true;
   double last_event_time = -1;
   std::size_t events_at_same_time = 0;
@@ -296,7 +346,7 @@ Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
         ++st.time_events;
         t_next = std::min(p.next_kink(t), t_end);
       }
-      stepper.initialize(x, t, std::min(io.initial_step, t_next - t));
+      stepper.initialize(x, t, std::min(restart_step, t_next - t));
       continue;
     }
     just_switched = false;
@@ -320,7 +370,7 @@ Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
           rhs.mode = mode;
         }
       }
-      const double dt = std::min(stepper.current_time_step(), io.max_step);
+      const double dt = Fixed ? io.fixed_step : std::min(stepper.current_time_step(), io.max_step);
       t_next = std::min(p.next_kink(t), t_end);
       stepper.initialize(x, t, std::min(dt, std::max(t_next - t, 0.0)));
       just_switched = true;
@@ -347,7 +397,9 @@ Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
 Trajectory simulate(const Drivetrain& drivetrain, const SimulationOptions& options) {
   validate(drivetrain, "phm::dynamics::simulate: drivetrain");
   validate(options, "phm::dynamics::simulate: options");
-  return options.integrator.track_energy ? run<7>(drivetrain, options) : run<4>(drivetrain, options);
+  const bool fixed = options.integrator.fixed_step > 0;
+  if (options.integrator.track_energy) return fixed ? run<7, true>(drivetrain, options) : run<7, false>(drivetrain, options);
+  return fixed ? run<4, true>(drivetrain, options) : run<4, false>(drivetrain, options);
 }
 
 }  // namespace phm::dynamics

@@ -135,6 +135,7 @@ void validate(const IntegratorOptions& o, std::string_view path) {
   positive(o.max_step, path, "max_step");
   positive(o.initial_step, path, "initial_step");
   positive(o.event_tol, path, "event_tol");
+  non_negative(o.fixed_step, path, "fixed_step");
   if (o.max_steps == 0) phm::detail::raise<invalid_argument>(key(path, "max_steps"), ": must be positive, got 0");
 }
 

@@ -168,3 +168,27 @@ TEST_CASE("simulate: a constant bearing schedule reproduces the constant mode", 
   };
   CHECK(stuck_in(16000, 20000) > stuck_in(0, 4000));
 }
+
+TEST_CASE("simulate: the fixed-step mode agrees with the adaptive one", "[dynamics][property]") {
+  const Drivetrain d = mode_drivetrain("M9");
+  SimulationOptions tight = opts(4.0);
+  tight.integrator.rel_tol = 1e-12;
+  tight.integrator.abs_tol = 1e-14;
+  const Trajectory ref = simulate(d, tight);
+  const Trajectory adaptive = simulate(d, opts(4.0));
+  const double adaptive_err = (adaptive.alpha - ref.alpha).cwiseAbs().maxCoeff();
+  double previous = 1e300;
+  for (const double h : {2e-3, 1e-3, 5e-4}) {
+    SimulationOptions o = opts(4.0);
+    o.integrator.fixed_step = h;
+    const Trajectory tr = simulate(d, o);
+    REQUIRE(tr.stats.status == Status::ok);
+    REQUIRE(tr.events.size() == ref.events.size());
+    const double err = (tr.alpha - ref.alpha).cwiseAbs().maxCoeff();
+    INFO("h " << h << ": max |d alpha| " << err << " rad/s^2 (adaptive default " << adaptive_err << "), steps "
+              << tr.stats.steps << " vs adaptive " << adaptive.stats.steps);
+    CHECK(err < previous / 8);  // 4th/5th order: halving h gains > 8x
+    previous = err;
+  }
+  CHECK(previous < 1e-5);  // h = 0.5 ms: α (~10 rad/s²) within 1e-5 rad/s² of the rtol-1e-12 solution
+}

@@ -29,6 +29,9 @@ struct IntegratorOptions {
   double event_tol = 1e-13;    ///< width of the bracket of a located event time [s]
   std::size_t max_steps = 20'000'000;  ///< step limit: exceeding it ends the run with Status::step_limit
   bool track_energy = false;   ///< also integrate input work, friction and damper losses
+  /// > 0: FIXED-STEP mode, Dormand–Prince 5 with this step [s] and no error control (the
+  /// tolerances are ignored); events and kinks are still located/hit exactly. 0 = adaptive (default).
+  double fixed_step = 0;
 };
 
 /// How a run ended. Numerical outcomes are reported here, never thrown.
