@@ -1,8 +1,9 @@
 // Paper §4: time-domain features of the load acceleration α(t) for modes M0–M9, the PCA
 // scatter of healthy and degraded windows (Fig. 4), the healthy set with its 95 % Mahalanobis
 // ellipse (Fig. 5), and the numbers behind the paper's argument: mode-wise Mahalanobis medians,
-// false-alarm rate on held-out healthy windows, exceedance and AUC per mode, and how far the
-// healthy D² distribution is from the χ²(8) a single Gaussian would give.
+// false-alarm rate on held-out healthy windows, exceedance and AUC per mode, how far the
+// healthy D² distribution is from the χ²(8) a single Gaussian would give, and the number of
+// healthy clusters BIC prefers (phm::gmm) with their separation.
 //
 //   build/examples/section4_features [output_dir]                 simulate M0–M9 with phm::dynamics
 //   build/examples/section4_features --csv sim.csv [output_dir]   use a simulation CSV instead
@@ -162,6 +163,10 @@ int run(int argc, char** argv) {
   const double far = ft::false_alarm_rate(md, z_held, level);
   const auto sep = ft::mode_separation(md, z, labels, z_held, level);
 
+  // How many clusters BIC finds in the healthy set (SPEC GMM settings) and how separated they are.
+  const ft::HealthyClusters clusters = ft::healthy_clusters(z_fit);
+  const Vector centre_d2 = ft::component_centre_d2(md, clusters.mixture);
+
   // Fig. 5 in the plane of the first two principal components: a 2-D Gaussian on the healthy scores.
   const Matrix s_fit = rows_of(scores, fit_rows).leftCols(2);
   const ft::MahalanobisModel md2 = ft::MahalanobisModel::fit(s_fit);
@@ -181,6 +186,11 @@ int run(int argc, char** argv) {
               fit_check.mean_d2, fit_check.median_d2, fit_check.chi2_median, fit_check.ks_statistic,
               fit_check.exceedance);
   std::printf("  false-alarm rate on held-out healthy windows: %.3f (nominal %.3f)\n", far, 1.0 - level);
+  std::printf("  BIC (full covariance, K = 1..8) prefers K = %lld healthy clusters; least separated pair D2 = %.1f;\n"
+              "  D2 of the cluster centres under the single Gaussian:",
+              static_cast<long long>(clusters.n_components), clusters.min_separation);
+  for (Index k = 0; k < centre_d2.size(); ++k) std::printf(" %.2f", centre_d2[k]);
+  std::printf("\n");
   std::printf("  2-D (PC1, PC2) ellipse: false-alarm rate on held-out healthy windows %.3f\n", far2);
   std::printf("\n%-5s %7s %12s %12s %11s %8s %12s\n", "mode", "windows", "median D2", "mean D2", "exceedance",
               "AUC", "centroid D2");
@@ -229,6 +239,10 @@ int run(int argc, char** argv) {
                        {"false_alarm_rate_heldout", far},
                        {"false_alarm_rate_heldout_pc12", far2},
                        {"ks_statistic", fit_check.ks_statistic},
+                       {"bic_clusters", clusters.n_components},
+                       {"bic_k", clusters.k},
+                       {"bic", clusters.bic},
+                       {"cluster_min_separation_d2", clusters.min_separation},
                        {"mean_d2_fit", fit_check.mean_d2},
                        {"standardizer", scaler.to_json()},
                        {"pca", pca.to_json()},

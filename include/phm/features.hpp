@@ -14,6 +14,7 @@
 #include <phm/features/chi_square.hpp>
 #include <phm/features/diagnostics.hpp>
 #include <phm/features/mahalanobis.hpp>
+#include <phm/features/multimodality.hpp>
 #include <phm/features/pca.hpp>
 #include <phm/features/standardizer.hpp>
 #include <phm/features/time_domain.hpp>
