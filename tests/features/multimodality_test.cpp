@@ -52,3 +52,17 @@ TEST_CASE("healthy_clusters: one Gaussian stays one component", "[features][prop
   CHECK(c.n_components == 1);
   CHECK(std::isinf(c.min_separation));
 }
+
+TEST_CASE("MahalanobisModel: NLL equals that of a one-component phm::gmm fit", "[features][reference]") {
+  // Free cross-module check: a K = 1 full GMM is N(μ, Σ_ML + reg·I), so −log p = ½ D² + ½ log det(2πΣ).
+  Matrix x(400, 3);
+  x << cluster(400, 1.0, -1.0, 5), cluster(400, 0.0, 0.0, 6).col(0);
+  phm::gmm::FitOptions o;
+  o.n_components = 1;
+  o.reg_covar = 1e-6;
+  const auto g = phm::gmm::fit(x, o);
+  const MahalanobisModel md = MahalanobisModel::fit(x, {.regularization = 1e-6});
+  const Vector nll_gmm = -g.model.score_samples(x);
+  // Same parameters from two code paths (EM M-step vs direct moments): agreement to ~1e-12.
+  CHECK(((md.negative_log_likelihood(x) - nll_gmm).array().abs() / nll_gmm.array().abs().max(1.0)).maxCoeff() < 1e-10);
+}
