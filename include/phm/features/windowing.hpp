@@ -74,7 +74,8 @@ using WindowView = Eigen::Map<const Matrix, Eigen::Unaligned, Eigen::OuterStride
  * @brief The full windows of `signal` as a length × count matrix view (column k = window k).
  *
  * No data are copied: column k starts at `signal.data() + offset + k·hop`. The view is valid
- * while `signal` lives and is not resized. A tail shorter than a window is never part of the
+ * while `signal` lives and is not resized. Pass contiguous storage (a Vector, a segment or a Map):
+ * an expression such as `a + b` would be evaluated into a temporary that dies with the call. A tail shorter than a window is never part of the
  * view (use window_layout() with Remainder::keep to reach it).
  * @throws phm::invalid_argument as window_layout() for Remainder::drop, or if the signal contains
  *         no full window.
