@@ -115,4 +115,92 @@ double chi_square_quantile(double p, double dof) {
   return x;
 }
 
+namespace {
+
+/// Continued fraction of I_x(a, b) (A&S 26.5.8) by the modified Lentz method; converges for x < (a+1)/(a+b+2).
+double beta_fraction(double a, double b, double x) {
+  constexpr double tiny = 1e-300;
+  const double qab = a + b;
+  const double qap = a + 1.0;
+  const double qam = a - 1.0;
+  double c = 1.0;
+  double d = 1.0 - qab * x / qap;
+  if (std::abs(d) < tiny) d = tiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m < 10000; ++m) {
+    const double m2 = 2.0 * m;
+    // Even step.
+    double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+    d = 1.0 + aa * d;
+    if (std::abs(d) < tiny) d = tiny;
+    c = 1.0 + aa / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    h *= d * c;
+    // Odd step.
+    aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+    d = 1.0 + aa * d;
+    if (std::abs(d) < tiny) d = tiny;
+    c = 1.0 + aa / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < eps) break;
+  }
+  return h;
+}
+
+double log_beta_prefactor(double a, double b, double x) {
+  return std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+}
+
+}  // namespace
+
+double regularized_beta(double a, double b, double x) {
+  constexpr const char* where = "phm::features::regularized_beta";
+  PHM_CHECK(std::isfinite(a) && a > 0.0 && std::isfinite(b) && b > 0.0, where,
+            "shapes a, b must be positive and finite, got ", a, ", ", b);
+  PHM_CHECK(x >= 0.0 && x <= 1.0, where, "x must be in [0, 1], got ", x);
+  if (x == 0.0) return 0.0;
+  if (x == 1.0) return 1.0;
+  const double front = std::exp(log_beta_prefactor(a, b, x));
+  if (x < (a + 1.0) / (a + b + 2.0)) return front * beta_fraction(a, b, x) / a;
+  return 1.0 - front * beta_fraction(b, a, 1.0 - x) / b;
+}
+
+double beta_quantile(double p, double a, double b) {
+  constexpr const char* where = "phm::features::beta_quantile";
+  PHM_CHECK(std::isfinite(a) && a > 0.0 && std::isfinite(b) && b > 0.0, where,
+            "shapes a, b must be positive and finite, got ", a, ", ", b);
+  PHM_CHECK(p >= 0.0 && p <= 1.0, where, "probability p must be in [0, 1], got ", p);
+  if (p == 0.0) return 0.0;
+  if (p == 1.0) return 1.0;
+  const double log_norm = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b);
+  double lo = 0.0;
+  double hi = 1.0;
+  double x = a / (a + b);  // the mean
+  for (int iter = 0; iter < 500; ++iter) {
+    const double fx = regularized_beta(a, b, x) - p;
+    if (fx == 0.0) return x;
+    (fx < 0.0 ? lo : hi) = x;
+    const double dens = std::exp(log_norm + (a - 1.0) * std::log(x) + (b - 1.0) * std::log1p(-x));
+    double next = dens > 0.0 && std::isfinite(dens) ? x - fx / dens : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) <= 4.0 * eps * x || hi - lo <= 4.0 * eps * hi) return next;
+    x = next;
+  }
+  return x;
+}
+
+double f_quantile(double p, double d1, double d2) {
+  constexpr const char* where = "phm::features::f_quantile";
+  PHM_CHECK(std::isfinite(d1) && d1 > 0.0 && std::isfinite(d2) && d2 > 0.0, where,
+            "degrees of freedom must be positive and finite, got ", d1, ", ", d2);
+  const double q = beta_quantile(p, d1 / 2.0, d2 / 2.0);
+  if (q >= 1.0) return std::numeric_limits<double>::infinity();
+  return d2 * q / (d1 * (1.0 - q));
+}
+
 }  // namespace phm::features

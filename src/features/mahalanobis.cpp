@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 namespace phm::features {
@@ -57,6 +58,7 @@ MahalanobisModel MahalanobisModel::fit(const Eigen::Ref<const Matrix>& X, const 
             "regularization must be finite and >= 0, got ", options.regularization);
   MahalanobisModel m;
   m.n_samples_ = X.rows();
+  m.estimator_ = options.estimator;
   m.mean_ = X.colwise().mean().transpose();
   const Matrix centered = X.rowwise() - m.mean_.transpose();
   const double denom = options.estimator == CovarianceEstimator::unbiased ? static_cast<double>(X.rows() - 1)
@@ -105,11 +107,22 @@ Vector MahalanobisModel::negative_log_likelihood(const Eigen::Ref<const Matrix>&
   return (0.5 * d2.array() + log_norm).matrix();
 }
 
-double MahalanobisModel::threshold(double level) const {
+double MahalanobisModel::threshold(double level, ThresholdRule rule) const {
   constexpr const char* where = "phm::features::MahalanobisModel::threshold";
   check_fitted(where);
   check_level(level, where);
-  return chi_square_quantile(level, static_cast<double>(dimension()));
+  const auto d = static_cast<double>(dimension());
+  if (rule == ThresholdRule::chi_square) return chi_square_quantile(level, d);
+  PHM_CHECK(rule == ThresholdRule::hotelling_new || rule == ThresholdRule::hotelling_fitted, where,
+            "unknown threshold rule ", static_cast<int>(rule));
+  PHM_CHECK(n_samples_ > dimension() + 1, where, "Hotelling thresholds need the fit's sample count n > D + 1 = ",
+            dimension() + 1, ", got n = ", n_samples_, n_samples_ == 0 ? " (model built from parameters)" : "");
+  const auto n = static_cast<double>(n_samples_);
+  // Thresholds for D² under the unbiased S, then rescaled to this model's covariance estimate.
+  const double t_unbiased = rule == ThresholdRule::hotelling_new
+                                ? d * (n + 1.0) * (n - 1.0) / (n * (n - d)) * f_quantile(level, d, n - d)
+                                : (n - 1.0) * (n - 1.0) / n * beta_quantile(level, d / 2.0, (n - d - 1.0) / 2.0);
+  return estimator_ == CovarianceEstimator::maximum_likelihood ? t_unbiased * n / (n - 1.0) : t_unbiased;
 }
 
 Matrix MahalanobisModel::sub_covariance(Index i, Index j, const char* where) const {
@@ -170,7 +183,8 @@ nlohmann::json MahalanobisModel::to_json() const {
           {"mean", std::vector<double>(mean_.data(), mean_.data() + mean_.size())},
           {"covariance", rows},
           {"regularization", regularization_},
-          {"n_samples", n_samples_}};
+          {"n_samples", n_samples_},
+          {"estimator", estimator_ == CovarianceEstimator::unbiased ? "unbiased" : "maximum_likelihood"}};
 }
 
 MahalanobisModel MahalanobisModel::from_json(const nlohmann::json& j) {
@@ -180,11 +194,13 @@ MahalanobisModel MahalanobisModel::from_json(const nlohmann::json& j) {
   std::vector<std::vector<double>> rows;
   double reg = 0.0;
   Index n = 0;
+  std::string estimator;
   try {
     mean = j.at("mean").get<std::vector<double>>();
     rows = j.at("covariance").get<std::vector<std::vector<double>>>();
     reg = j.value("regularization", 0.0);
     n = j.value("n_samples", Index{0});
+    estimator = j.value("estimator", std::string("maximum_likelihood"));
   } catch (const nlohmann::json::exception& e) {
     detail::raise<invalid_argument>(where, ": malformed Mahalanobis document: ", e.what());
   }
@@ -199,7 +215,11 @@ MahalanobisModel MahalanobisModel::from_json(const nlohmann::json& j) {
   }
   MahalanobisModel m(Eigen::Map<const Vector>(mean.data(), d), std::move(cov));
   m.regularization_ = reg;
+  PHM_CHECK(estimator == "maximum_likelihood" || estimator == "unbiased", where,
+            "estimator must be \"maximum_likelihood\" or \"unbiased\", got \"", estimator, "\"");
+  PHM_CHECK(n >= 0, where, "n_samples must be >= 0, got ", n);
   m.n_samples_ = n;
+  m.estimator_ = estimator == "unbiased" ? CovarianceEstimator::unbiased : CovarianceEstimator::maximum_likelihood;
   return m;
 }
 

@@ -50,3 +50,26 @@ TEST_CASE("chi_square: closed forms for 2 degrees of freedom and round trips", "
   CHECK_THROWS_WITH(chi_square_quantile(0.5, 0.0), Catch::Contains("degrees of freedom"));
   CHECK_THROWS_AS(regularized_gamma_p(-1.0, 1.0), phm::invalid_argument);
 }
+
+TEST_CASE("regularized_beta, beta_quantile, f_quantile: match scipy", "[features][reference]") {
+  const auto& ref = phm_test::features_reference().at("beta");
+  for (const auto& r : ref.at("betainc"))  // relative 1e-12, absolute 1e-15 near 0
+    CHECK(regularized_beta(r[0], r[1], r[2]) == Approx(r[3].get<double>()).epsilon(1e-12).margin(1e-15));
+  double worst = 0.0;
+  for (const auto& r : ref.at("beta_ppf")) {
+    const double expected = r[3];
+    worst = std::max(worst, std::abs(beta_quantile(r[2], r[0], r[1]) - expected) / expected);
+  }
+  CHECK(worst < 1e-11);  // Newton to 4 ulp on a cdf accurate to ~1e-14; worst in the far tails
+  worst = 0.0;
+  for (const auto& r : ref.at("f_ppf")) {
+    const double expected = r[3];
+    worst = std::max(worst, std::abs(f_quantile(r[2], r[0], r[1]) - expected) / expected);
+  }
+  CHECK(worst < 1e-11);
+  // Closed form: Beta(1, 1) is uniform, Beta(a, 1) has cdf x^a.
+  CHECK(beta_quantile(0.3, 1.0, 1.0) == Approx(0.3).epsilon(1e-14));
+  CHECK(regularized_beta(2.5, 1.0, 0.4) == Approx(std::pow(0.4, 2.5)).epsilon(1e-14));
+  CHECK_THROWS_WITH(regularized_beta(1.0, 1.0, 1.5), Catch::Contains("x must be in [0, 1]"));
+  CHECK_THROWS_WITH(f_quantile(0.5, 0.0, 3.0), Catch::Contains("degrees of freedom"));
+}

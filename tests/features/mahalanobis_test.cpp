@@ -121,3 +121,44 @@ TEST_CASE("MahalanobisModel: JSON round trip and bad input", "[features][unit]")
   CHECK_THROWS_WITH(MahalanobisModel::from_json({{"format", "phm.mahalanobis"}, {"version", 2}}),
                     Catch::Contains("version"));
 }
+
+TEST_CASE("MahalanobisModel: Hotelling thresholds match scipy and are rescaled to the estimator",
+          "[features][reference]") {
+  for (const auto& r : phm_test::features_reference().at("hotelling")) {
+    const Index n = r[0], d = r[1];
+    const double level = r[2], new_s = r[3], fitted_s = r[4];
+    const Matrix x = gaussian_sample(n, Matrix::Identity(d, d), Vector::Zero(d), 40);
+    const MahalanobisModel s = MahalanobisModel::fit(x, {.estimator = CovarianceEstimator::unbiased});
+    CHECK(s.threshold(level, ThresholdRule::hotelling_new) == Approx(new_s).epsilon(1e-11));
+    CHECK(s.threshold(level, ThresholdRule::hotelling_fitted) == Approx(fitted_s).epsilon(1e-11));
+    const MahalanobisModel ml = MahalanobisModel::fit(x);
+    const double nn = static_cast<double>(n);
+    CHECK(ml.threshold(level, ThresholdRule::hotelling_new) == Approx(new_s * nn / (nn - 1)).epsilon(1e-11));
+  }
+  Matrix cov = Matrix::Identity(2, 2);
+  CHECK_THROWS_WITH(MahalanobisModel(Vector::Zero(2), cov).threshold(0.95, ThresholdRule::hotelling_new),
+                    Catch::Contains("built from parameters"));
+}
+
+TEST_CASE("MahalanobisModel: with few healthy windows the Hotelling thresholds keep 5 % false alarms, chi2 does not",
+          "[features][property]") {
+  // n = 50 windows in d = 8: χ²_8(0.95) = 15.5 flags ~15 % of new Gaussian windows (scipy: 0.155 for
+  // the ML covariance), the Phase II threshold 5 %; in-sample windows: Phase I threshold 5 %.
+  const Index n = 50, d = 8, reps = 300, fresh = 100;
+  Matrix l = Matrix::Identity(d, d);
+  l(2, 0) = 0.7;
+  const Vector mu = Vector::Zero(d);
+  double far_chi2 = 0, far_new = 0, far_fitted = 0;
+  for (Index r = 0; r < reps; ++r) {
+    const Matrix x = gaussian_sample(n, l, mu, 1000 + static_cast<std::uint64_t>(r));
+    const MahalanobisModel m = MahalanobisModel::fit(x, {.regularization = 0.0});
+    const Vector d2 = m.squared_distance(gaussian_sample(fresh, l, mu, 5000 + static_cast<std::uint64_t>(r)));
+    far_chi2 += exceedance_rate(d2, m.threshold(0.95));
+    far_new += exceedance_rate(d2, m.threshold(0.95, ThresholdRule::hotelling_new));
+    far_fitted += exceedance_rate(m.squared_distance(x), m.threshold(0.95, ThresholdRule::hotelling_fitted));
+  }
+  // Averages over 300 fits: between-fit spread dominates, sd ≈ 0.002; margins are ~4 sd.
+  CHECK(far_chi2 / reps == Approx(0.155).margin(0.015));
+  CHECK(far_new / reps == Approx(0.05).margin(0.008));
+  CHECK(far_fitted / reps == Approx(0.05).margin(0.008));
+}

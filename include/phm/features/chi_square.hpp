@@ -1,5 +1,6 @@
-// phm::features — the χ² distribution for Mahalanobis thresholds: regularized incomplete
-// gamma functions, cdf and quantile (implemented here; no external special-function library).
+// phm::features — distributions for Mahalanobis thresholds: χ² (regularized incomplete gamma),
+// Beta and F (regularized incomplete beta), cdfs and quantiles, implemented here (no external
+// special-function library).
 #ifndef PHM_FEATURES_CHI_SQUARE_HPP
 #define PHM_FEATURES_CHI_SQUARE_HPP
 
@@ -28,6 +29,20 @@ namespace phm::features {
  * @throws phm::invalid_argument if p is outside [0, 1] or dof is not positive and finite.
  */
 [[nodiscard]] double chi_square_quantile(double p, double dof);
+
+/**
+ * @brief Regularized incomplete beta function I_x(a, b), by the continued fraction of
+ * A&S 26.5.8 (modified Lentz), with the symmetry I_x(a, b) = 1 − I_{1−x}(b, a) where it
+ * converges faster; relative accuracy ≈ 1e-14.
+ * @throws phm::invalid_argument if a, b <= 0 or x ∉ [0, 1].
+ */
+[[nodiscard]] double regularized_beta(double a, double b, double x);
+
+/// Beta(a, b) quantile: the x with I_x(a, b) = p (bisection-safeguarded Newton, like chi_square_quantile).
+[[nodiscard]] double beta_quantile(double p, double a, double b);
+
+/// F(d1, d2) quantile, from the Beta(d1/2, d2/2) quantile q as d2 q / (d1 (1 − q)).
+[[nodiscard]] double f_quantile(double p, double d1, double d2);
 
 }  // namespace phm::features
 

@@ -19,6 +19,18 @@ enum class CovarianceEstimator : std::uint8_t {
   unbiased,            ///< 1/(N − 1) instead of 1/N
 };
 
+/**
+ * @brief Which distribution threshold() takes the quantile of.
+ *
+ * With μ and the unbiased S estimated from n windows in d dimensions (notes/gmm.md §6; Tracy,
+ * Young & Mason 1992):
+ * - `chi_square`: χ²_d — μ, Σ known; the n → ∞ limit of both others (SPEC's choice);
+ * - `hotelling_new`: a new, independent window (Phase II), D²_S ~ d(n+1)(n−1)/(n(n−d)) F(d, n−d);
+ * - `hotelling_fitted`: a window that was part of the fit (Phase I), n D²_S/(n−1)² ~ Beta(d/2, (n−d−1)/2).
+ * The Hotelling forms are rescaled to the model's estimator (D²_ML = n/(n−1) D²_S) and need n > d + 1.
+ */
+enum class ThresholdRule : std::uint8_t { chi_square, hotelling_new, hotelling_fitted };
+
 /// Settings for MahalanobisModel::fit().
 struct MahalanobisOptions {
   /// λ added to every diagonal entry of the covariance [feature unit²] before the Cholesky
@@ -79,8 +91,14 @@ class MahalanobisModel {
   [[nodiscard]] Vector squared_distance(const Eigen::Ref<const Matrix>& X) const;
   /// −log N(x; μ, Σ) = ½ D² + ½ log det(2πΣ) per row: what a one-component GMM's HI (Eq. 3) gives.
   [[nodiscard]] Vector negative_log_likelihood(const Eigen::Ref<const Matrix>& X) const;
-  /// χ²_D quantile at `level` (SPEC: 0.95): D² above it is flagged. @throws if level ∉ (0, 1).
-  [[nodiscard]] double threshold(double level = 0.95) const;
+  /**
+   * @brief D² above which a window is flagged at `level` (SPEC: 0.95, χ²_D: 15.507 for D = 8).
+   * @throws if level ∉ (0, 1), or a Hotelling rule is asked of a model without a known sample
+   *         count (constructed from parameters) or with n <= D + 1.
+   */
+  [[nodiscard]] double threshold(double level = 0.95, ThresholdRule rule = ThresholdRule::chi_square) const;
+  /// The covariance estimator of the fit (maximum likelihood for a model built from parameters).
+  [[nodiscard]] CovarianceEstimator estimator() const noexcept { return estimator_; }
 
   /**
    * @brief The confidence ellipse {x : D²(x) = χ²_2(level)} of coordinates (i, j) for plotting
@@ -94,7 +112,7 @@ class MahalanobisModel {
   [[nodiscard]] EllipseAxes ellipse_axes(double level = 0.95, Index i = 0, Index j = 1) const;
 
   /// {"format": "phm.mahalanobis", "version": 1, "mean", "covariance" (rows), "regularization",
-  ///  "n_samples"}. The stored covariance already includes the regularization.
+  ///  "n_samples", "estimator" ("maximum_likelihood" | "unbiased")}. The stored covariance already includes the regularization.
   [[nodiscard]] nlohmann::json to_json() const;
   /// @throws phm::invalid_argument on a wrong format/version or invalid parameters.
   [[nodiscard]] static MahalanobisModel from_json(const nlohmann::json& j);
@@ -109,6 +127,7 @@ class MahalanobisModel {
   double regularization_ = 0.0;
   bool regularization_raised_ = false;
   Index n_samples_ = 0;
+  CovarianceEstimator estimator_ = CovarianceEstimator::maximum_likelihood;
 };
 
 }  // namespace phm::features

@@ -35,6 +35,24 @@ out["chi2"] = {
                  for a in [0.5, 1.0, 2.5, 4.0, 10.0, 50.0] for x in [0.001, 0.3, 1.0, 3.0, 9.5, 40.0, 80.0]],
 }
 
+# Beta / F distributions and the finite-sample (Hotelling) Mahalanobis thresholds, for D² computed
+# with the unbiased covariance S (notes/gmm.md section 6).
+out["beta"] = {
+    "betainc": [[a, b, x, float(scipy.special.betainc(a, b, x))]
+                for a in [0.5, 1.0, 4.0, 20.0] for b in [0.5, 3.0, 21.0, 496.0] for x in [1e-4, 0.05, 0.3, 0.7, 0.999]],
+    "beta_ppf": [[a, b, p, float(scipy.stats.beta.ppf(p, a, b))]
+                 for a in [0.5, 4.0, 20.0] for b in [0.5, 3.0, 20.5, 495.5] for p in [1e-6, 0.05, 0.5, 0.95, 0.999999]],
+    "f_ppf": [[d1, d2, p, float(scipy.stats.f.ppf(p, d1, d2))]
+              for d1 in [1, 3, 8] for d2 in [2, 5, 42, 992] for p in [0.01, 0.5, 0.95, 0.99]],
+}
+hot = []
+for n, d in [(50, 8), (200, 8), (1000, 8), (30, 3)]:
+    for level in [0.95, 0.99]:
+        new = d * (n + 1) * (n - 1) / (n * (n - d)) * scipy.stats.f.ppf(level, d, n - d)
+        fitted = (n - 1) ** 2 / n * scipy.stats.beta.ppf(level, d / 2, (n - d - 1) / 2)
+        hot.append([n, d, level, float(new), float(fitted)])
+out["hotelling"] = hot
+
 # --- PCA ---------------------------------------------------------------------------------
 n, d = 60, 5
 A = rng.normal(size=(d, d))
