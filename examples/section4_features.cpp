@@ -181,6 +181,9 @@ int run(int argc, char** argv) {
   for (Index k = 0; k < pca.n_components(); ++k) std::printf(" %.3f", pca.explained_variance_ratio()[k]);
   std::printf("\nMahalanobis (8-D, standardized): threshold chi2_8(0.95) = %.4f, regularization %.1e\n", thr,
               md.regularization());
+  std::printf("  finite-sample thresholds for n = %lld: Hotelling new window %.4f, fitted window %.4f\n",
+              static_cast<long long>(md.n_samples()), md.threshold(level, ft::ThresholdRule::hotelling_new),
+              md.threshold(level, ft::ThresholdRule::hotelling_fitted));
   std::printf("  healthy fit set: mean D2 %.3f (8 for a Gaussian), median %.3f vs chi2 median %.3f, "
               "KS distance to chi2_8 %.3f, exceedance %.3f\n",
               fit_check.mean_d2, fit_check.median_d2, fit_check.chi2_median, fit_check.ks_statistic,
