@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <boost/math/distributions/chi_squared.hpp>
 
+#include <cmath>
 #include <string>
 
 namespace phm::health {
@@ -112,6 +113,8 @@ MahalanobisIndicator MahalanobisIndicator::fit(const Eigen::Ref<const Matrix>& X
   const Index N = X_healthy.rows(), d = X_healthy.cols();
   PHM_CHECK(d >= 1 && N >= d + 1, where, "need at least d + 1 = ", d + 1, " healthy rows, got ", N);
   PHM_CHECK(options.ddof == 0 || options.ddof == 1, where, "ddof must be 0 or 1, got ", options.ddof);
+  PHM_CHECK(std::isfinite(options.reg_covar) && options.reg_covar >= 0, where, "reg_covar must be finite and >= 0, got ",
+            options.reg_covar);
   check_all_finite(X_healthy.reshaped(), where, "X_healthy");
   std::optional<features::Standardizer> scaler;
   if (options.standardize) scaler = features::Standardizer::fit(X_healthy);
@@ -120,6 +123,7 @@ MahalanobisIndicator MahalanobisIndicator::fit(const Eigen::Ref<const Matrix>& X
   const Matrix D = Z.rowwise() - mu.transpose();  // centred two-pass covariance
   Matrix S = D.transpose() * D / static_cast<double>(N - options.ddof);
   S = 0.5 * (S + S.transpose());
+  S.diagonal().array() += options.reg_covar;
   return MahalanobisIndicator(mu, S, std::move(scaler));
 }
 

@@ -38,7 +38,9 @@ Vector vec(const nlohmann::json& a) {
 
 TEST_CASE("MahalanobisIndicator: D² equals scikit-learn's EmpiricalCovariance on standardised data",
           "[health][reference]") {
-  const MahalanobisIndicator m = MahalanobisIndicator::fit(matrix(ref()["X"]));
+  MahalanobisOptions mo;
+  mo.reg_covar = 0.0;  // scikit-learn's EmpiricalCovariance is not regularised
+  const MahalanobisIndicator m = MahalanobisIndicator::fit(matrix(ref()["X"]), mo);
   const Vector d2 = m.evaluate(matrix(ref()["Xtest"]));
   const Vector expect = vec(ref()["mahalanobis"]);
   // Same formula, triangular solve here vs pinvh there: rounding of a 3 x 3 problem only.
@@ -53,9 +55,8 @@ TEST_CASE("GmmNllIndicator: with one component it is the affine map ½D² + ½lo
   const Matrix X = matrix(ref()["X"]), Xt = matrix(ref()["Xtest"]);
   GmmNllOptions o;
   o.n_components = 1;
-  o.select.fit.reg_covar = 0.0;
   const GmmNllIndicator g = GmmNllIndicator::fit(X, o);
-  const MahalanobisIndicator m = MahalanobisIndicator::fit(X);
+  const MahalanobisIndicator m = MahalanobisIndicator::fit(X);  // reg 1e-6 on both sides
   const double logdet = std::log((2.0 * std::numbers::pi * m.covariance()).llt().matrixL().toDenseMatrix().diagonal().array().square().prod());
   const Vector expect = 0.5 * m.evaluate(Xt).array() + 0.5 * logdet;
   // EM's one M-step and the direct estimate differ by summation order only.
@@ -171,6 +172,7 @@ TEST_CASE("Indicators: invalid input is rejected with a message", "[health][unit
   constant.col(1).setConstant(3.0);
   MahalanobisOptions raw;
   raw.standardize = false;
+  raw.reg_covar = 0.0;
   CHECK_THROWS_WITH(MahalanobisIndicator::fit(constant, raw), Catch::Contains("positive definite"));
   CHECK_THROWS_AS(MahalanobisIndicator::fit(X.topRows(2)), phm::invalid_argument);
   CHECK_THROWS_AS(indicator_from_json(nlohmann::json::parse(R"({"format":"phm.other","version":1})")),

@@ -86,6 +86,10 @@ struct MahalanobisOptions {
   bool standardize = true;
   /// 0: maximum-likelihood covariance (1/N, scikit-learn EmpiricalCovariance); 1: unbiased.
   int ddof = 0;
+  /// Added to the covariance diagonal, as reg_covar in the GMM (so that a one-component GMM-NLL
+  /// is exactly ½D² + const). Needed for the paper's features: peak_to_peak = max − min makes
+  /// the raw covariance singular.
+  double reg_covar = 1e-6;
 };
 
 /**
