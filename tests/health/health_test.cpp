@@ -62,7 +62,7 @@ TEST_CASE("GmmNllIndicator: with one component it is the affine map ½D² + ½lo
   // EM's one M-step and the direct estimate differ by summation order only.
   CHECK((g.evaluate(Xt) - expect).cwiseAbs().maxCoeff() < 1e-10 * expect.cwiseAbs().maxCoeff());
   const auto back = indicator_from_json(nlohmann::json::parse(g.to_json().dump()));
-  CHECK(back->name() == "gmm_nll");
+  CHECK(std::string(back->name()) == "gmm_nll");
   CHECK((back->evaluate(Xt).array() == g.evaluate(Xt).array()).all());
 }
 
