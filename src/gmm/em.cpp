@@ -282,7 +282,7 @@ void block_stats(const GaussianMixture& m, const ConstRef& X, const Vector& w, I
                  BlockStats& st) {
   const Index d = X.cols(), K = m.n_components();
   const bool full = m.covariance_type() == CovarianceType::full || m.covariance_type() == CovarianceType::tied;
-  detail::block_log_prob(m, X.data(), X.outerStride(), start, B, ws.scratch, ws.lp.data());
+  detail::block_log_prob(m, X.data(), X.outerStride(), start, B, ws.scratch, ws.lp.data(), false, true);
   detail::block_log_sum_exp(ws.lp.data(), B, K, ws.lse.data(), ws.resp.data());
   const auto wb = w.segment(start, B);
   st.ll = wb.dot(ws.lse.head(B));
@@ -299,19 +299,20 @@ void block_stats(const GaussianMixture& m, const ConstRef& X, const Vector& w, I
     auto r = resp.col(k);
     r.array() *= wb.array();
     st.n[k] = r.sum();
-    detail::centre_block(X.data(), X.outerStride(), start, B, d, m.means().data() + k, m.means().outerStride(),
-                         ws.scratch.D.data());
-    const Eigen::Map<const Matrix> D(ws.scratch.D.data(), B, d);
+    // The E-step's centred block of component k: D = x − μ_k.
+    const Eigen::Map<const Matrix> D(ws.scratch.D.data() + k * B * d, B, d);
     st.s.col(k).noalias() = D.transpose() * r;
-    auto rwD = ws.rwD.topRows(B);
+    Eigen::Map<Matrix> rwD(ws.rwD.data(), B, d);
     rwD = D.array().colwise() * r.array();
     if (full) {
-      // Upper triangle by dot products (a GEMM this small spends its time packing), mirrored.
       Matrix& Sk = st.S[static_cast<std::size_t>(k)];
+      // Upper triangle by dot products (a GEMM this small spends its time packing, and
+      // register-tiled rank updates measured slower here), mirrored.
       for (Index j = 0; j < d; ++j)
         for (Index l = j; l < d; ++l) Sk(j, l) = Sk(l, j) = rwD.col(j).dot(D.col(l));
-    } else
+    } else {
       st.S[0].col(k) = (rwD.array() * D.array()).colwise().sum().transpose();
+    }
   }
 }
 
@@ -336,7 +337,7 @@ EmRun run_em(const ConstRef& X, const Vector& w, GaussianMixture start, const Fi
 
   std::vector<Workspace> ws(static_cast<std::size_t>(workers));
   for (auto& x : ws) {
-    x.scratch.ensure(d);
+    x.scratch.ensure(d, K);
     x.lp.resize(detail::block_rows, K);
     x.resp.resize(detail::block_rows, K);
     x.rwD.resize(detail::block_rows, d);

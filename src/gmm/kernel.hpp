@@ -142,30 +142,33 @@ inline void quad_diag(const double* __restrict D, Index B, Index d, const double
 
 /// Scratch buffers of one block evaluation.
 struct BlockScratch {
-  std::vector<double> D, t;
-  void ensure(Index d) {
-    D.resize(static_cast<std::size_t>(block_rows * d));
+  std::vector<double> D, t;  // D: one centred B x d block per component (kept for the M-step)
+  void ensure(Index d, Index K = 1) {
+    D.resize(static_cast<std::size_t>(block_rows * d * K));
     t.resize(static_cast<std::size_t>(block_rows));
   }
 };
 
 /// out(:, k) = log π_k + log N(x; μ_k, Σ_k) (or the squared Mahalanobis distance when
 /// `mahalanobis`) for the rows [start, start+B); out is column-major B x K with leading dim B.
+/// With `keep_centred`, the centred block of component k stays at s.D.data() + k·B·d
+/// (s.ensure(d, K) first); otherwise one buffer is reused.
 inline void block_log_prob(const GaussianMixture& m, const double* X, Index ldx, Index start, Index B,
-                           BlockScratch& s, double* out, bool mahalanobis = false) {
+                           BlockScratch& s, double* out, bool mahalanobis = false, bool keep_centred = false) {
   const Index d = m.n_features(), K = m.n_components();
   const Matrix& means = m.means();
   const auto type = m.covariance_type();
   const Vector& c = m.detail_log_constants();
   for (Index k = 0; k < K; ++k) {
-    centre_block(X, ldx, start, B, d, means.data() + k, means.outerStride(), s.D.data());
+    double* D = s.D.data() + (keep_centred ? k * B * d : 0);
+    centre_block(X, ldx, start, B, d, means.data() + k, means.outerStride(), D);
     double* q = out + k * B;
     if (type == CovarianceType::full || type == CovarianceType::tied) {
       const Matrix& U = m.detail_precision_factors()[type == CovarianceType::tied ? 0 : static_cast<std::size_t>(k)];
-      quad_full(s.D.data(), B, d, U, s.t.data(), q);
+      quad_full(D, B, d, U, s.t.data(), q);
     } else {
       const Matrix& p = m.detail_inverse_sd();
-      quad_diag(s.D.data(), B, d, p.data() + k, p.outerStride(), q);
+      quad_diag(D, B, d, p.data() + k, p.outerStride(), q);
     }
     if (!mahalanobis) {
       const double ck = c[k];
