@@ -85,8 +85,26 @@ struct TrainArgs {
   double validation_fraction = 0.15;
   double clip = 1.0;
   bool standardize = false;
+  bool single = false;
   bool quiet = false;
 };
+
+// Initialise (or load), train and serialise a model in precision Scalar.
+template <class Scalar>
+nlohmann::json fit(const TrainArgs& a, const lstm::SequenceSet& train_set, const lstm::SequenceSet& val_set,
+                   const lstm::TrainOptions& opt, lstm::TrainResult& result) {
+  lstm::Model<Scalar> model;
+  if (!a.init.empty()) {
+    model = lstm::load<Scalar>(a.init);
+    PHM_CHECK(model.config().input_size == train_set.feature_count(), "phm lstm train", "--init model expects ",
+              model.config().input_size, " features but ", a.in, " has ", train_set.feature_count());
+  } else {
+    model = lstm::Model<Scalar>({.input_size = train_set.feature_count(), .hidden_size = a.hidden, .num_layers = a.layers},
+                                a.init_seed);
+  }
+  result = lstm::train(model, train_set, val_set, opt);
+  return lstm::to_json(model);
+}
 
 void run_train(const TrainArgs& a) {
   phm::cli::Progress progress(a.quiet);
@@ -132,15 +150,6 @@ void run_train(const TrainArgs& a) {
     val_set = rescale(val_set);
   }
 
-  lstm::Model<double> model;
-  if (!a.init.empty()) {
-    model = lstm::load<double>(a.init);
-    PHM_CHECK(model.config().input_size == train_set.feature_count(), "phm lstm train", "--init model expects ",
-              model.config().input_size, " features but ", a.in, " has ", train_set.feature_count());
-  } else {
-    model = lstm::Model<double>({.input_size = train_set.feature_count(), .hidden_size = a.hidden, .num_layers = a.layers},
-                                a.init_seed);
-  }
   lstm::TrainOptions opt;
   opt.max_epochs = a.epochs;
   opt.batch_size = a.batch;
@@ -150,10 +159,10 @@ void run_train(const TrainArgs& a) {
   opt.patience = a.patience;
   opt.clip_norm = a.clip;
   opt.on_epoch = [&](const lstm::EpochReport& r) { progress("lstm train", r.epoch, a.epochs); };
-  const auto result = lstm::train(model, train_set, val_set, opt);
+  lstm::TrainResult result;
+  auto doc = a.single ? fit<float>(a, train_set, val_set, opt, result) : fit<double>(a, train_set, val_set, opt, result);
   if (!a.quiet && result.history.size() < a.epochs) progress("lstm train", a.epochs, a.epochs);
 
-  auto doc = lstm::to_json(model);
   if (scaler) doc["standardizer"] = scaler->to_json();
   doc["features"] = data.features;
   phm::io::write_json(a.out, doc);
@@ -245,6 +254,7 @@ void setup_lstm(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   tr->add_option("--clip", args->clip, "global gradient-norm clipping (0: off)")->capture_default_str();
   tr->add_flag("--standardize", args->standardize, "z-score features with the training frames' statistics (stored)");
+  tr->add_flag("--float", args->single, "train in single precision (about 2x faster; weights saved as doubles)");
   tr->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
   tr->callback([args] { run_train(*args); });
 
