@@ -1,11 +1,13 @@
 // Paper §6: continuous Normalized-RUL from CWT scalogram frames with an LSTM (Fig. 8).
 //
-//   build/examples/section6_cwt_lstm [output_dir] [--double]
+//   build/examples/section6_cwt_lstm [output_dir] [--double] [--seed N] [--write-sequences]
 //
-// Stages §3–§5 and the CWT frames come from phm::pipeline (the reference scenario of SPEC.md:
-// modes M0–M9, 20 s at 1 kHz, α noise σ = 1, GMM-NLL health indicator, Normalized-RUL per
-// window, analytic Morlet CWT 2–400 Hz, 8 voices per octave, one frame of mean log(1 + |W|) per
-// 0.1 s window). The §6 stage is written out here with phm::lstm, step by step:
+// The inputs are built with the modules of the earlier sections, on SPEC's reference scenario:
+// phm::dynamics (modes M0–M9, 20 s at 1 kHz, transient 1 s dropped, α noise σ = 1, seed 42),
+// phm::features (8 time-domain features per 100-sample window), phm::health (GMM-NLL health
+// indicator, K by BIC, fitted on M0–M2; Normalized-RUL per window, Eq. 5–6) and phm::cwt
+// (analytic Morlet, 2–400 Hz, 8 voices per octave, one frame of mean log(1 + |W|) per window,
+// over each mode's whole kept signal). The §6 stage is then, step by step, with phm::lstm:
 //   1. sequences of 10 consecutive frames per mode, target = median per-window Normalized-RUL;
 //   2. chronological split per mode: first 70 % (its last 15 % validation), last 30 % test;
 //   3. LSTM(F, 32) + dense(1) + sigmoid, MSE, Adam 1e-3, batch 32, ≤ 60 epochs, clip 1.0,
@@ -14,12 +16,18 @@
 //      mode-level Normalized-RUL.
 // Writes to output_dir (default section6_output): section6_predictions.csv (mode, sequence start
 // time, split, target, prediction), section6_history.csv, section6_lstm.json (PyTorch state_dict
-// names), section6_summary.json and section6_fig8_rul.png (if gnuplot is installed).
+// names), section6_summary.json and section6_fig8_rul.png (if gnuplot is installed); with
+// --write-sequences also section6_sequences.csv (the `phm lstm` sequence layout, with the split
+// column; ~20 MB) so that other trainers (bench/peers/lstm_section6_peer.py) see the same data.
+// --seed N changes the initialisation and shuffling seeds (default 42).
 #include "common/gnuplot.hpp"
 
 #include <phm/io.hpp>
 #include <phm/lstm.hpp>
-#include <phm/pipeline.hpp>
+#include <phm/cwt.hpp>
+#include <phm/dynamics.hpp>
+#include <phm/features.hpp>
+#include <phm/health.hpp>
 #include <phm/prognostics.hpp>
 
 #include <chrono>
@@ -40,6 +48,78 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// One mode through §3–§5 and the CWT.
+struct Mode {
+  std::string name;
+  double t_first = 0;   // time of the first kept sample [s]
+  phm::Matrix frames;   // windows x scales
+  Vector rul;           // per-window Normalized-RUL (Eq. 5)
+  double mode_rul = 0;  // Eq. 5 of the mode's median HI (§5's mode-level value)
+};
+
+std::vector<Mode> sections_3_to_5(double& cwt_seconds) {
+  namespace dyn = phm::dynamics;
+  const dyn::Config sim{};  // SPEC reference scenario
+  std::fprintf(stderr, "[simulate] M0-M9 ...\n");
+  const auto records = dyn::run_scenario(sim.drivetrain, sim.modes, sim.scenario);
+  const phm::features::WindowOptions windows{};  // 100 samples, hop 100
+  const auto feature_set = phm::features::FeatureSet::paper();
+  std::vector<phm::features::FeatureMatrix> feats;
+  Index healthy_rows = 0;
+  for (const auto& r : records) {
+    feats.push_back(phm::features::extract(r.alpha, windows, feature_set));
+    if (r.healthy) healthy_rows += feats.back().values.rows();
+  }
+  phm::Matrix healthy(healthy_rows, feats.front().values.cols());
+  Index row = 0;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (!records[k].healthy) continue;
+    healthy.middleRows(row, feats[k].values.rows()) = feats[k].values;
+    row += feats[k].values.rows();
+  }
+  std::fprintf(stderr, "[health] GMM-NLL indicator on %td healthy windows ...\n", static_cast<std::ptrdiff_t>(healthy_rows));
+  phm::health::GmmNllOptions gopt;  // standardize, K by BIC over 1..8, 5 restarts, reg 1e-6, seed 42
+  gopt.standardize = true;
+  gopt.n_components = 0;
+  const auto indicator = phm::health::GmmNllIndicator::fit(healthy, gopt);
+  std::vector<Vector> hi;
+  Index healthy_hi = 0;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    hi.push_back(indicator.evaluate(feats[k].values));
+    if (records[k].healthy) healthy_hi += hi.back().size();
+  }
+  Vector hh(healthy_hi);
+  row = 0;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (!records[k].healthy) continue;
+    hh.segment(row, hi[k].size()) = hi[k];
+    row += hi[k].size();
+  }
+  const auto reference = phm::health::HealthReference::from_healthy(hh, 7.0);  // HI_F = HI_H + 7 sigma_H
+
+  std::fprintf(stderr, "[cwt] frames ...\n");
+  const auto c0 = std::chrono::steady_clock::now();
+  phm::cwt::CwtOptions copt{};
+  copt.sampling_rate = sim.scenario.sample_rate;
+  std::vector<Mode> modes;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const auto& r = records[k];
+    const Index n = r.alpha.size() - windows.offset;
+    const auto transform = phm::cwt::Cwt<double>::from_frequency_range(n, 2.0, 400.0, 8, copt);
+    const auto frames = transform.frames(r.alpha.tail(n), {.window_length = windows.length, .hop = windows.hop});
+    Mode m;
+    m.name = r.name;
+    m.t_first = r.t.size() > 0 ? r.t[0] : 0.0;
+    const Index rows = std::min(frames.values.rows(), static_cast<Index>(hi[k].size()));
+    m.frames = frames.values.topRows(rows);
+    m.rul = reference.normalized_rul(hi[k]).head(rows);
+    m.mode_rul = reference.normalized_rul(phm::health::median(hi[k]));
+    modes.push_back(std::move(m));
+  }
+  cwt_seconds = seconds_since(c0);
+  return modes;
+}
+
 struct Outcome {
   lstm::TrainResult training;
   Vector predicted;  // every sequence, in set order
@@ -47,9 +127,10 @@ struct Outcome {
 };
 
 template <class Scalar>
-Outcome fit_and_predict(const lstm::SequenceSet& all, const lstm::Split& split) {
-  lstm::Model<Scalar> model({.input_size = all.feature_count(), .hidden_size = 32, .num_layers = 1}, 42);
-  lstm::TrainOptions options;  // SPEC defaults: batch 32, <= 60 epochs, Adam 1e-3, clip 1.0, seed 42
+Outcome fit_and_predict(const lstm::SequenceSet& all, const lstm::Split& split, std::uint64_t seed) {
+  lstm::Model<Scalar> model({.input_size = all.feature_count(), .hidden_size = 32, .num_layers = 1}, seed);
+  lstm::TrainOptions options;  // SPEC defaults: batch 32, <= 60 epochs, Adam 1e-3, clip 1.0, patience 10
+  options.seed = seed;
   options.on_epoch = [](const lstm::EpochReport& e) {
     std::fprintf(stderr, "\r[lstm] epoch %2zu  train %.5f  validation %.5f%s", e.epoch, e.train_loss,
                  e.validation_loss, e.improved ? " *" : "  ");
@@ -62,35 +143,61 @@ Outcome fit_and_predict(const lstm::SequenceSet& all, const lstm::Split& split) 
   return out;
 }
 
-int run(const std::filesystem::path& out, bool use_double) {
+void write_sequences(const std::filesystem::path& path, const lstm::SequenceSet& all, const std::vector<int>& role) {
+  std::string text = "sequence,group,target,split";
+  for (Index j = 0; j < all.feature_count(); ++j) {
+    text.append(",f");
+    text.append(std::to_string(j));
+  }
+  text.push_back('\n');
+  const char* names[] = {"train", "validation", "test"};
+  for (Index n = 0; n < all.size(); ++n) {
+    const auto frames = all.frames(n);
+    std::string head = std::to_string(n);
+    head.push_back(',');
+    head.append(std::to_string(all.group(n)));
+    head.push_back(',');
+    head.append(phm::io::format_number(all.target(n)));
+    head.push_back(',');
+    head.append(names[role[static_cast<std::size_t>(n)]]);
+    for (Index t = 0; t < frames.rows(); ++t) {
+      text.append(head);
+      for (Index j = 0; j < frames.cols(); ++j) {
+        text.push_back(',');
+        text.append(phm::io::format_number(frames(t, j)));
+      }
+      text.push_back('\n');
+    }
+  }
+  phm::io::write_file_atomic(path, text);
+}
+
+int run(const std::filesystem::path& out, bool use_double, std::uint64_t seed, bool dump) {
   std::filesystem::create_directories(out);
-  auto config = phm::pipeline::paper_config();
-  config.run_lstm = false;  // §3–§5 and the CWT frames only; §6 is below
-  std::fprintf(stderr, "[pipeline] simulating M0-M9, features, GMM health indicator, CWT frames ...\n");
-  const auto res = phm::pipeline::run(config);
-  std::fprintf(stderr, "[pipeline] simulate %.2f s, features %.2f s, gmm+health %.2f s, cwt %.2f s\n",
-               res.times.simulate, res.times.features, res.times.gmm_health, res.times.cwt);
+  double cwt_seconds = 0;
+  const auto res_modes = sections_3_to_5(cwt_seconds);
 
   // 1. Sequences, mode by mode (group = mode index).
   const auto t0 = std::chrono::steady_clock::now();
   const lstm::SequenceOptions seq_options{};  // 10 frames, stride 1, median target
   lstm::SequenceSet all;
   std::vector<Index> first_of_mode;
-  for (std::size_t k = 0; k < res.modes.size(); ++k) {
-    const auto& m = res.modes[k];
+  for (std::size_t k = 0; k < res_modes.size(); ++k) {
+    const auto& m = res_modes[k];
     first_of_mode.push_back(all.size());
-    all.append(lstm::make_sequences(m.frames, m.rul_gmm.head(m.frames.rows()), seq_options, static_cast<int>(k)));
+    all.append(lstm::make_sequences(m.frames, m.rul, seq_options, static_cast<int>(k)));
   }
   first_of_mode.push_back(all.size());
   // 2. Chronological split within every mode.
   const auto split = lstm::chronological_split(all);
   // 3.-4. Train and predict.
-  const Outcome o = use_double ? fit_and_predict<double>(all, split) : fit_and_predict<float>(all, split);
+  const Outcome o = use_double ? fit_and_predict<double>(all, split, seed) : fit_and_predict<float>(all, split, seed);
   const double lstm_seconds = seconds_since(t0);
 
   std::vector<int> role(static_cast<std::size_t>(all.size()), 0);
   for (const Index i : split.validation) role[static_cast<std::size_t>(i)] = 1;
   for (const Index i : split.test) role[static_cast<std::size_t>(i)] = 2;
+  if (dump) write_sequences(out / "section6_sequences.csv", all, role);
   Vector test_pred(static_cast<Index>(split.test.size())), test_true(test_pred.size());
   for (std::size_t j = 0; j < split.test.size(); ++j) {
     test_pred[static_cast<Index>(j)] = o.predicted[split.test[j]];
@@ -101,7 +208,6 @@ int run(const std::filesystem::path& out, bool use_double) {
 
   // Tables and the Fig. 8 panels.
   const double window_seconds = 0.1;  // 100 samples at 1 kHz (SPEC)
-  const double t_first = res.modes.front().t.size() > 0 ? res.modes.front().t[0] : 0.0;
   phm::io::Table table;
   std::vector<std::string> mode_col, split_col;
   Vector start(all.size()), target(all.size());
@@ -109,8 +215,8 @@ int run(const std::filesystem::path& out, bool use_double) {
   nlohmann::json modes = nlohmann::json::array();
   std::printf("%-4s %10s %14s %14s %14s %12s\n", "mode", "sequences", "§5 mode RUL", "median target",
               "median pred.", "test median");
-  for (std::size_t k = 0; k < res.modes.size(); ++k) {
-    const auto& m = res.modes[k];
+  for (std::size_t k = 0; k < res_modes.size(); ++k) {
+    const auto& m = res_modes[k];
     const Index first = first_of_mode[k], count = first_of_mode[k + 1] - first;
     phm::plot::Series tgt{"target (median Normalized-RUL of the 10 windows)", {}, {}, "lines lw 2 lc rgb 'black'"};
     phm::plot::Series fit{"prediction (train/validation)", {}, {}, "points pt 7 ps 0.4 lc rgb 'blue'"};
@@ -118,7 +224,7 @@ int run(const std::filesystem::path& out, bool use_double) {
     std::vector<double> test_values;
     for (Index i = 0; i < count; ++i) {
       const Index n = first + i;
-      const double t = t_first + static_cast<double>(i) * window_seconds;  // start of the sequence [s]
+      const double t = m.t_first + static_cast<double>(i) * window_seconds;  // start of the sequence [s]
       mode_col.push_back(m.name);
       split_col.push_back(role[static_cast<std::size_t>(n)] == 0 ? "train"
                           : role[static_cast<std::size_t>(n)] == 1 ? "validation"
@@ -137,20 +243,20 @@ int run(const std::filesystem::path& out, bool use_double) {
     const double med_test = phm::health::median(
         Eigen::Map<const Vector>(test_values.data(), static_cast<Index>(test_values.size())));
     std::printf("%-4s %10td %14.3f %14.3f %14.3f %12.3f\n", m.name.c_str(), static_cast<std::ptrdiff_t>(count),
-                m.mode_rul_gmm, med_target, med_pred, med_test);
+                m.mode_rul, med_target, med_pred, med_test);
     modes.push_back({{"mode", m.name},
-                     {"mode_rul_section5", m.mode_rul_gmm},
+                     {"mode_rul_section5", m.mode_rul},
                      {"median_target", med_target},
                      {"median_prediction", med_pred},
                      {"median_test_prediction", med_test}});
     panels.push_back(phm::plot::Figure{m.name + ": predicted vs target Normalized-RUL", "time [s]", "Normalized-RUL",
-                                       {tgt, fit, tst}, false, "set yrange [-0.05:1.05]; set key bottom left"});
+                                       {tgt, fit, tst}, false, "set yrange [-0.05:1.05]; set key inside bottom left font ',8'"});
   }
   std::printf("test RMSE %.4f, test MAE %.4f over %zu test sequences (%zu train, %zu validation)\n", rmse, mae,
               split.test.size(), split.train.size(), split.validation.size());
   std::printf("LSTM stage (%s): %zu epochs, best epoch %zu, %.2f s (CWT frames before it: %.2f s)\n",
               use_double ? "double" : "float", o.training.history.size(), o.training.best_epoch, lstm_seconds,
-              res.times.cwt);
+              cwt_seconds);
 
   table.add_column("mode", mode_col);
   table.add_column("start_s", start);
@@ -179,8 +285,9 @@ int run(const std::filesystem::path& out, bool use_double) {
                        {"best_epoch", o.training.best_epoch},
                        {"best_validation_loss", o.training.best_validation_loss},
                        {"precision", use_double ? "double" : "float"},
+                       {"seed", seed},
                        {"seconds_lstm", lstm_seconds},
-                       {"seconds_cwt", res.times.cwt},
+                       {"seconds_cwt", cwt_seconds},
                        {"modes", modes}});
   std::string error;
   if (!phm::plot::render_png(panels, out / "section6_fig8_rul.png", 1000, 300, &error))
@@ -194,12 +301,15 @@ int run(const std::filesystem::path& out, bool use_double) {
 int main(int argc, char** argv) {
   try {
     std::filesystem::path out = "section6_output";
-    bool use_double = false;
+    bool use_double = false, dump = false;
+    std::uint64_t seed = 42;
     for (int i = 1; i < argc; ++i) {
       if (std::strcmp(argv[i], "--double") == 0) use_double = true;
+      else if (std::strcmp(argv[i], "--write-sequences") == 0) dump = true;
+      else if (std::strcmp(argv[i], "--seed") == 0 && i + 1 < argc) seed = std::stoull(argv[++i]);
       else out = argv[i];
     }
-    return run(out, use_double);
+    return run(out, use_double, seed, dump);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "section6_cwt_lstm: error: %s\n", e.what());
     return 1;
