@@ -14,80 +14,25 @@ using nlohmann::json;
 namespace {
 
 std::string type_of(const json& j) { return j.is_null() ? "null" : j.type_name(); }
-std::string shown(const json& j) {
-  std::string s = j.dump();
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+std::string shown(const json& j) { return io::JsonReader::shown(j); }
+
+/// The shared configuration reader (unknown keys rejected, key named in every message).
+using Reader = io::JsonReader;
+
+/// An optional array of [x, y] pairs (a time table).
+TimeTable read_table(Reader& r, const char* key, TimeTable fallback) {
+  const json* v = r.find(key);
+  if (!v) return fallback;
+  if (!v->is_array()) phm::detail::raise<invalid_argument>(r.at(key), ": must be an array of [x, y] pairs, got ", shown(*v));
+  TimeTable t;
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    const json& row = (*v)[i];
+    if (!row.is_array() || row.size() != 2 || !row[0].is_number() || !row[1].is_number())
+      phm::detail::raise<invalid_argument>(r.at(key), "[", i, "]: must be a pair of numbers [x, y], got ", shown(row));
+    t.push_back({row[0].get<double>(), row[1].get<double>()});
+  }
+  return t;
 }
-
-/// Reads the keys of one JSON object, remembering which ones exist so that finish() can
-/// reject the rest.
-class Reader {
- public:
-  Reader(const json& j, std::string path) : j_(j), path_(std::move(path)) {
-    if (!j.is_object()) phm::detail::raise<invalid_argument>(path_, ": must be a JSON object, got ", type_of(j), " ", shown(j));
-  }
-  [[nodiscard]] std::string at(std::string_view key) const { return path_ + "." + std::string(key); }
-
-  const json* find(const char* key) {
-    known_.insert(key);
-    const auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  double number(const char* key, double fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_number()) phm::detail::raise<invalid_argument>(at(key), ": must be a number, got ", shown(*v));
-    const double x = v->get<double>();
-    if (!std::isfinite(x)) phm::detail::raise<invalid_argument>(at(key), ": must be finite, got ", x);
-    return x;
-  }
-  bool boolean(const char* key, bool fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_boolean()) phm::detail::raise<invalid_argument>(at(key), ": must be true or false, got ", shown(*v));
-    return v->get<bool>();
-  }
-  std::string text(const char* key, std::string fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_string()) phm::detail::raise<invalid_argument>(at(key), ": must be a string, got ", shown(*v));
-    return v->get<std::string>();
-  }
-  std::uint64_t unsigned_integer(const char* key, std::uint64_t fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_number_unsigned() && !(v->is_number_integer() && v->get<std::int64_t>() >= 0))
-      phm::detail::raise<invalid_argument>(at(key), ": must be a non-negative integer, got ", shown(*v));
-    return v->get<std::uint64_t>();
-  }
-  TimeTable table(const char* key, TimeTable fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_array()) phm::detail::raise<invalid_argument>(at(key), ": must be an array of [x, y] pairs, got ", shown(*v));
-    TimeTable t;
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const json& r = (*v)[i];
-      if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number())
-        phm::detail::raise<invalid_argument>(at(key), "[", i, "]: must be a pair of numbers [x, y], got ", shown(r));
-      t.push_back({r[0].get<double>(), r[1].get<double>()});
-    }
-    return t;
-  }
-  /// Reject keys that were never asked for.
-  void finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (known_.count(it.key())) continue;
-      std::string list;
-      for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
-      phm::detail::raise<invalid_argument>(at(it.key()), ": unknown key (known keys: ", list, ")");
-    }
-  }
-
- private:
-  const json& j_;
-  std::string path_;
-  std::set<std::string> known_;
-};
 
 json table_json(const TimeTable& t) {
   json a = json::array();
@@ -152,7 +97,7 @@ Disturbance disturbance_read(const json& j, const std::string& path) {
   d.initial_amplitude = r.number("A0", d.initial_amplitude);
   d.growth_rate = r.number("k", d.growth_rate);
   d.start_time = r.number("t0", d.start_time);
-  d.schedule = r.table("schedule", {});
+  d.schedule = read_table(r, "schedule", {});
   r.finish();
   validate(d, path);
   return d;
@@ -206,12 +151,12 @@ Drivetrain drivetrain_from_json(const json& j, std::string_view path_view) {
   p.rigid = r.boolean("rigid", p.rigid);
   if (const json* f = r.find("friction")) {
     Reader fr(*f, r.at("friction"));
-    p.friction.tau_pos = fr.table("tau_pos", p.friction.tau_pos);
+    p.friction.tau_pos = read_table(fr, "tau_pos", p.friction.tau_pos);
     p.friction.peak = fr.number("peak", p.friction.peak);
     static constexpr std::array laws{FrictionLaw::stick_slip, FrictionLaw::regularized};
     p.friction.law = parse_enum(fr.text("law", "stick_slip"), laws, fr.at("law"));
     p.friction.regularization_speed = fr.number("regularization_speed", p.friction.regularization_speed);
-    p.friction.tau_scale = fr.table("tau_scale", {});
+    p.friction.tau_scale = read_table(fr, "tau_scale", {});
     fr.finish();
   }
   if (const json* d = r.find("drive")) {
@@ -266,7 +211,7 @@ Mode mode_from_json(const json& j, std::string_view path_view) {
   m.name = r.text("name", "");
   m.healthy = r.boolean("healthy", false);
   m.bearing_tau = r.number("bearing_tau", m.bearing_tau);
-  m.bearing_tau_schedule = r.table("bearing_tau_schedule", {});
+  m.bearing_tau_schedule = read_table(r, "bearing_tau_schedule", {});
   if (const json* d = r.find("disturbance")) m.disturbance = disturbance_read(*d, r.at("disturbance"));
   m.drive_scale = r.number("drive_scale", m.drive_scale);
   m.ripple_amplitude = r.number("ripple_amplitude", m.ripple_amplitude);
@@ -337,8 +282,8 @@ ScenarioOptions scenario_from_json(const json& j, std::string_view path_view) {
   o.transient = r.number("transient", o.transient);
   o.alpha_noise = r.number("alpha_noise", o.alpha_noise);
   o.friction_jitter = r.number("friction_jitter", o.friction_jitter);
-  o.seed = r.unsigned_integer("seed", o.seed);
-  const std::uint64_t threads = r.unsigned_integer("threads", o.threads);
+  o.seed = r.seed("seed", o.seed);
+  const std::uint64_t threads = r.seed("threads", o.threads);
   if (threads > 4096) phm::detail::raise<invalid_argument>(r.at("threads"), ": must be at most 4096, got ", threads);
   o.threads = static_cast<unsigned>(threads);
   if (const json* ij = r.find("integrator")) {
@@ -349,7 +294,7 @@ ScenarioOptions scenario_from_json(const json& j, std::string_view path_view) {
     i.max_step = ir.number("max_step", i.max_step);
     i.initial_step = ir.number("initial_step", i.initial_step);
     i.event_tol = ir.number("event_tol", i.event_tol);
-    i.max_steps = ir.unsigned_integer("max_steps", i.max_steps);
+    i.max_steps = ir.seed("max_steps", i.max_steps);
     i.fixed_step = ir.number("fixed_step", i.fixed_step);
     ir.finish();
   }
