@@ -4,7 +4,6 @@
 #include <phm/io.hpp>
 
 #include <Eigen/Cholesky>
-#include <boost/math/distributions/chi_squared.hpp>
 
 #include <cmath>
 #include <string>
@@ -88,23 +87,10 @@ GmmNllIndicator GmmNllIndicator::from_json(const nlohmann::json& doc) {
 // ---- Mahalanobis ----------------------------------------------------------------------
 
 MahalanobisIndicator::MahalanobisIndicator(Vector mean, Matrix covariance, std::optional<features::Standardizer> scaler)
-    : HealthIndicator(std::move(scaler)), mean_(std::move(mean)), covariance_(std::move(covariance)) {
+    : HealthIndicator(std::move(scaler)), model_(std::move(mean), std::move(covariance)) {
   constexpr const char* where = "phm::health::MahalanobisIndicator";
-  const Index d = mean_.size();
-  PHM_CHECK(d >= 1, where, "mean must not be empty");
-  PHM_CHECK(covariance_.rows() == d && covariance_.cols() == d, where, "covariance must be ", d, " x ", d, ", got ",
-            covariance_.rows(), " x ", covariance_.cols());
-  check_all_finite(mean_, where, "mean");
-  check_all_finite(covariance_.reshaped(), where, "covariance");
-  PHM_CHECK(!scaler_ || scaler_->dimension() == d, where, "the standardizer has ", scaler_ ? scaler_->dimension() : 0,
-            " features but the mean has ", d);
-  Eigen::LLT<Matrix> llt(covariance_);
-  bool ok = llt.info() == Eigen::Success;
-  if (ok) {
-    chol_ = llt.matrixL();
-    for (Index j = 0; j < d; ++j) ok = ok && chol_(j, j) > 1e-150;
-  }
-  PHM_CHECK(ok, where, "the covariance is not positive definite (a constant or collinear feature in the healthy data?)");
+  PHM_CHECK(!scaler_ || scaler_->dimension() == model_.dimension(), where, "the standardizer has ",
+            scaler_ ? scaler_->dimension() : 0, " features but the mean has ", model_.dimension());
 }
 
 MahalanobisIndicator MahalanobisIndicator::fit(const Eigen::Ref<const Matrix>& X_healthy,
@@ -128,29 +114,27 @@ MahalanobisIndicator MahalanobisIndicator::fit(const Eigen::Ref<const Matrix>& X
 }
 
 Vector MahalanobisIndicator::evaluate(const Eigen::Ref<const Matrix>& X) const {
-  const Matrix Z = prepare(X, "phm::health::MahalanobisIndicator::evaluate");
-  Matrix Dt = (Z.rowwise() - mean_.transpose()).transpose();  // d x N
-  chol_.triangularView<Eigen::Lower>().solveInPlace(Dt);       // L⁻¹(z − μ), never an inverse
-  return Dt.colwise().squaredNorm().transpose();
+  return model_.squared_distance(prepare(X, "phm::health::MahalanobisIndicator::evaluate"));
 }
 
 double MahalanobisIndicator::chi2_threshold(double p) const {
   PHM_CHECK(p > 0 && p < 1, "phm::health::MahalanobisIndicator::chi2_threshold", "p must lie in (0, 1), got ", p);
-  const boost::math::chi_squared dist(static_cast<double>(mean_.size()));
-  return boost::math::quantile(dist, p);
+  return model_.threshold(p);
 }
 
 nlohmann::json MahalanobisIndicator::to_json() const {
+  const Vector& mean = model_.mean();
+  const Matrix& covariance = model_.covariance();
   nlohmann::json cov = nlohmann::json::array();
-  for (Index i = 0; i < covariance_.rows(); ++i) {
+  for (Index i = 0; i < covariance.rows(); ++i) {
     nlohmann::json row = nlohmann::json::array();
-    for (Index j = 0; j < covariance_.cols(); ++j) row.push_back(covariance_(i, j));
+    for (Index j = 0; j < covariance.cols(); ++j) row.push_back(covariance(i, j));
     cov.push_back(std::move(row));
   }
   return {{"format", "phm.health.mahalanobis"},
           {"version", 1},
           {"standardizer", scaler_json(scaler_)},
-          {"location_", std::vector<double>(mean_.data(), mean_.data() + mean_.size())},
+          {"location_", std::vector<double>(mean.data(), mean.data() + mean.size())},
           {"covariance_", cov}};
 }
 

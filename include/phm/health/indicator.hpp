@@ -4,6 +4,7 @@
 #define PHM_HEALTH_INDICATOR_HPP
 
 #include <phm/core.hpp>
+#include <phm/features/mahalanobis.hpp>
 #include <phm/features/standardizer.hpp>
 #include <phm/gmm.hpp>
 
@@ -107,19 +108,19 @@ class MahalanobisIndicator final : public HealthIndicator {
 
   [[nodiscard]] std::string_view name() const noexcept override { return "mahalanobis"; }
   [[nodiscard]] Vector evaluate(const Eigen::Ref<const Matrix>& X) const override;
-  [[nodiscard]] Index n_features() const noexcept override { return mean_.size(); }
+  [[nodiscard]] Index n_features() const noexcept override { return model_.dimension(); }
   [[nodiscard]] nlohmann::json to_json() const override;
   [[nodiscard]] static MahalanobisIndicator from_json(const nlohmann::json& doc);
 
-  [[nodiscard]] const Vector& mean() const noexcept { return mean_; }
-  [[nodiscard]] const Matrix& covariance() const noexcept { return covariance_; }
+  [[nodiscard]] const Vector& mean() const noexcept { return model_.mean(); }
+  [[nodiscard]] const Matrix& covariance() const noexcept { return model_.covariance(); }
+  /// The one-Gaussian model of §4 that computes D² and the χ² threshold.
+  [[nodiscard]] const features::MahalanobisModel& model() const noexcept { return model_; }
   /// χ²(d) quantile: the D² threshold with false-alarm rate 1 − p for known μ, Σ (SPEC: p = 0.95).
   [[nodiscard]] double chi2_threshold(double p = 0.95) const;
 
  private:
-  Vector mean_;
-  Matrix covariance_;
-  Matrix chol_;  // lower L
+  features::MahalanobisModel model_;  // D² and χ² from phm::features, one implementation of §4's baseline
 };
 
 /// Either indicator from its JSON document (dispatch on "format").
