@@ -218,3 +218,28 @@ TEST_CASE("chronological_split: per group, first 70 % (last 15 % of it validatio
   REQUIRE(sub.group(35) == 1);
   REQUIRE_THROWS_AS(lstm::chronological_split(set, {.train_fraction = 1.5}), phm::invalid_argument);
 }
+
+TEST_CASE("train: ragged sequences and 2 layers train, and cast() keeps predictions", "[lstm][property]") {
+  // Lengths 3..8 in one set: batches are masked. The target depends on each sequence's own last
+  // frame, which the head only sees through the masked state carry (exactness of the masking is
+  // checked against torch's pack_padded_sequence and by finite differences in model_test.cpp).
+  phm::Rng rng(17);
+  lstm::SequenceSet train(2), val(2);
+  for (int k = 0; k < 320; ++k) {
+    const Index T = 3 + static_cast<Index>(phm::uniform_index(rng, 6));
+    Matrix frames(T, 2);
+    for (Index i = 0; i < frames.size(); ++i) frames.data()[i] = phm::standard_normal(rng);
+    const double y = 1.0 / (1.0 + std::exp(-2.0 * frames(T - 1, 0)));
+    (k < 256 ? train : val).add(frames, y);
+  }
+  const double baseline = (val.targets().array() - val.targets().mean()).square().mean();
+  lstm::Model<double> model({.input_size = 2, .hidden_size = 8, .num_layers = 2}, 4);
+  lstm::TrainOptions opt;
+  opt.max_epochs = 40;
+  opt.adam.learning_rate = 1e-2;
+  const auto r = lstm::train(model, train, val, opt);
+  REQUIRE(r.best_validation_loss < 0.1 * baseline);  // explains > 90 % of the variance
+  // float copy: same predictions to single precision (|y| <= 1, ~1e-6 rounding through 2 layers).
+  const Vector yd = model.predict(val), yf = model.cast<float>().predict(val);
+  REQUIRE((yd - yf).cwiseAbs().maxCoeff() < 1e-5);
+}
