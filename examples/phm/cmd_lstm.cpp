@@ -12,9 +12,13 @@
 #include <phm/features/standardizer.hpp>
 #include <phm/io.hpp>
 #include <phm/lstm.hpp>
+#include <phm/pipeline.hpp>
+#include <phm/prognostics.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,7 +76,7 @@ SequenceCsv read_sequences(const std::string& path, bool need_target) {
 }
 
 struct TrainArgs {
-  std::string in, out, history, init;
+  std::string in, config, out, history, init;
   std::size_t epochs = 60;
   Index batch = 32;
   double lr = 1e-3;
@@ -106,11 +110,38 @@ nlohmann::json fit(const TrainArgs& a, const lstm::SequenceSet& train_set, const
   return lstm::to_json(model);
 }
 
+// Sequences straight from a pipeline configuration: §3–§5 and the CWT frames by phm::pipeline,
+// then the configuration's sequence and split options; the split column marks train/validation/test.
+SequenceCsv sequences_from_config(const std::string& path, const phm::cli::Progress& progress) {
+  auto config = phm::pipeline::config_from_json(phm::io::read_json(path));
+  config.run_lstm = false;
+  const auto res = phm::pipeline::run(config, [&](std::string_view stage, std::size_t done, std::size_t total) {
+    progress(stage, done, total);
+  });
+  SequenceCsv out;
+  out.has_target = out.has_group = true;
+  for (Index j = 0; j < res.frequencies.size(); ++j) out.features.push_back("f" + std::to_string(j));
+  for (std::size_t k = 0; k < res.modes.size(); ++k) {
+    const auto& m = res.modes[k];
+    out.set.append(lstm::make_sequences(m.frames, m.rul_gmm.head(m.frames.rows()), config.prognostics.sequences,
+                                        static_cast<int>(k)));
+  }
+  const auto split = lstm::chronological_split(out.set, config.prognostics.split);
+  out.splits.assign(static_cast<std::size_t>(out.set.size()), "train");
+  for (const Index n : split.validation) out.splits[static_cast<std::size_t>(n)] = "validation";
+  for (const Index n : split.test) out.splits[static_cast<std::size_t>(n)] = "test";
+  for (Index n = 0; n < out.set.size(); ++n)
+    out.ids.push_back(res.modes[static_cast<std::size_t>(out.set.group(n))].name + "_" + std::to_string(n));
+  return out;
+}
+
 void run_train(const TrainArgs& a) {
   phm::cli::Progress progress(a.quiet);
   phm::cli::Stopwatch clock;
-  const auto data = read_sequences(a.in, true);
-  std::vector<Index> train_idx, val_idx;
+  PHM_CHECK(a.in.empty() != a.config.empty(), "phm lstm train", "give exactly one of --in and --config");
+  const auto data = a.in.empty() ? sequences_from_config(a.config, progress) : read_sequences(a.in, true);
+  const std::string source = a.in.empty() ? a.config : a.in;
+  std::vector<Index> train_idx, val_idx, test_idx;
   if (!data.splits.empty() && !data.splits.front().empty()) {
     for (Index n = 0; n < data.set.size(); ++n) {
       const auto& s = data.splits[static_cast<std::size_t>(n)];
@@ -118,6 +149,7 @@ void run_train(const TrainArgs& a) {
                 "split must be train, validation or test, got \"", s, "\"");
       if (s == "train") train_idx.push_back(n);
       if (s == "validation") val_idx.push_back(n);
+      if (s == "test") test_idx.push_back(n);
     }
   } else {
     const auto split = lstm::chronological_split(data.set, {.train_fraction = 1.0,
@@ -125,11 +157,12 @@ void run_train(const TrainArgs& a) {
     train_idx = split.train;
     val_idx = split.validation;
   }
-  PHM_CHECK(!train_idx.empty(), "phm lstm train", "no training sequences in ", a.in);
+  PHM_CHECK(!train_idx.empty(), "phm lstm train", "no training sequences in ", source);
   auto train_set = data.set.subset(train_idx);
   auto val_set = data.set.subset(val_idx);
 
   std::optional<phm::features::Standardizer> scaler;
+  std::function<lstm::SequenceSet(const lstm::SequenceSet&)> rescale_fn = [](const lstm::SequenceSet& s) { return s; };
   if (a.standardize) {
     phm::Matrix all(0, train_set.feature_count());
     Index rows = 0;
@@ -141,6 +174,11 @@ void run_train(const TrainArgs& a) {
       r += train_set.length(n);
     }
     scaler = phm::features::Standardizer::fit(all);
+    rescale_fn = [&](const lstm::SequenceSet& s) {
+      lstm::SequenceSet o(s.feature_count());
+      for (Index n = 0; n < s.size(); ++n) o.add(scaler->transform(s.frames(n)), s.target(n), s.group(n));
+      return o;
+    };
     auto rescale = [&](const lstm::SequenceSet& s) {
       lstm::SequenceSet o(s.feature_count());
       for (Index n = 0; n < s.size(); ++n) o.add(scaler->transform(s.frames(n)), s.target(n), s.group(n));
@@ -161,6 +199,13 @@ void run_train(const TrainArgs& a) {
   opt.on_epoch = [&](const lstm::EpochReport& r) { progress("lstm train", r.epoch, a.epochs); };
   lstm::TrainResult result;
   auto doc = a.single ? fit<float>(a, train_set, val_set, opt, result) : fit<double>(a, train_set, val_set, opt, result);
+  double test_rmse = std::numeric_limits<double>::quiet_NaN(), test_mae = test_rmse;
+  if (!test_idx.empty()) {
+    const auto test_set = rescale_fn(data.set.subset(test_idx));
+    const phm::Vector pred = lstm::model_from_json<double>(doc).predict(test_set);
+    test_rmse = phm::prognostics::rmse(pred, test_set.targets());
+    test_mae = phm::prognostics::mae(pred, test_set.targets());
+  }
   if (!a.quiet && result.history.size() < a.epochs) progress("lstm train", a.epochs, a.epochs);
 
   if (scaler) doc["standardizer"] = scaler->to_json();
@@ -190,6 +235,8 @@ void run_train(const TrainArgs& a) {
                  "best validation loss %.6g\n",
                  train_idx.size(), val_idx.size(), result.history.size(), reason, result.best_epoch,
                  result.best_validation_loss);
+    if (!test_idx.empty())
+      std::fprintf(stderr, "[lstm train] %zu test sequences: RMSE %.4f, MAE %.4f\n", test_idx.size(), test_rmse, test_mae);
     progress.stage_done("lstm train", clock.seconds());
   }
 }
@@ -234,7 +281,11 @@ void setup_lstm(CLI::App& app) {
 
   auto args = std::make_shared<TrainArgs>();
   auto* tr = cmd->add_subcommand("train", "Train on a sequence CSV; write weights JSON (PyTorch state_dict names)");
-  tr->add_option("--in", args->in, "sequence CSV")->required()->check(CLI::ExistingFile);
+  tr->add_option("--in", args->in, "sequence CSV")->check(CLI::ExistingFile);
+  tr->add_option("--config", args->config,
+                 "instead of --in: a pipeline configuration (phm.pipeline JSON, as phm reproduce); its sequence and "
+                 "split options are used, the model/training options come from these flags")
+      ->check(CLI::ExistingFile);
   tr->add_option("--out", args->out, "weights JSON to write")->required();
   tr->add_option("--history", args->history, "loss history CSV to write (epoch, train_loss, validation_loss, gradient_norm)");
   tr->add_option("--init", args->init, "start from these weights (JSON from phm or a PyTorch state_dict dump)")
