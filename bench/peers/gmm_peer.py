@@ -9,6 +9,8 @@ Draws 100,000 x 8 samples from a 4-component mixture, writes them and one shared
     (t(max_iter = 11) - t(max_iter = 1)) / 10, which cancels fixed set-up costs on both sides;
   * score_samples on the 100,000 rows.
 and prints the two lower bounds after 11 iterations side by side (they must agree to 1e-9).
+Times are CPU times (process_time here, Google Benchmark's cpu_time there), best of several runs,
+because the machine is shared; both sides run on one thread.
 scikit-learn runs with init_params="random" so that its (discarded) k-means does not count.
 """
 import json
@@ -27,11 +29,13 @@ from sklearn.mixture import GaussianMixture  # noqa: E402
 
 
 def best_of(fn, repeat):
+    """Best CPU time of `repeat` calls: on a shared machine, CPU time (single-threaded on both
+    sides) measures per-core speed; wall time would mostly measure the other users' load."""
     best = float("inf")
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, time.process_time() - t)
     return best
 
 
@@ -88,17 +92,15 @@ def main():
     def ms(name):
         b = phm[name]
         scale = {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}[b["time_unit"]]
-        return b["real_time"] * scale
+        return b["cpu_time"] * scale
 
     phm_iter = (ms("BM_EmIterations/11/1") - ms("BM_EmIterations/1/1")) / 10
-    phm_iter2 = (ms("BM_EmIterations/11/2") - ms("BM_EmIterations/1/2")) / 10
     phm_score = ms("BM_ScoreSamples/1")
     phm_bound = phm_bounds["em/11/1"]
     rel = abs(phm_bound - sk_bound) / abs(sk_bound)
 
     print(f"{'case (100000 x 8, K=4, full)':42s} {'sklearn':>12s} {'phm':>12s} {'ratio':>8s}")
     print(f"{'EM iteration, 1 thread [ms]':42s} {sk_iter*1e3:12.2f} {phm_iter*1e3:12.2f} {sk_iter/phm_iter:8.1f}")
-    print(f"{'EM iteration, phm 2 threads [ms]':42s} {sk_iter*1e3:12.2f} {phm_iter2*1e3:12.2f} {sk_iter/phm_iter2:8.1f}")
     print(f"{'score_samples, 1 thread [Msamples/s]':42s} {N/sk_score/1e6:12.2f} {N/phm_score/1e6:12.2f} "
           f"{sk_score/phm_score:8.1f}")
     print(f"{'lower bound after 11 iterations':42s} {sk_bound:12.9f} {phm_bound:12.9f}   rel diff {rel:.2e}")
