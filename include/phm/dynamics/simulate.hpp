@@ -29,6 +29,9 @@ struct IntegratorOptions {
   double event_tol = 1e-13;    ///< width of the bracket of a located event time [s]
   std::size_t max_steps = 20'000'000;  ///< step limit: exceeding it ends the run with Status::step_limit
   bool track_energy = false;   ///< also integrate input work, friction and damper losses
+  /// > 0: FIXED-STEP mode, Dormand–Prince 5 with this step [s] and no error control (the
+  /// tolerances are ignored); events and kinks are still located/hit exactly. 0 = adaptive (default).
+  double fixed_step = 0;
 };
 
 /// How a run ended. Numerical outcomes are reported here, never thrown.
@@ -51,7 +54,7 @@ struct Event {
 struct IntegrationStats {
   Status status = Status::ok;
   std::size_t steps = 0;            ///< accepted steps
-  std::size_t rhs_evaluations = 0;  ///< right-hand-side calls (including rejected steps and root finding)
+  std::size_t rhs_evaluations = 0;  ///< force evaluations: RHS calls (incl. rejected steps), root finding, sampling
   std::size_t events = 0;           ///< friction mode switches (state events)
   std::size_t time_events = 0;      ///< stops at input kinks
   double end_time = 0;              ///< time reached [s]
