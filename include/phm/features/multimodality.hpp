@@ -16,7 +16,7 @@ namespace phm::features {
 /// The clusters of a healthy set as BIC sees them.
 struct HealthyClusters {
   Index n_components = 0;       ///< K with the smallest BIC (1 = one Gaussian suffices)
-  std::vector<Index> k;         ///< every K that could be fitted, ascending
+  std::vector<Index> k;         ///< every K of the chosen covariance type that could be fitted, ascending
   std::vector<double> bic;      ///< BIC of each (lower is better)
   gmm::GaussianMixture mixture;  ///< the chosen fit
   /// K × K: D²_ab = (μ_a − μ_b)ᵀ ((Σ_a + Σ_b)/2)⁻¹ (μ_a − μ_b), the squared distance between two
