@@ -2,7 +2,7 @@
 //
 //   build/examples/section6_cwt_lstm [output_dir] [--double] [--seed N] [--write-sequences]
 //
-// The inputs are built with the modules of the earlier sections, on SPEC's reference scenario:
+// The inputs come from phm::pipeline (run without its LSTM stage) on SPEC's reference scenario:
 // phm::dynamics (modes M0–M9, 20 s at 1 kHz, transient 1 s dropped, α noise σ = 1, seed 42),
 // phm::features (8 time-domain features per 100-sample window), phm::health (GMM-NLL health
 // indicator, K by BIC, fitted on M0–M2; Normalized-RUL per window, Eq. 5–6) and phm::cwt
@@ -24,10 +24,7 @@
 
 #include <phm/io.hpp>
 #include <phm/lstm.hpp>
-#include <phm/cwt.hpp>
-#include <phm/dynamics.hpp>
-#include <phm/features.hpp>
-#include <phm/health.hpp>
+#include <phm/pipeline.hpp>
 #include <phm/prognostics.hpp>
 
 #include <chrono>
@@ -57,66 +54,24 @@ struct Mode {
   double mode_rul = 0;  // Eq. 5 of the mode's median HI (§5's mode-level value)
 };
 
+// §3–§5 and the CWT frames come from phm::pipeline (the same code as `phm reproduce`); this
+// example does §6 by hand with the phm::lstm API.
 std::vector<Mode> sections_3_to_5(double& cwt_seconds) {
-  namespace dyn = phm::dynamics;
-  const dyn::Config sim{};  // SPEC reference scenario
-  std::fprintf(stderr, "[simulate] M0-M9 ...\n");
-  const auto records = dyn::run_scenario(sim.drivetrain, sim.modes, sim.scenario);
-  const phm::features::WindowOptions windows{};  // 100 samples, hop 100
-  const auto feature_set = phm::features::FeatureSet::paper();
-  std::vector<phm::features::FeatureMatrix> feats;
-  Index healthy_rows = 0;
-  for (const auto& r : records) {
-    feats.push_back(phm::features::extract(r.alpha, windows, feature_set));
-    if (r.healthy) healthy_rows += feats.back().values.rows();
-  }
-  phm::Matrix healthy(healthy_rows, feats.front().values.cols());
-  Index row = 0;
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    if (!records[k].healthy) continue;
-    healthy.middleRows(row, feats[k].values.rows()) = feats[k].values;
-    row += feats[k].values.rows();
-  }
-  std::fprintf(stderr, "[health] GMM-NLL indicator on %td healthy windows ...\n", static_cast<std::ptrdiff_t>(healthy_rows));
-  phm::health::GmmNllOptions gopt;  // standardize, K by BIC over 1..8, 5 restarts, reg 1e-6, seed 42
-  gopt.standardize = true;
-  gopt.n_components = 0;
-  const auto indicator = phm::health::GmmNllIndicator::fit(healthy, gopt);
-  std::vector<Vector> hi;
-  Index healthy_hi = 0;
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    hi.push_back(indicator.evaluate(feats[k].values));
-    if (records[k].healthy) healthy_hi += hi.back().size();
-  }
-  Vector hh(healthy_hi);
-  row = 0;
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    if (!records[k].healthy) continue;
-    hh.segment(row, hi[k].size()) = hi[k];
-    row += hi[k].size();
-  }
-  const auto reference = phm::health::HealthReference::from_healthy(hh, 7.0);  // HI_F = HI_H + 7 sigma_H
-
-  std::fprintf(stderr, "[cwt] frames ...\n");
-  const auto c0 = std::chrono::steady_clock::now();
-  phm::cwt::CwtOptions copt{};
-  copt.sampling_rate = sim.scenario.sample_rate;
+  auto config = phm::pipeline::paper_config();  // SPEC reference scenario
+  config.run_lstm = false;
+  std::fprintf(stderr, "[pipeline] simulate M0-M9, features, GMM-NLL, CWT frames ...\n");
+  const auto results = phm::pipeline::run(config);
+  cwt_seconds = results.times.cwt;
   std::vector<Mode> modes;
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    const auto& r = records[k];
-    const Index n = r.alpha.size() - windows.offset;
-    const auto transform = phm::cwt::Cwt<double>::from_frequency_range(n, 2.0, 400.0, 8, copt);
-    const auto frames = transform.frames(r.alpha.tail(n), {.window_length = windows.length, .hop = windows.hop});
+  for (const auto& r : results.modes) {
     Mode m;
     m.name = r.name;
     m.t_first = r.t.size() > 0 ? r.t[0] : 0.0;
-    const Index rows = std::min(frames.values.rows(), static_cast<Index>(hi[k].size()));
-    m.frames = frames.values.topRows(rows);
-    m.rul = reference.normalized_rul(hi[k]).head(rows);
-    m.mode_rul = reference.normalized_rul(phm::health::median(hi[k]));
+    m.frames = r.frames;                           // windows x scales
+    m.rul = r.rul_gmm.head(r.frames.rows());       // per-window Eq. 5
+    m.mode_rul = r.mode_rul_gmm;                   // Eq. 5 of the mode median
     modes.push_back(std::move(m));
   }
-  cwt_seconds = seconds_since(c0);
   return modes;
 }
 

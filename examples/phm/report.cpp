@@ -156,6 +156,13 @@ io::Table mode_table_csv(const Results& r) {
   return t;
 }
 
+/// gnuplot xtics naming mode k at x = k.
+std::string mode_tics(const Results& r) {
+  std::string tics = "set xtics (";
+  for (std::size_t k = 0; k < r.modes.size(); ++k) tics += (k ? ", \"" : "\"") + r.modes[k].name + "\" " + std::to_string(k);
+  return tics + ")";
+}
+
 std::vector<plot::Panel> fig3(const Results& r) {
   std::vector<plot::Panel> panels;
   const ModeResult* chosen[2] = {&r.modes.front(), &severe_mode(r)};
@@ -213,7 +220,6 @@ std::vector<plot::Panel> fig6(const Results& r) {
   f.xlabel = "mode";
   f.ylabel = "HI - min HI + 1";
   f.log_y = true;
-  std::string tics = "set xtics (";
   std::vector<double> mx, my;
   for (std::size_t k = 0; k < r.modes.size(); ++k) {
     const auto& m = r.modes[k];
@@ -225,13 +231,12 @@ std::vector<plot::Panel> fig6(const Results& r) {
     f.series.push_back({m.name, x, y, "points pt 7 ps 0.3"});
     mx.push_back(static_cast<double>(k));
     my.push_back(m.median_hi_gmm - lo + 1);
-    tics += (k ? ", \"" : "\"") + m.name + "\" " + std::to_string(k);
   }
   f.series.push_back({"median (Eq. 4)", mx, my, "linespoints lw 2 pt 5 lc rgb 'black'"});
   const double n = static_cast<double>(r.modes.size());
   f.series.push_back({"HI_H", {-0.5, n - 0.5}, {r.reference_gmm.hi_h - lo + 1, r.reference_gmm.hi_h - lo + 1}, "lines dt 2 lc rgb 'blue'"});
   f.series.push_back({"HI_F = HI_H + k sigma_H", {-0.5, n - 0.5}, {r.reference_gmm.hi_f - lo + 1, r.reference_gmm.hi_f - lo + 1}, "lines dt 2 lc rgb 'red'"});
-  f.extra = tics + ")\nset key outside right top";
+  f.extra = mode_tics(r);
   return {f};
 }
 
@@ -241,17 +246,15 @@ std::vector<plot::Panel> fig7(const Results& r) {
   f.xlabel = "mode";
   f.ylabel = "Normalized-RUL";
   std::vector<double> x1, y1, x2, y2;
-  std::string tics = "set xtics (";
   for (std::size_t k = 0; k < r.modes.size(); ++k) {
     x1.push_back(static_cast<double>(k) - 0.18);
     y1.push_back(r.modes[k].mode_rul_gmm);
     x2.push_back(static_cast<double>(k) + 0.18);
     y2.push_back(r.modes[k].mode_rul_mahalanobis);
-    tics += (k ? ", \"" : "\"") + r.modes[k].name + "\" " + std::to_string(k);
   }
   f.series.push_back({"GMM-NLL", x1, y1, "boxes lc rgb '#1f77b4'"});
   f.series.push_back({"Mahalanobis D^2", x2, y2, "boxes lc rgb '#ff7f0e'"});
-  f.extra = tics + ")\nset boxwidth 0.35\nset yrange [0:1.05]";
+  f.extra = mode_tics(r) + "\nset boxwidth 0.35\nset yrange [0:1.05]";
   return {f};
 }
 
