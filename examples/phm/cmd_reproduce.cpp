@@ -40,6 +40,8 @@ std::vector<std::string> split_list(const std::string& s) {
 void run(const ReproduceArgs& a, const CLI::App& cmd) {
   auto config = a.config.empty() ? phm::pipeline::paper_config()
                                  : phm::pipeline::config_from_json(phm::io::read_json(a.config));
+  for (const char* flag : {"--column", "--label-column", "--healthy", "--fs", "--skip-seconds"})
+    PHM_CHECK(a.signal.empty() == false || cmd.count(flag) == 0, flag, "only applies with --signal");
   if (!a.signal.empty()) {
     phm::pipeline::SignalInput in;
     in.csv = a.signal;

@@ -156,6 +156,12 @@ io::Table mode_table_csv(const Results& r) {
   return t;
 }
 
+/// Sampling rate of the signals [Hz] and the time between window starts [s].
+double sample_rate(const Results& r) {
+  return r.config.input ? r.config.input->sample_rate : r.config.simulation.scenario.sample_rate;
+}
+double window_hop_seconds(const Results& r) { return static_cast<double>(r.config.features.windows.hop) / sample_rate(r); }
+
 /// gnuplot xtics naming mode k at x = k.
 std::string mode_tics(const Results& r) {
   std::string tics = "set xtics (";
@@ -265,8 +271,7 @@ std::vector<plot::Panel> fig8(const Results& r) {
   f.ylabel = "Normalized-RUL";
   std::vector<double> xt, yt, xp, yp, xs, ys;
   double offset = 0;
-  const double dt_window = static_cast<double>(r.config.features.windows.hop) /
-                           (r.config.input ? r.config.input->sample_rate : r.config.simulation.scenario.sample_rate);
+  const double dt_window = window_hop_seconds(r);
   std::string tics = "set xtics (";
   for (std::size_t k = 0; k < r.modes.size(); ++k) {
     const auto& m = r.modes[k];
@@ -325,8 +330,7 @@ std::vector<plot::Panel> fig_bic(const Results& r) {
 std::vector<plot::Panel> fig_frames(const Results& r) {
   std::vector<plot::Panel> panels;
   const ModeResult* chosen[2] = {&r.modes.front(), &severe_mode(r)};
-  const double dt = static_cast<double>(r.config.features.windows.hop) /
-                    (r.config.input ? r.config.input->sample_rate : r.config.simulation.scenario.sample_rate);
+  const double dt = window_hop_seconds(r);
   for (const ModeResult* m : chosen) {
     plot::Heatmap h;
     h.title = "CWT frames, mean of log(1 + |W|) per window, " + m->name;
@@ -432,8 +436,8 @@ std::vector<ClaimCheck> check_claims(const Results& r) {
 std::vector<std::string> write_report(const Results& r, const fs::path& out_dir) {
   fs::create_directories(out_dir);
   Writer w{out_dir, {}, {}, {}};
-  const double fs_hz = r.config.input ? r.config.input->sample_rate : r.config.simulation.scenario.sample_rate;
-  const double dt_window = static_cast<double>(r.config.features.windows.hop) / fs_hz;
+  const double fs_hz = sample_rate(r);
+  const double dt_window = window_hop_seconds(r);
 
   // ---- artifacts ---------------------------------------------------------------------------
   w.json("config.json", pipeline::config_to_json(r.config));

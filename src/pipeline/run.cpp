@@ -70,6 +70,19 @@ void load_input(const SignalInput& in, std::vector<ModeResult>& modes) {
   }
 }
 
+/// Rows of `parts` one after another (d columns).
+Matrix vstack(const std::vector<Matrix>& parts, Index d) {
+  Index rows = 0;
+  for (const auto& p : parts) rows += p.rows();
+  Matrix out(rows, d);
+  Index r = 0;
+  for (const auto& p : parts) {
+    out.middleRows(r, p.rows()) = p;
+    r += p.rows();
+  }
+  return out;
+}
+
 Matrix stack(const std::vector<ModeResult>& modes, bool healthy_only, Index cols,
              const std::function<const Matrix&(const ModeResult&)>& get) {
   Index rows = 0;
@@ -119,33 +132,31 @@ void features_stage(const Config& config, double fs, Results& res) {
       features::false_alarm_rate(res.mahalanobis, z_healthy, config.features.mahalanobis_level);
 
   // Held-out false alarms: the last `holdout_fraction` of every healthy mode is scored by a
-  // Gaussian fitted on the rest (chronological, like the LSTM split).
+  // Gaussian fitted on the rest (chronological, like the LSTM split). D² is affine invariant, so
+  // the scaler fitted on all healthy windows leaks nothing into the held-out part.
+  std::vector<Matrix> z_modes;  // standardised features of every mode, computed once
+  for (const auto& m : res.modes) z_modes.push_back(res.scaler.transform(m.features.values));
   std::vector<Matrix> fit_parts, held_parts;
-  Index n_fit = 0, n_held = 0;
-  for (const auto& m : res.modes) {
-    if (!m.healthy) continue;
-    const Matrix z = res.scaler.transform(m.features.values);
+  for (std::size_t k = 0; k < res.modes.size(); ++k) {
+    if (!res.modes[k].healthy) continue;
+    const Matrix& z = z_modes[k];
     const auto held = static_cast<Index>(std::floor(config.features.holdout_fraction * static_cast<double>(z.rows())));
     fit_parts.push_back(z.topRows(z.rows() - held));
     held_parts.push_back(z.bottomRows(held));
-    n_fit += z.rows() - held;
-    n_held += held;
   }
-  Matrix z_fit(n_fit, d), z_held(n_held, d);
-  for (std::size_t i = 0, a = 0, b = 0; i < fit_parts.size(); ++i) {
-    z_fit.middleRows(static_cast<Index>(a), fit_parts[i].rows()) = fit_parts[i];
-    z_held.middleRows(static_cast<Index>(b), held_parts[i].rows()) = held_parts[i];
-    a += static_cast<std::size_t>(fit_parts[i].rows());
-    b += static_cast<std::size_t>(held_parts[i].rows());
-  }
+  const Matrix z_held = vstack(held_parts, d);
   res.mahalanobis_false_alarm =
-      n_held > 0 ? features::false_alarm_rate(features::MahalanobisModel::fit(z_fit), z_held, config.features.mahalanobis_level)
-                 : res.mahalanobis_false_alarm_in_sample;
+      z_held.rows() > 0 ? features::false_alarm_rate(features::MahalanobisModel::fit(vstack(fit_parts, d)), z_held,
+                                                      config.features.mahalanobis_level)
+                        : res.mahalanobis_false_alarm_in_sample;
 
-  for (auto& m : res.modes) {
-    const Matrix z = res.scaler.transform(m.features.values);
-    m.pca_scores = res.pca.transform(z).leftCols(pcs);
-    m.mahalanobis_exceedance = features::exceedance_rate(res.mahalanobis.squared_distance(z), res.mahalanobis_threshold);
+  for (std::size_t k = 0; k < res.modes.size(); ++k) {
+    auto& m = res.modes[k];
+    m.pca_scores = res.pca.transform(z_modes[k]).leftCols(pcs);
+    // The baseline of §4 as a health indicator: peak_to_peak = max − min makes the paper's eight
+    // features exactly collinear, so the Gaussian is the regularised one of features/mahalanobis.hpp.
+    m.hi_mahalanobis = res.mahalanobis.squared_distance(z_modes[k]);
+    m.mahalanobis_exceedance = features::exceedance_rate(m.hi_mahalanobis, res.mahalanobis_threshold);
   }
   const Matrix healthy_scores = stack(res.modes, true, pcs, [](const ModeResult& m) -> const Matrix& { return m.pca_scores; });
   res.pca_gaussian = features::MahalanobisModel::fit(healthy_scores);
@@ -168,10 +179,6 @@ void health_stage(const Config& config, Results& res) {
                                {"standardizer", res.scaler.to_json()}, {"model", res.mahalanobis.to_json()}};
   for (auto& m : res.modes) {
     m.hi_gmm = gmm_hi.evaluate(m.features.values);
-    // The baseline of §4 (one Gaussian on the standardised healthy windows, regularised as
-    // documented in features/mahalanobis.hpp): peak_to_peak = max − min makes the paper's
-    // eight features exactly collinear, so an unregularised covariance is singular.
-    m.hi_mahalanobis = res.mahalanobis.squared_distance(res.scaler.transform(m.features.values));
   }
   const Vector hh_gmm = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_gmm; });
   const Vector hh_maha = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_mahalanobis; });

@@ -103,6 +103,7 @@ file(WRITE "${dir}/wide.csv" "sequence,target,f1,f2,f3\n0,0.5,1,2,3\n")
 phm_fails(lstm_feature_mismatch "feature|input" bad_pred.csv lstm predict --weights weights.json --in wide.csv --quiet --out bad_pred.csv)
 
 # Bad input.
+phm_fails(signal_flag_alone "--healthy: only applies with --signal" out_alone reproduce --healthy ok --quiet --out out_alone)
 phm_fails(unknown_mode "M42" bad_sim.csv simulate --mode M42 --quiet --out bad_sim.csv)
 phm_fails(missing_column "no column named 'alpa'" bad_features.csv
           features --in sim.csv --column alpa --quiet --out bad_features.csv)
