@@ -16,6 +16,7 @@
 #include <phm/cwt.hpp>
 #include <phm/dynamics.hpp>
 #include <phm/features.hpp>
+#include <phm/fleet.hpp>
 #include <phm/gmm.hpp>
 #include <phm/health.hpp>
 #include <phm/io.hpp>
