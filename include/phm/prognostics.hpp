@@ -1,8 +1,12 @@
-// phm::prognostics — RUL metrics: RMSE, MAE, bias, PHM08 score, α-λ accuracy, prognostic
-// horizon, relative and cumulative relative accuracy, monotonicity. See docs/prognostics.md.
+// phm::prognostics — remaining useful life: run-to-failure fleets, health indicators, degradation
+// models, the RulEstimator, and RUL metrics (RMSE, MAE, bias, PHM08, PHM 2012 score, α-λ accuracy,
+// prognostic horizon, RA, CRA, monotonicity, interval coverage). See docs/prognostics.md.
 #ifndef PHM_PROGNOSTICS_HPP
 #define PHM_PROGNOSTICS_HPP
 
+#include <phm/prognostics/fleet.hpp>
 #include <phm/prognostics/metrics.hpp>
+#include <phm/prognostics/rul_distribution.hpp>
+#include <phm/prognostics/rul_estimator.hpp>
 
 #endif  // PHM_PROGNOSTICS_HPP
