@@ -1,9 +1,8 @@
 // phm::fleet — run-to-failure fleets from files: folders of vibration snapshots (FEMTO layout)
-// and long per-unit tables, into feature histories for phm::prognostics. See docs/fleet.md.
+// and long per-unit tables, into prognostics::Fleet feature histories. See docs/fleet.md.
 #ifndef PHM_FLEET_HPP
 #define PHM_FLEET_HPP
 
-#include <phm/fleet/history.hpp>
 #include <phm/fleet/snapshots.hpp>
 #include <phm/fleet/table.hpp>
 

@@ -257,27 +257,27 @@ Matrix read_snapshot(const fs::path& file, const std::vector<std::string>& colum
   return parse_snapshot(file, columns).samples;
 }
 
-FeatureFleet read_snapshot_folders(const std::vector<fs::path>& folders, const SnapshotOptions& options) {
+prognostics::Fleet read_snapshot_folders(const std::vector<fs::path>& folders, const SnapshotOptions& options) {
   constexpr const char* w = "phm::fleet::read_snapshot_folders";
   check_options(options);
   PHM_CHECK(!folders.empty(), w, "no unit folder given");
   const auto& per_channel = snapshot_feature_names();
   const auto n_feat = static_cast<Index>(per_channel.size());
-  FeatureFleet fleet;
+  prognostics::Fleet fleet;
   for (const auto& column : options.columns)
-    for (const auto& f : per_channel) fleet.names.push_back(channel_prefix(column) + "_" + f);
+    for (const auto& f : per_channel) fleet.feature_names.push_back(channel_prefix(column) + "_" + f);
 
   std::vector<Task> tasks;
   for (std::size_t u = 0; u < folders.size(); ++u) {
     const auto files = snapshot_files(folders[u], options.pattern);
     PHM_CHECK(files.size() >= 2, w, "unit '", folders[u].string(), "' has a single snapshot (",
               files.front().filename().string(), "); a history needs at least two");
-    UnitFeatures unit;
-    unit.unit = fs::path(folders[u]).lexically_normal().filename().string();
-    if (unit.unit.empty()) unit.unit = fs::path(folders[u]).lexically_normal().parent_path().filename().string();
+    prognostics::UnitHistory unit;
+    unit.name = fs::path(folders[u]).lexically_normal().filename().string();
+    if (unit.name.empty()) unit.name = fs::path(folders[u]).lexically_normal().parent_path().filename().string();
     const auto n = static_cast<Index>(files.size());
-    unit.times = Vector::LinSpaced(n, 0.0, static_cast<double>(n - 1)) * options.interval;
-    unit.values.resize(n, n_feat * static_cast<Index>(options.columns.size()));
+    unit.time = Vector::LinSpaced(n, 0.0, static_cast<double>(n - 1)) * options.interval;
+    unit.features.resize(n, n_feat * static_cast<Index>(options.columns.size()));
     fleet.units.push_back(std::move(unit));
     for (Index k = 0; k < n; ++k) tasks.push_back({u, k, files[static_cast<std::size_t>(k)]});
   }
@@ -296,7 +296,7 @@ FeatureFleet read_snapshot_folders(const std::vector<fs::path>& folders, const S
       try {
         const Snapshot snap = parse_snapshot(tasks[t].file, options.columns);
         field_counts[t] = snap.fields;
-        auto& values = fleet.units[tasks[t].unit].values;
+        auto& values = fleet.units[tasks[t].unit].features;
         for (Index c = 0; c < snap.samples.cols(); ++c)
           values.row(tasks[t].row).segment(c * n_feat, n_feat) = snapshot_features(snap.samples.col(c)).transpose();
       } catch (...) {

@@ -101,25 +101,25 @@ TEST_CASE("snapshot folders: names, times, one row per file, identical bytes for
   CHECK(last_done == 36);
   CHECK(calls >= 1);
   REQUIRE(one.units.size() == 3);
-  CHECK(one.units[1].unit == "Bearing2_1");
-  REQUIRE(one.names.size() == 2 * phm::fleet::snapshot_feature_names().size());
-  CHECK(one.names.front() == "c5_mean");
-  CHECK(one.names.back() == "c6_peak");
+  CHECK(one.units[1].name == "Bearing2_1");
+  REQUIRE(one.feature_names.size() == 2 * phm::fleet::snapshot_feature_names().size());
+  CHECK(one.feature_names.front() == "c5_mean");
+  CHECK(one.feature_names.back() == "c6_peak");
   for (const auto& u : one.units) {
-    REQUIRE(u.times.size() == 12);
-    CHECK(u.times(0) == 0.0);
-    CHECK(u.times(11) == 110.0);
+    REQUIRE(u.time.size() == 12);
+    CHECK(u.time(0) == 0.0);
+    CHECK(u.time(11) == 110.0);
   }
   // row k of a unit is the features of its k-th file in natural order
   const phm::Matrix x = phm::fleet::read_snapshot(femto_units[0] / "acc_10.csv", {"5", "6"});
   const phm::Vector f6 = phm::fleet::snapshot_features(x.col(1));
   const auto d = static_cast<phm::Index>(phm::fleet::snapshot_feature_names().size());
-  CHECK(same_bytes(one.units[0].values.row(9).tail(d), f6.transpose()));
+  CHECK(same_bytes(one.units[0].features.row(9).tail(d), f6.transpose()));
   for (unsigned threads : {2u, 3u, 0u}) {
     options.threads = threads;
     options.progress = {};
     const auto many = phm::fleet::read_snapshot_folders(femto_units, options);
-    for (std::size_t u = 0; u < 3; ++u) CHECK(same_bytes(one.units[u].values, many.units[u].values));
+    for (std::size_t u = 0; u < 3; ++u) CHECK(same_bytes(one.units[u].features, many.units[u].features));
   }
 }
 
@@ -127,12 +127,12 @@ TEST_CASE("snapshot files with a semicolon-delimited header are read by column n
   const auto by_index = phm::fleet::read_snapshot_folders({femto_units[2]}, {.columns = {"5", "6"}, .threads = 2});
   const auto by_name = phm::fleet::read_snapshot_folders({data / "header_semicolon" / "Bearing3_1"},
                                                          {.columns = {"horiz", "vert"}, .threads = 2});
-  CHECK(by_name.names.front() == "horiz_mean");
-  CHECK(same_bytes(by_index.units[0].values, by_name.units[0].values));
+  CHECK(by_name.feature_names.front() == "horiz_mean");
+  CHECK(same_bytes(by_index.units[0].features, by_name.units[0].features));
   // 1-based indices also work on files with a header
   const auto idx_hdr = phm::fleet::read_snapshot_folders({data / "header_semicolon" / "Bearing3_1"},
                                                          {.columns = {"5", "6"}, .threads = 1});
-  CHECK(same_bytes(by_index.units[0].values, idx_hdr.units[0].values));
+  CHECK(same_bytes(by_index.units[0].features, idx_hdr.units[0].features));
 }
 
 TEST_CASE("snapshot folders: bad input names the folder, file and line", "[fleet][unit]") {

@@ -17,25 +17,25 @@ const TableOptions cycles{.unit_column = "unit", .time_column = "cycle"};
 TEST_CASE("long table: units in order of appearance, every numeric column a feature", "[fleet][unit]") {
   const auto fleet = phm::fleet::read_unit_table(table_file, cycles);
   REQUIRE(fleet.units.size() == 4);
-  CHECK(fleet.names == std::vector<std::string>{"wear", "temperature", "noise"});
+  CHECK(fleet.feature_names == std::vector<std::string>{"wear", "temperature", "noise"});
   const int lives[] = {40, 55, 70, 48};
   for (std::size_t u = 0; u < 4; ++u) {
     const std::string expected[] = {"u1", "u2", "u3", "u4"};
-    CHECK(fleet.units[u].unit == expected[u]);
-    REQUIRE(fleet.units[u].times.size() == lives[u]);
-    CHECK(fleet.units[u].times(lives[u] - 1) == lives[u]);
+    CHECK(fleet.units[u].name == expected[u]);
+    REQUIRE(fleet.units[u].time.size() == lives[u]);
+    CHECK(fleet.units[u].time(lives[u] - 1) == lives[u]);
   }
   const auto table = phm::io::read_csv(table_file);
-  CHECK(fleet.units[1].values(0, 1) == table.column("temperature")(40));  // u2 starts at data row 41
+  CHECK(fleet.units[1].features(0, 1) == table.column("temperature")(40));  // u2 starts at data row 41
 
   const auto chosen = phm::fleet::read_unit_table(table_file, {.unit_column = "unit", .time_column = "cycle",
                                                                .columns = {"temperature", "wear"}});
-  CHECK(chosen.names == std::vector<std::string>{"temperature", "wear"});
-  CHECK(chosen.units[2].values.col(1) == fleet.units[2].values.col(0));
+  CHECK(chosen.feature_names == std::vector<std::string>{"temperature", "wear"});
+  CHECK(chosen.units[2].features.col(1) == fleet.units[2].features.col(0));
 
   // to_table is the inverse: interleaved rows group back to the same units
   const auto back = phm::fleet::split_units(phm::fleet::to_table(fleet, "unit", "cycle"), cycles);
-  for (std::size_t u = 0; u < 4; ++u) CHECK(back.units[u].values == fleet.units[u].values);
+  for (std::size_t u = 0; u < 4; ++u) CHECK(back.units[u].features == fleet.units[u].features);
 }
 
 TEST_CASE("long table: interleaved units, bad rows named by line and unit", "[fleet][unit]") {
@@ -43,7 +43,7 @@ TEST_CASE("long table: interleaved units, bad rows named by line and unit", "[fl
   const auto t = phm::io::parse_csv("unit,cycle,a\nA,1,0.5\nB,1,0.1\nA,2,0.6\nB,2,0.2\n", "t.csv");
   const auto fleet = split_units(t, cycles, "t.csv");
   REQUIRE(fleet.units.size() == 2);
-  CHECK(fleet.units[0].values(1, 0) == 0.6);
+  CHECK(fleet.units[0].features(1, 0) == 0.6);
 
   CHECK_THROWS_WITH(split_units(phm::io::parse_csv("unit,cycle,a\nA,1,0.5\nB,1,0.1\nA,1,0.6\nB,2,0.2\n"), cycles, "t.csv"),
                     Catch::Contains("t.csv line 4: unit 'A': time 1 does not increase"));
@@ -57,6 +57,5 @@ TEST_CASE("long table: interleaved units, bad rows named by line and unit", "[fl
                     Catch::Contains("no column named 'b'"));
   CHECK_THROWS_WITH(split_units(phm::io::parse_csv("unit,cycle\nA,1\nA,2\n"), cycles, "t.csv"),
                     Catch::Contains("no numeric feature column"));
-  CHECK_THROWS_WITH(phm::fleet::select_features(fleet, {"a", "z"}, "test.csv"),
-                    Catch::Contains("test.csv has no feature 'z'"));
+  CHECK_NOTHROW(fleet.validate());
 }

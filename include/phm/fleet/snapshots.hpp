@@ -5,7 +5,7 @@
 #define PHM_FLEET_SNAPSHOTS_HPP
 
 #include <phm/core.hpp>
-#include <phm/fleet/history.hpp>
+#include <phm/prognostics/fleet.hpp>
 
 #include <filesystem>
 #include <string>
@@ -74,7 +74,7 @@ struct SnapshotOptions {
  *         single snapshot, a file with a different field count than the first file of its unit,
  *         or any error of read_snapshot() (the first failing file in order is reported).
  */
-[[nodiscard]] FeatureFleet read_snapshot_folders(const std::vector<std::filesystem::path>& folders,
+[[nodiscard]] prognostics::Fleet read_snapshot_folders(const std::vector<std::filesystem::path>& folders,
                                                  const SnapshotOptions& options = {});
 
 }  // namespace phm::fleet

@@ -4,7 +4,7 @@
 #define PHM_FLEET_TABLE_HPP
 
 #include <phm/core.hpp>
-#include <phm/fleet/history.hpp>
+#include <phm/prognostics/fleet.hpp>
 #include <phm/io.hpp>
 
 #include <filesystem>
@@ -30,20 +30,15 @@ struct TableOptions {
  *         non-finite value (row and column named), non-increasing times within a unit (row and unit
  *         named), a unit with a single row, or no feature column.
  */
-[[nodiscard]] FeatureFleet split_units(const io::Table& table, const TableOptions& options = {},
+[[nodiscard]] prognostics::Fleet split_units(const io::Table& table, const TableOptions& options = {},
                                        std::string_view source = "<table>");
 
 /// io::read_csv(path) then split_units().
-[[nodiscard]] FeatureFleet read_unit_table(const std::filesystem::path& path, const TableOptions& options = {});
+[[nodiscard]] prognostics::Fleet read_unit_table(const std::filesystem::path& path, const TableOptions& options = {});
 
 /// The long-table form of a fleet: unit, time and one column per feature (the inverse of split_units).
-[[nodiscard]] io::Table to_table(const FeatureFleet& fleet, std::string_view unit_column = "unit",
+[[nodiscard]] io::Table to_table(const prognostics::Fleet& fleet, std::string_view unit_column = "unit",
                                  std::string_view time_column = "time");
-
-/// The same fleet keeping only the named features, in that order.
-/// @throws phm::invalid_argument naming the first feature that is missing.
-[[nodiscard]] FeatureFleet select_features(const FeatureFleet& fleet, const std::vector<std::string>& names,
-                                           std::string_view source = "the data");
 
 }  // namespace phm::fleet
 
