@@ -67,3 +67,11 @@ if(PHM_BUILD_TOOLS)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cmake")
   set_tests_properties("cli: subcommands, errors as one line, no partial files" PROPERTIES LABELS cli)
 endif()
+
+# `phm rul`: fit/predict round trips on snapshot folders and long tables, bad input.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: rul fit/predict round trips, errors as one line, no partial files"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/rul_work
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/rul.cmake")
+  set_tests_properties("cli: rul fit/predict round trips, errors as one line, no partial files" PROPERTIES LABELS cli)
+endif()
