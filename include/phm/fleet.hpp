@@ -3,6 +3,7 @@
 #ifndef PHM_FLEET_HPP
 #define PHM_FLEET_HPP
 
+#include <phm/fleet/physics.hpp>
 #include <phm/fleet/snapshots.hpp>
 #include <phm/fleet/table.hpp>
 
