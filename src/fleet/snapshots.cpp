@@ -6,9 +6,10 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <exception>
-#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -25,15 +26,23 @@ const features::FeatureSet& snapshot_set() {
   return set;
 }
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) detail::raise<runtime_error>("cannot open '", file.string(), "' for reading");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  in.seekg(0);
-  std::string text(size, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  return text;
+/// The whole file in a per-thread buffer that is reused from file to file: fresh buffers would
+/// page-fault on every snapshot, which costs more than parsing it (measured on FEMTO).
+std::string_view slurp(const fs::path& file) {
+  thread_local std::string buffer;
+  std::FILE* f = std::fopen(file.c_str(), "rb");
+  if (!f) detail::raise<runtime_error>("cannot open '", file.string(), "' for reading");
+  std::size_t size = 0;
+  for (;;) {
+    if (buffer.size() < size + 65536) buffer.resize(std::max<std::size_t>(2 * buffer.size(), size + 65536));
+    const std::size_t got = std::fread(buffer.data() + size, 1, buffer.size() - size, f);
+    size += got;
+    if (got == 0) break;
+  }
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) detail::raise<runtime_error>("cannot read '", file.string(), "'");
+  return {buffer.data(), size};
 }
 
 /// Delimiter of a line: the most frequent of , ; tab; space when none occurs.
@@ -111,51 +120,109 @@ struct Snapshot {
   std::size_t fields = 0;  // field count of the file's rows
 };
 
-Snapshot parse_snapshot(const fs::path& file, const std::vector<std::string>& columns) {
-  const std::string text = slurp(file);
-  const std::string_view all(text);
-  std::vector<std::string_view> lines;
-  lines.reserve(all.size() / 24 + 1);
-  for (std::size_t start = 0; start < all.size();) {
-    std::size_t end = all.find('\n', start);
-    if (end == std::string_view::npos) end = all.size();
-    const std::string_view line = trim(all.substr(start, end - start));
-    if (!line.empty()) lines.push_back(line);
-    start = end + 1;
+[[noreturn]] void bad_value(const fs::path& file, std::size_t line_no, std::size_t column, std::string_view text) {
+  detail::raise<invalid_argument>(where, ": '", file.string(), "' line ", line_no, " column ", column, ": '", text,
+                                  "' is not a finite number");
+}
+
+[[noreturn]] void bad_count(const fs::path& file, std::size_t line_no, std::size_t got, std::size_t want) {
+  detail::raise<invalid_argument>(where, ": '", file.string(), "' line ", line_no, ": ", got,
+                                  " fields, but the first line has ", want);
+}
+
+/// Reads the selected columns of one snapshot file in one pass over its text: lines are found
+/// with memchr, fields that are not selected are skipped without parsing, selected ones go
+/// through std::from_chars straight into the sample matrix.
+class SnapshotParser {
+ public:
+  SnapshotParser(const fs::path& file, const std::vector<std::string>& columns) : file_(file), text_(slurp(file)) {
+    std::string_view first;
+    if (!next_line(first)) detail::raise<invalid_argument>(where, ": '", file.string(), "' is empty");
+    delimiter_ = detect_delimiter(first);
+    split(first, delimiter_, fields_);
+    double probe = 0.0;
+    header_ = std::any_of(fields_.begin(), fields_.end(), [&](auto f) { return !parse_number(f, probe); });
+    positions_ = resolve_columns(columns, fields_, header_, file);
+    target_.assign(fields_.size(), -1);
+    for (std::size_t c = 0; c < positions_.size(); ++c) target_[positions_[c]] = static_cast<int>(c);
+    if (!header_) pos_ = 0, line_no_ = 0;  // the first line is data: read it again
   }
-  if (lines.empty()) detail::raise<invalid_argument>(where, ": '", file.string(), "' is empty");
-  const char delimiter = detect_delimiter(lines.front());
-  std::vector<std::string_view> fields;
-  split(lines.front(), delimiter, fields);
-  double probe = 0.0;
-  const bool header = std::any_of(fields.begin(), fields.end(), [&](auto f) { return !parse_number(f, probe); });
-  const auto positions = resolve_columns(columns, fields, header, file);
-  Snapshot snap;
-  snap.fields = fields.size();
-  const std::size_t first_row = header ? 1 : 0;
-  const auto rows = static_cast<Index>(lines.size() - first_row);
-  if (rows < 1) detail::raise<invalid_argument>(where, ": '", file.string(), "' has a header but no data row");
-  snap.samples.resize(rows, static_cast<Index>(positions.size()));
-  for (Index r = 0; r < rows; ++r) {
-    const std::size_t line_no = static_cast<std::size_t>(r) + first_row;
-    split(lines[line_no], delimiter, fields);
-    if (fields.size() != snap.fields)
-      detail::raise<invalid_argument>(where, ": '", file.string(), "' line ", line_no + 1, ": ", fields.size(),
-                                      " fields, but the first line has ", snap.fields);
-    for (std::size_t c = 0; c < positions.size(); ++c) {
-      double v = 0.0;
-      if (!parse_number(fields[positions[c]], v) || !std::isfinite(v))
-        detail::raise<invalid_argument>(where, ": '", file.string(), "' line ", line_no + 1, " column ",
-                                        positions[c] + 1, ": '", fields[positions[c]], "' is not a finite number");
-      snap.samples(r, static_cast<Index>(c)) = v;
+
+  Snapshot read() {
+    Snapshot snap;
+    snap.fields = fields_.size();
+    const auto upper = static_cast<Index>(std::count(text_.begin() + static_cast<std::ptrdiff_t>(pos_), text_.end(), '\n') + 1);
+    snap.samples.resize(upper, static_cast<Index>(positions_.size()));
+    Index r = 0;
+    std::string_view line;
+    while (next_line(line)) parse_row(line, snap, r++);
+    if (r < 1) detail::raise<invalid_argument>(where, ": '", file_.string(), "' has a header but no data row");
+    snap.samples.conservativeResize(r, Eigen::NoChange);
+    return snap;
+  }
+
+ private:
+  bool next_line(std::string_view& line) {
+    const std::string_view all = text_;
+    while (pos_ < all.size()) {
+      const void* hit = std::memchr(all.data() + pos_, '\n', all.size() - pos_);
+      const std::size_t end = hit ? static_cast<std::size_t>(static_cast<const char*>(hit) - all.data()) : all.size();
+      line = trim(all.substr(pos_, end - pos_));
+      pos_ = end + 1;
+      ++line_no_;
+      if (!line.empty()) return true;
     }
+    return false;
   }
-  return snap;
+
+  void store(std::string_view field, std::size_t f, Snapshot& snap, Index r) const {
+    double v = 0.0;
+    if (!parse_number(field, v) || !std::isfinite(v)) bad_value(file_, line_no_, f + 1, field);
+    snap.samples(r, target_[f]) = v;
+  }
+
+  void parse_row(std::string_view line, Snapshot& snap, Index r) {
+    if (delimiter_ == ' ') {
+      split(line, delimiter_, fields_);
+      if (fields_.size() != snap.fields) bad_count(file_, line_no_, fields_.size(), snap.fields);
+      for (const std::size_t p : positions_) store(fields_[p], p, snap, r);
+      return;
+    }
+    std::size_t f = 0;
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    for (;;) {
+      const void* hit = std::memchr(p, delimiter_, static_cast<std::size_t>(end - p));
+      const char* q = hit ? static_cast<const char*>(hit) : end;
+      if (f < target_.size() && target_[f] >= 0) store(trim(std::string_view(p, static_cast<std::size_t>(q - p))), f, snap, r);
+      ++f;
+      if (q == end) break;
+      p = q + 1;
+    }
+    if (f != snap.fields) bad_count(file_, line_no_, f, snap.fields);
+  }
+
+  const fs::path& file_;
+  std::string_view text_;  // the thread's read buffer
+  std::size_t pos_ = 0, line_no_ = 0;
+  char delimiter_ = ',';
+  bool header_ = false;
+  std::vector<std::string_view> fields_;
+  std::vector<std::size_t> positions_;
+  std::vector<int> target_;  // field -> output column, -1 when not selected
+};
+
+Snapshot parse_snapshot(const fs::path& file, const std::vector<std::string>& columns) {
+  return SnapshotParser(file, columns).read();
 }
 
 void check_options(const SnapshotOptions& o) {
   constexpr const char* w = "phm::fleet::read_snapshot_folders";
   PHM_CHECK(!o.columns.empty(), w, "no channel column given");
+  for (std::size_t i = 0; i < o.columns.size(); ++i)
+    PHM_CHECK(std::find(o.columns.begin() + static_cast<std::ptrdiff_t>(i) + 1, o.columns.end(), o.columns[i]) ==
+                  o.columns.end(),
+              w, "channel '", o.columns[i], "' is given twice");
   PHM_CHECK(!o.pattern.empty(), w, "the file pattern is empty");
   PHM_CHECK(std::isfinite(o.sampling_rate) && o.sampling_rate > 0.0, w, "sampling_rate must be positive, got ",
             o.sampling_rate);
