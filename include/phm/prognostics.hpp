@@ -4,9 +4,14 @@
 #ifndef PHM_PROGNOSTICS_HPP
 #define PHM_PROGNOSTICS_HPP
 
+#include <phm/prognostics/degradation.hpp>
 #include <phm/prognostics/fleet.hpp>
+#include <phm/prognostics/indicator.hpp>
 #include <phm/prognostics/metrics.hpp>
+#include <phm/prognostics/particle_filter.hpp>
 #include <phm/prognostics/rul_distribution.hpp>
 #include <phm/prognostics/rul_estimator.hpp>
+#include <phm/prognostics/similarity.hpp>
+#include <phm/prognostics/weibull.hpp>
 
 #endif  // PHM_PROGNOSTICS_HPP

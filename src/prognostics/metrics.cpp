@@ -156,3 +156,43 @@ double monotonicity(const Eigen::Ref<const Vector>& values) {
 }
 
 }  // namespace phm::prognostics
+
+namespace phm::prognostics {
+
+double phm2012_percent_error(double predicted_rul, double actual_rul) {
+  constexpr const char* where = "phm::prognostics::phm2012_percent_error";
+  check_finite(predicted_rul, where, "predicted_rul");
+  check_finite(actual_rul, where, "actual_rul");
+  PHM_CHECK(actual_rul > 0, where, "actual_rul must be positive, got ", actual_rul);
+  return 100.0 * (actual_rul - predicted_rul) / actual_rul;
+}
+
+double phm2012_accuracy(double predicted_rul, double actual_rul) {
+  const double er = phm2012_percent_error(predicted_rul, actual_rul);
+  const double ln_half = std::log(0.5);
+  return er <= 0 ? std::exp(-ln_half * er / 5.0) : std::exp(ln_half * er / 20.0);
+}
+
+double phm2012_score(const Eigen::Ref<const Vector>& predicted, const Eigen::Ref<const Vector>& truth) {
+  check_pair(predicted, truth, "phm::prognostics::phm2012_score");
+  double sum = 0;
+  for (Index i = 0; i < predicted.size(); ++i) sum += phm2012_accuracy(predicted[i], truth[i]);
+  return sum / static_cast<double>(predicted.size());
+}
+
+double interval_coverage(const Eigen::Ref<const Vector>& lower, const Eigen::Ref<const Vector>& upper,
+                         const Eigen::Ref<const Vector>& truth) {
+  constexpr const char* where = "phm::prognostics::interval_coverage";
+  PHM_CHECK(truth.size() > 0 && lower.size() == truth.size() && upper.size() == truth.size(), where,
+            "lower, upper and truth must have the same, non-zero size (", lower.size(), ", ", upper.size(), ", ",
+            truth.size(), ")");
+  Index inside = 0;
+  for (Index i = 0; i < truth.size(); ++i) {
+    PHM_CHECK(!std::isnan(lower[i]) && !std::isnan(upper[i]) && std::isfinite(truth[i]) && lower[i] <= upper[i], where,
+              "entry ", i, ": need lower <= upper and finite truth (", lower[i], ", ", upper[i], ", ", truth[i], ")");
+    if (truth[i] >= lower[i] && truth[i] <= upper[i]) ++inside;
+  }
+  return static_cast<double>(inside) / static_cast<double>(truth.size());
+}
+
+}  // namespace phm::prognostics

@@ -87,6 +87,23 @@ struct PrognosticHorizonResult {
 /// Monotonicity |Σ sign(r_{i+1} − r_i)| / (N − 1) of a trajectory (1: strictly monotone). N >= 2.
 [[nodiscard]] double monotonicity(const Eigen::Ref<const Vector>& values);
 
+/**
+ * @brief Accuracy of one prediction in the IEEE PHM 2012 prognostic challenge (Nectoux et al. 2012,
+ *        challenge rules §5.1): %Er = 100·(ActRUL − RUL)/ActRUL (> 0: early, the RUL was
+ *        under-estimated) and A = exp(−ln(0.5)·Er/5) for Er <= 0, A = exp(+ln(0.5)·Er/20) for Er > 0,
+ *        so A = 0.5 at 5 % late or 20 % early (late predictions are penalised four times harder).
+ * @throws phm::invalid_argument unless actual_rul > 0 and both are finite.
+ */
+[[nodiscard]] double phm2012_accuracy(double predicted_rul, double actual_rul);
+/// Percent error %Er of phm2012_accuracy().
+[[nodiscard]] double phm2012_percent_error(double predicted_rul, double actual_rul);
+/// The PHM 2012 score: mean of phm2012_accuracy() over the units (1 is perfect).
+[[nodiscard]] double phm2012_score(const Eigen::Ref<const Vector>& predicted, const Eigen::Ref<const Vector>& truth);
+
+/// Fraction of truth[i] inside [lower[i], upper[i]] (upper may be +inf). @throws on size mismatch or lower > upper.
+[[nodiscard]] double interval_coverage(const Eigen::Ref<const Vector>& lower, const Eigen::Ref<const Vector>& upper,
+                                       const Eigen::Ref<const Vector>& truth);
+
 }  // namespace phm::prognostics
 
 #endif  // PHM_PROGNOSTICS_METRICS_HPP

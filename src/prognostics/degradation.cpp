@@ -1,0 +1,262 @@
+// phm::prognostics: the conjugate line, exponential and linear degradation models.
+#include <phm/prognostics/degradation.hpp>
+#include <phm/prognostics/indicator.hpp>
+
+#include "json_util.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+
+namespace phm::prognostics {
+
+RulDistribution summarize_rul_samples(std::vector<double> samples, double age, const PredictSettings& settings) {
+  constexpr const char* where = "phm::prognostics::summarize_rul_samples";
+  PHM_CHECK(!samples.empty(), where, "no samples");
+  PHM_CHECK(settings.level > 0 && settings.level < 1, where, "level must be in (0, 1), got ", settings.level);
+  RulDistribution d;
+  d.level = settings.level;
+  double finite_sum = 0;
+  std::size_t finite = 0;
+  for (const double s : samples)
+    if (std::isfinite(s)) {
+      finite_sum += s;
+      ++finite;
+    }
+  d.probability_beyond_horizon = 1.0 - static_cast<double>(finite) / static_cast<double>(samples.size());
+  d.mean = finite > 0 ? finite_sum / static_cast<double>(finite) : infinity;
+  d.lower = quantile_with_infinity(samples, (1 - settings.level) / 2);
+  d.upper = quantile_with_infinity(samples, (1 + settings.level) / 2);
+  d.median = quantile_with_infinity(samples, 0.5);
+  if (std::isinf(d.median)) {
+    d.status = RulStatus::beyond_horizon;
+    d.median = std::isfinite(settings.horizon) ? std::max(0.0, settings.horizon - age) : infinity;
+    d.upper = infinity;
+  }
+  return d;
+}
+
+// ---------------------------------------------------------------- BayesianLine
+
+BayesianLine::BayesianLine(Eigen::Vector2d prior_mean, Eigen::Matrix2d prior_cov, double noise_var, double time_scale)
+    : prior_mean_(std::move(prior_mean)), prior_cov_(std::move(prior_cov)), noise_var_(noise_var), time_scale_(time_scale) {
+  constexpr const char* where = "phm::prognostics::BayesianLine";
+  PHM_CHECK(noise_var > 0 && std::isfinite(noise_var), where, "noise variance must be positive, got ", noise_var);
+  PHM_CHECK(time_scale > 0 && std::isfinite(time_scale), where, "time scale must be positive, got ", time_scale);
+  PHM_CHECK(prior_cov_.llt().info() == Eigen::Success && prior_cov_.allFinite() && prior_mean_.allFinite(), where,
+            "the prior covariance must be positive definite");
+}
+
+void BayesianLine::update(double t, double y) {
+  const double u = t / time_scale_;
+  n_ += 1;
+  su_ += u;
+  suu_ += u * u;
+  sy_ += y;
+  suy_ += u * y;
+}
+
+void BayesianLine::reset() { n_ = su_ = suu_ = sy_ = suy_ = 0; }
+
+Eigen::Matrix2d BayesianLine::covariance() const {
+  Eigen::Matrix2d precision = prior_cov_.inverse();
+  precision(0, 0) += n_ / noise_var_;
+  precision(0, 1) += su_ / noise_var_;
+  precision(1, 0) += su_ / noise_var_;
+  precision(1, 1) += suu_ / noise_var_;
+  return precision.inverse();
+}
+
+Eigen::Vector2d BayesianLine::mean() const {
+  const Eigen::Vector2d h = prior_cov_.inverse() * prior_mean_ + Eigen::Vector2d(sy_, suy_) / noise_var_;
+  return covariance() * h;
+}
+
+nlohmann::json BayesianLine::to_json() const {
+  return {{"prior_mean", {prior_mean_[0], prior_mean_[1]}},
+          {"prior_cov", {prior_cov_(0, 0), prior_cov_(0, 1), prior_cov_(1, 1)}},
+          {"noise_var", noise_var_},
+          {"time_scale", time_scale_},
+          {"state", {{"n", n_}, {"sum_u", su_}, {"sum_uu", suu_}, {"sum_y", sy_}, {"sum_uy", suy_}}}};
+}
+
+BayesianLine BayesianLine::from_json(const nlohmann::json& j, const char* where) {
+  const Vector m = detail::read_vector(j, "prior_mean", where);
+  const Vector c = detail::read_vector(j, "prior_cov", where);
+  PHM_CHECK(m.size() == 2 && c.size() == 3, where, "prior_mean needs 2 and prior_cov 3 (upper triangle) entries");
+  Eigen::Matrix2d cov;
+  cov << c[0], c[1], c[1], c[2];
+  BayesianLine line(m, cov, detail::read_number(j, "noise_var", where), detail::read_number(j, "time_scale", where));
+  const auto& s = detail::member(j, "state", where);
+  line.n_ = detail::read_number(s, "n", where);
+  line.su_ = detail::read_number(s, "sum_u", where);
+  line.suu_ = detail::read_number(s, "sum_uu", where);
+  line.sy_ = detail::read_number(s, "sum_y", where);
+  line.suy_ = detail::read_number(s, "sum_uy", where);
+  return line;
+}
+
+BayesianLine BayesianLine::from_tracks(const std::vector<Vector>& times, const std::vector<Vector>& ys,
+                                       double time_scale, double ridge) {
+  constexpr const char* where = "phm::prognostics::BayesianLine::from_tracks";
+  PHM_CHECK(times.size() >= 2 && ys.size() == times.size(), where, "need >= 2 training tracks, got ", times.size());
+  Matrix coef(2, static_cast<Index>(times.size()));
+  double rss = 0, dof = 0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    Matrix X(times[k].size(), 2);
+    X.col(0).setOnes();
+    X.col(1) = times[k] / time_scale;
+    const Eigen::Vector2d ab = (X.transpose() * X).ldlt().solve(X.transpose() * ys[k]);
+    coef.col(static_cast<Index>(k)) = ab;
+    rss += (ys[k] - X * ab).squaredNorm();
+    dof += static_cast<double>(times[k].size()) - 2.0;
+  }
+  const Eigen::Vector2d mu = coef.rowwise().mean();
+  const Matrix centred = coef.colwise() - mu;
+  Eigen::Matrix2d cov = centred * centred.transpose() / static_cast<double>(coef.cols() - 1);
+  cov += ridge * Eigen::Matrix2d::Identity();
+  return BayesianLine(mu, cov, std::max(rss / std::max(dof, 1.0), 1e-12), time_scale);
+}
+
+std::vector<double> line_crossing_rul(const BayesianLine& line, const std::vector<double>& levels, double age,
+                                      const PredictSettings& settings) {
+  PHM_CHECK(!levels.empty() && settings.samples > 0, "phm::prognostics::line_crossing_rul",
+            "need thresholds and a positive sample count");
+  const Eigen::Vector2d mu = line.mean();
+  const Eigen::Matrix2d L = line.covariance().llt().matrixL();
+  Rng rng(settings.seed);
+  std::vector<double> rul(static_cast<std::size_t>(settings.samples));
+  for (auto& r : rul) {
+    const Eigen::Vector2d z(standard_normal(rng), standard_normal(rng));
+    const Eigen::Vector2d ab = mu + L * z;
+    const double level = levels.size() == 1 ? levels[0] : levels[uniform_index(rng, levels.size())];
+    const double t_cross = ab[1] > 0 ? line.time_scale() * (level - ab[0]) / ab[1] : infinity;
+    r = t_cross > settings.horizon ? infinity : std::max(0.0, t_cross - age);
+  }
+  return rul;
+}
+
+// ---------------------------------------------------------------- exponential
+
+namespace {
+
+void check_tracks(const std::vector<DegradationTrack>& tracks, const char* where) {
+  PHM_CHECK(tracks.size() >= 2, where, "need >= 2 training tracks, got ", tracks.size());
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    PHM_CHECK(tracks[k].time.size() >= 3 && tracks[k].value.size() == tracks[k].time.size(), where, "track ", k,
+              " needs >= 3 matching rows (time ", tracks[k].time.size(), ", value ", tracks[k].value.size(), ")");
+    check_all_finite(tracks[k].value, where, "track value");
+  }
+}
+
+double longest_life(const std::vector<DegradationTrack>& tracks) {
+  double t = 0;
+  for (const auto& tr : tracks) t = std::max(t, tr.time[tr.time.size() - 1]);
+  return t > 0 ? t : 1.0;
+}
+
+}  // namespace
+
+ExponentialDegradationModel ExponentialDegradationModel::fit(const std::vector<DegradationTrack>& tracks,
+                                                             const Options& options) {
+  constexpr const char* where = "phm::prognostics::ExponentialDegradationModel::fit";
+  check_tracks(tracks, where);
+  double lo = infinity, hi = -infinity;
+  for (const auto& tr : tracks) {
+    lo = std::min(lo, tr.value.minCoeff());
+    hi = std::max(hi, tr.value.maxCoeff());
+  }
+  ExponentialDegradationModel m;
+  const double range = hi > lo ? hi - lo : 1.0;
+  m.phi_ = std::isnan(options.phi) ? lo - 0.05 * range : options.phi;
+  PHM_CHECK(m.phi_ < hi, where, "phi = ", m.phi_, " must lie below the largest training value ", hi);
+  m.floor_ = 1e-6 * range;
+  std::vector<Vector> times, ys;
+  for (const auto& tr : tracks) {
+    times.push_back(tr.time);
+    ys.push_back(tr.value.unaryExpr([&](double y) { return m.transform(y); }));
+  }
+  const auto fitted = BayesianLine::from_tracks(times, ys, longest_life(tracks), options.ridge);
+  // The per-unit fits estimate E log(S − φ) = log θ − σ²/2 + β t; the model's line is log θ + β t,
+  // the target of update() (log(y − φ) + σ²/2), so the prior intercept moves up by σ²/2.
+  const Eigen::Vector2d prior = fitted.prior_mean() + Eigen::Vector2d(fitted.noise_var() / 2, 0.0);
+  m.line_ = BayesianLine(prior, fitted.prior_cov(), fitted.noise_var(), fitted.time_scale());
+  return m;
+}
+
+double ExponentialDegradationModel::transform(double y) const noexcept { return std::log(std::max(y - phi_, floor_)); }
+
+void ExponentialDegradationModel::update(double t, double y) {
+  // Observation y gives log(y − φ) = log θ + β t + ε − σ²/2; regress on log(y − φ) + σ²/2.
+  line_.update(t, transform(y) + line_.noise_var() / 2);
+  age_ = t;
+}
+
+void ExponentialDegradationModel::reset() {
+  line_.reset();
+  age_ = 0;
+}
+
+RulDistribution ExponentialDegradationModel::predict(const PredictSettings& settings) const {
+  std::vector<double> levels;
+  for (const double d : settings.thresholds) levels.push_back(transform(d));
+  return summarize_rul_samples(line_crossing_rul(line_, levels, age_, settings), age_, settings);
+}
+
+nlohmann::json ExponentialDegradationModel::to_json() const {
+  return {{"model", name()}, {"phi", phi_}, {"floor", floor_}, {"age", age_}, {"line", line_.to_json()}};
+}
+
+ExponentialDegradationModel ExponentialDegradationModel::from_json(const nlohmann::json& j) {
+  constexpr const char* where = "phm::prognostics::ExponentialDegradationModel::from_json";
+  ExponentialDegradationModel m;
+  m.phi_ = detail::read_number(j, "phi", where);
+  m.floor_ = detail::read_number(j, "floor", where);
+  m.age_ = detail::read_number(j, "age", where);
+  m.line_ = BayesianLine::from_json(detail::member(j, "line", where), where);
+  return m;
+}
+
+// ---------------------------------------------------------------- linear
+
+LinearDegradationModel LinearDegradationModel::fit(const std::vector<DegradationTrack>& tracks, const Options& options) {
+  check_tracks(tracks, "phm::prognostics::LinearDegradationModel::fit");
+  std::vector<Vector> times, ys;
+  for (const auto& tr : tracks) {
+    times.push_back(tr.time);
+    ys.push_back(tr.value);
+  }
+  LinearDegradationModel m;
+  m.line_ = BayesianLine::from_tracks(times, ys, longest_life(tracks), options.ridge);
+  return m;
+}
+
+void LinearDegradationModel::update(double t, double y) {
+  line_.update(t, y);
+  age_ = t;
+}
+
+void LinearDegradationModel::reset() {
+  line_.reset();
+  age_ = 0;
+}
+
+RulDistribution LinearDegradationModel::predict(const PredictSettings& settings) const {
+  return summarize_rul_samples(line_crossing_rul(line_, settings.thresholds, age_, settings), age_, settings);
+}
+
+nlohmann::json LinearDegradationModel::to_json() const {
+  return {{"model", name()}, {"age", age_}, {"line", line_.to_json()}};
+}
+
+LinearDegradationModel LinearDegradationModel::from_json(const nlohmann::json& j) {
+  constexpr const char* where = "phm::prognostics::LinearDegradationModel::from_json";
+  LinearDegradationModel m;
+  m.age_ = detail::read_number(j, "age", where);
+  m.line_ = BayesianLine::from_json(detail::member(j, "line", where), where);
+  return m;
+}
+
+}  // namespace phm::prognostics
