@@ -9,6 +9,7 @@
 #define PHM_IO_HPP
 
 #include <phm/core.hpp>
+#include <phm/io/delimited.hpp>
 #include <phm/io/json_reader.hpp>
 
 #include <nlohmann/json.hpp>

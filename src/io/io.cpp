@@ -7,6 +7,10 @@
 #include <iterator>
 #include <sstream>
 #include <system_error>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace phm::io {
@@ -228,12 +232,33 @@ Table parse_csv(std::string_view text, std::string_view source) {
 }
 
 std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) detail::raise<runtime_error>("cannot open '", path.string(), "' for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) detail::raise<runtime_error>("error while reading '", path.string(), "'");
-  return std::move(ss).str();
+  // POSIX calls rather than an ifstream: they give the OS reason (errno) for every failure,
+  // and a folder is refused here instead of reading as an empty file.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) detail::raise<runtime_error>("cannot open '", path.string(), "' for reading: ", std::strerror(errno));
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0)
+    detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
+  if (S_ISDIR(info.st_mode))
+    detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(EISDIR),
+                                 " (a folder was given where a file is expected)");
+  std::string content;
+  if (S_ISREG(info.st_mode)) content.reserve(static_cast<std::size_t>(info.st_size));
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      detail::raise<runtime_error>("error while reading '", path.string(), "': ", std::strerror(errno));
+    }
+    content.append(buffer, static_cast<std::size_t>(n));
+  }
+  return content;
 }
 
 Table read_csv(const std::filesystem::path& path) {
