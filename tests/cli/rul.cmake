@@ -73,7 +73,7 @@ endif()
 check_rul_csv(rul.csv 3)
 file(STRINGS "${dir}/rul.csv" lines)
 list(GET lines 1 first)
-if(NOT first MATCHES "^Bearing1_1,110,")
+if(NOT first MATCHES "^Bearing1_1,150,")
   message(FATAL_ERROR "rul.csv first row: ${first}")
 endif()
 phm_ok(predict_all rul predict --model model.json --units ${femto}/Bearing2_1 --pattern acc_*.csv --columns 5,6

@@ -57,7 +57,7 @@ TEST_CASE("glob_match and natural_less", "[fleet][unit]") {
 
 TEST_CASE("snapshot files are matched by the glob and ordered naturally", "[fleet][unit]") {
   const auto files = phm::fleet::snapshot_files(femto_units[0], "acc_*.csv");
-  REQUIRE(files.size() == 12);
+  REQUIRE(files.size() == 16);
   for (std::size_t k = 0; k < files.size(); ++k)
     CHECK(files[k].filename().string() == std::string("acc_").append(std::to_string(k + 1)).append(".csv"));
 }
@@ -71,8 +71,8 @@ TEST_CASE("snapshot features match an independent NumPy computation", "[fleet][u
   struct Ref {
     double mean, rms, kurtosis, peak, p2p;
   };
-  const Ref refs[2] = {{-0.21342187499999998, 0.6507637340079732, 2.7053649336599674, 1.754, 3.045},
-                       {0.017812500000000002, 0.3419511341186048, 3.871007890737983, 1.293, 2.189}};
+  const Ref refs[2] = {{0.021578125000000004, 0.4394640556973915, 2.667797632681724, 1.143, 2.009},
+                       {0.036421875000000006, 0.7270004405947771, 5.159739778240835, 2.544, 4.936}};
   const auto& names = phm::fleet::snapshot_feature_names();
   auto at = [&](const phm::Vector& f, const char* n) {
     return f(std::find(names.begin(), names.end(), n) - names.begin());
@@ -93,22 +93,23 @@ TEST_CASE("snapshot folders: names, times, one row per file, identical bytes for
   SnapshotOptions options{.columns = {"5", "6"}, .interval = 10.0, .threads = 1};
   options.progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
     CHECK(stage == "snapshots");
-    CHECK(total == 36);
+    CHECK(total == 38);
     last_done = done;
     ++calls;
   };
   const auto one = phm::fleet::read_snapshot_folders(femto_units, options);
-  CHECK(last_done == 36);
+  CHECK(last_done == 38);
   CHECK(calls >= 1);
   REQUIRE(one.units.size() == 3);
   CHECK(one.units[1].name == "Bearing2_1");
   REQUIRE(one.feature_names.size() == 2 * phm::fleet::snapshot_feature_names().size());
   CHECK(one.feature_names.front() == "c5_mean");
   CHECK(one.feature_names.back() == "c6_peak");
-  for (const auto& u : one.units) {
-    REQUIRE(u.time.size() == 12);
-    CHECK(u.time(0) == 0.0);
-    CHECK(u.time(11) == 110.0);
+  const phm::Index counts[] = {16, 12, 10};
+  for (std::size_t u = 0; u < 3; ++u) {
+    REQUIRE(one.units[u].time.size() == counts[u]);
+    CHECK(one.units[u].time(0) == 0.0);
+    CHECK(one.units[u].time(counts[u] - 1) == 10.0 * static_cast<double>(counts[u] - 1));
   }
   // row k of a unit is the features of its k-th file in natural order
   const phm::Matrix x = phm::fleet::read_snapshot(femto_units[0] / "acc_10.csv", {"5", "6"});

@@ -3,8 +3,9 @@
 
 Real snapshots: FEMTO / PRONOSTIA bearings of the IEEE PHM 2012 challenge (Learning_set of the
 public dataset, e.g. github.com/Lucky-Loek/ieee-phm-2012-data-challenge-dataset). Each fixture unit
-keeps 12 of its snapshots spread evenly over the whole life (the last file included) and the first
-ROWS samples of each, renumbered acc_1 .. acc_12 without zero padding so that natural ordering
+keeps 16, 12 or 10 of its snapshots (Bearing1_1, 2_1, 3_1: the longer the real life, the more)
+spread evenly over the whole life (the last file included) and the first
+ROWS samples of each, renumbered acc_1 .. acc_N without zero padding so that natural ordering
 (acc_2 < acc_10) is exercised. header_semicolon/ is Bearing3_1's fixture rewritten with ';' and a
 header row (names hour;minute;second;microsecond;horiz;vert). fleet_table.csv is a synthetic long
 table (seeded): 4 units whose wear w = exp(b t) grows to 1 at their failure cycle.
@@ -17,8 +18,8 @@ import random
 import sys
 
 ROWS = 128
-KEEP = 12
-UNITS = ["Bearing1_1", "Bearing2_1", "Bearing3_1"]
+KEEP = {"Bearing1_1": 16, "Bearing2_1": 12, "Bearing3_1": 10}  # longer real life, more snapshots
+UNITS = list(KEEP)
 here = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -36,7 +37,7 @@ def write_units(femto):
     for unit in UNITS:
         src = os.path.join(femto, "Learning_set", unit)
         files = sorted((f for f in os.listdir(src) if f.startswith("acc_")), key=natural_key)
-        picks = [round(i * (len(files) - 1) / (KEEP - 1)) for i in range(KEEP)]
+        picks = [round(i * (len(files) - 1) / (KEEP[unit] - 1)) for i in range(KEEP[unit])]
         out = os.path.join(here, "femto", unit)
         os.makedirs(out, exist_ok=True)
         for k, p in enumerate(picks, start=1):
@@ -45,7 +46,7 @@ def write_units(femto):
         if unit == "Bearing3_1":
             hdr = os.path.join(here, "header_semicolon", unit)
             os.makedirs(hdr, exist_ok=True)
-            for k in range(1, KEEP + 1):
+            for k in range(1, KEEP[unit] + 1):
                 with open(os.path.join(out, f"acc_{k}.csv")) as f:
                     lines = f.readlines()
                 with open(os.path.join(hdr, f"acc_{k}.csv"), "w") as f:
