@@ -102,6 +102,17 @@ std::vector<Candidate> candidates(bool quick) {
   auto ewma = base;
   ewma.smoothing.kind = prog::SmoothingKind::ewma;
   out.push_back({"fused indicator, EWMA smoothing, model by LOO", ewma});
+  // each model forced, on the fused EWMA indicator and on the horizontal peak (raw feature)
+  for (const auto kind : {prog::ModelKind::exponential, prog::ModelKind::linear, prog::ModelKind::particle_filter,
+                          prog::ModelKind::similarity, prog::ModelKind::weibull}) {
+    auto forced = ewma;
+    forced.model = kind;
+    out.push_back({"fused indicator, EWMA, " + std::string(prog::to_string(kind)), forced});
+    auto peak = forced;
+    peak.indicator = prog::IndicatorKind::feature;
+    peak.indicator_feature = "c5_peak";
+    if (kind != prog::ModelKind::weibull) out.push_back({"horizontal peak |acc|, EWMA, " + std::string(prog::to_string(kind)), peak});
+  }
   return out;
 }
 
