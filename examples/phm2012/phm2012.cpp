@@ -98,7 +98,7 @@ std::vector<Candidate> candidates(bool quick) {
   limit.threshold.learned = false;
   limit.threshold.feature = "c5_peak";
   limit.threshold.value = 20.0;  // the challenge stopped a test when the vibration exceeded 20 g
-  out.push_back({"horizontal peak |acc| with the physical 20 g limit, model by LOO", limit});
+  out.push_back({"horizontal peak abs(acc) with the physical 20 g limit, model by LOO", limit});
   auto ewma = base;
   ewma.smoothing.kind = prog::SmoothingKind::ewma;
   out.push_back({"fused indicator, EWMA smoothing, model by LOO", ewma});
@@ -111,7 +111,7 @@ std::vector<Candidate> candidates(bool quick) {
     auto peak = forced;
     peak.indicator = prog::IndicatorKind::feature;
     peak.indicator_feature = "c5_peak";
-    if (kind != prog::ModelKind::weibull) out.push_back({"horizontal peak |acc|, EWMA, " + std::string(prog::to_string(kind)), peak});
+    if (kind != prog::ModelKind::weibull) out.push_back({"horizontal peak abs(acc), EWMA, " + std::string(prog::to_string(kind)), peak});
   }
   return out;
 }
@@ -187,7 +187,7 @@ void write_rows(const fs::path& path, const std::vector<Row>& rows) {
 void plot_indicators(const prog::RulEstimator& est, const prog::Fleet& learning, const fs::path& out) {
   std::vector<phm::plot::Panel> panels;
   phm::plot::Figure f{"Health indicator of the learning bearings (causal smoothing) and the failure threshold",
-                      "age [s]", "indicator", {}, false, ""};
+                      "age [s]", "indicator", {}, false, "set termoption noenhanced"};
   double tmax = 0;
   for (const auto& u : learning.units) {
     const Vector hi = est.indicator(u);
@@ -207,7 +207,7 @@ void plot_rul_over_time(const std::vector<Row>& rows, const prog::Fleet& learnin
   std::vector<phm::plot::Panel> panels;
   for (const auto& u : learning.units) {
     phm::plot::Figure f{u.name + " held out: RUL predicted by the other five (90 % interval) vs truth", "age [s]",
-                        "RUL [s]", {}, false, "set key inside right top"};
+                        "RUL [s]", {}, false, "set key inside right top\nset termoption noenhanced"};
     phm::plot::Series med{"predicted RUL", {}, {}, "linespoints pt 7 ps 0.6 lc rgb 'blue'"};
     phm::plot::Series lo{"interval", {}, {}, "lines lc rgb '#8888ff'"}, hi{"", {}, {}, "lines lc rgb '#8888ff'"};
     for (const auto& r : rows) {
