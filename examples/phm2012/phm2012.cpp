@@ -83,6 +83,13 @@ prog::Fleet read_set(const fs::path& set) {
   return phm::fleet::read_snapshot_folders(bearings(set), o);
 }
 
+std::string fmt(double v, int digits = 0) {
+  if (std::isinf(v)) return "∞";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
 /// The settings compared by leave-one-bearing-out; nothing here is chosen with the test answers.
 std::vector<Candidate> candidates(bool quick) {
   std::vector<Candidate> out;
@@ -112,6 +119,24 @@ std::vector<Candidate> candidates(bool quick) {
     peak.indicator = prog::IndicatorKind::feature;
     peak.indicator_feature = "c5_peak";
     if (kind != prog::ModelKind::weibull) out.push_back({"horizontal peak abs(acc), EWMA, " + std::string(prog::to_string(kind)), peak});
+  }
+  // the similarity model around its defaults: threshold quantile, baseline length, EWMA weight
+  auto sim = ewma;
+  sim.model = prog::ModelKind::similarity;
+  for (const double q : {0.25, 0.1}) {
+    auto c = sim;
+    c.threshold.quantile = q;
+    out.push_back({"fused, EWMA, similarity, threshold quantile " + fmt(q, 2), c});
+  }
+  for (const double f : {0.05, 0.2}) {
+    auto c = sim;
+    c.baseline.fraction = f;
+    out.push_back({"fused, EWMA, similarity, baseline fraction " + fmt(f, 2), c});
+  }
+  for (const double a : {0.1, 0.4}) {
+    auto c = sim;
+    c.smoothing.ewma_alpha = a;
+    out.push_back({"fused, EWMA alpha " + fmt(a, 1) + ", similarity", c});
   }
   return out;
 }
@@ -166,12 +191,6 @@ double constant_score(const std::vector<Row>& rows, double c) {
   return s / static_cast<double>(rows.size());
 }
 
-std::string fmt(double v, int digits = 0) {
-  if (std::isinf(v)) return "∞";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 void write_rows(const fs::path& path, const std::vector<Row>& rows) {
   std::ostringstream os;
