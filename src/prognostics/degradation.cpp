@@ -159,6 +159,43 @@ double longest_life(const std::vector<DegradationTrack>& tracks) {
 
 }  // namespace
 
+namespace {
+
+// Profile log-likelihood of φ for the shifted log-normal model: with per-unit least-squares lines
+// on log(S − φ), log L(φ) = −Σ log(S_i − φ) − (n/2) log σ̂²(φ) (the Jacobian of the log transform
+// makes values of φ comparable). @returns -inf when some S_i <= φ.
+double phi_profile(const std::vector<DegradationTrack>& tracks, double phi) {
+  double rss = 0, jacobian = 0, n = 0;
+  for (const auto& tr : tracks) {
+    if (tr.value.minCoeff() <= phi) return -infinity;
+    const Vector y = (tr.value.array() - phi).log().matrix();
+    Matrix X(tr.time.size(), 2);
+    X.col(0).setOnes();
+    X.col(1) = tr.time / tr.time[tr.time.size() - 1];
+    const Eigen::Vector2d ab = (X.transpose() * X).ldlt().solve(X.transpose() * y);
+    rss += (y - X * ab).squaredNorm();
+    jacobian += y.sum();
+    n += static_cast<double>(y.size());
+  }
+  return -jacobian - 0.5 * n * std::log(std::max(rss / n, 1e-300));
+}
+
+// φ maximising the profile over φ = min − δ·range, δ on a logarithmic grid from 1e-3 to 30.
+double estimate_phi(const std::vector<DegradationTrack>& tracks, double lo, double range) {
+  double best_phi = lo - 0.05 * range, best = -infinity;
+  for (int g = 0; g <= 60; ++g) {
+    const double phi = lo - range * std::pow(10.0, -3.0 + 4.5 * g / 60.0);
+    const double value = phi_profile(tracks, phi);
+    if (value > best) {
+      best = value;
+      best_phi = phi;
+    }
+  }
+  return best_phi;
+}
+
+}  // namespace
+
 ExponentialDegradationModel ExponentialDegradationModel::fit(const std::vector<DegradationTrack>& tracks,
                                                              const Options& options) {
   constexpr const char* where = "phm::prognostics::ExponentialDegradationModel::fit";
@@ -170,7 +207,7 @@ ExponentialDegradationModel ExponentialDegradationModel::fit(const std::vector<D
   }
   ExponentialDegradationModel m;
   const double range = hi > lo ? hi - lo : 1.0;
-  m.phi_ = std::isnan(options.phi) ? lo - 0.05 * range : options.phi;
+  m.phi_ = std::isnan(options.phi) ? estimate_phi(tracks, lo, range) : options.phi;
   PHM_CHECK(m.phi_ < hi, where, "phi = ", m.phi_, " must lie below the largest training value ", hi);
   m.floor_ = 1e-6 * range;
   std::vector<Vector> times, ys;

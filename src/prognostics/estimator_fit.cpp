@@ -28,7 +28,18 @@ Index baseline_rows(const Fleet& training, const BaselineOptions& b) {
   return n;
 }
 
+void fit_fleet_scale(IndicatorState& ind, const Fleet& training) {
+  const Index d = training.units.front().features.cols();
+  ind.fleet_scale.resize(d);
+  for (Index j = 0; j < d; ++j) {
+    std::vector<double> scales;
+    for (const auto& u : training.units) scales.push_back(RobustScale::fit(u.features.topRows(ind.baseline_rows)).scale[j]);
+    ind.fleet_scale[j] = robust_median(scales);
+  }
+}
+
 void fit_indicator(IndicatorState& ind, const Fleet& training, const RulEstimatorOptions& options) {
+  if (options.baseline.fleet_scale) fit_fleet_scale(ind, training);
   std::vector<Vector> times;
   std::vector<Matrix> z;
   for (const auto& u : training.units) {

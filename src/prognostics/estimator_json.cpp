@@ -18,6 +18,7 @@ json indicator_to_json(const IndicatorState& ind) {
           {{"monotonicity", ind.quality.monotonicity},
            {"trendability", ind.quality.trendability},
            {"prognosability", ind.quality.prognosability}}}};
+  if (ind.fleet_scale.size() > 0) j["fleet_scale"] = vector_to_json(ind.fleet_scale);
   if (ind.kind == IndicatorKind::fused) j["weights"] = vector_to_json(ind.weights);
   if (ind.health) j["health"] = ind.health->to_json();
   if (ind.kind == IndicatorKind::feature) j["feature"] = ind.feature_name;
@@ -37,6 +38,11 @@ IndicatorState indicator_from_json(const json& j, const std::vector<std::string>
   ind.quality.monotonicity = read_number(q, "monotonicity", where);
   ind.quality.trendability = read_number(q, "trendability", where);
   ind.quality.prognosability = read_number(q, "prognosability", where);
+  if (j.contains("fleet_scale")) {
+    ind.fleet_scale = read_vector(j, "fleet_scale", where);
+    PHM_CHECK(ind.fleet_scale.size() == static_cast<Index>(features.size()) && (ind.fleet_scale.array() > 0).all(), where,
+              "indicator.fleet_scale needs one positive entry per feature");
+  }
   if (ind.kind == IndicatorKind::fused) {
     ind.weights = read_vector(j, "weights", where);
     PHM_CHECK(ind.weights.size() == static_cast<Index>(features.size()), where, "indicator.weights has ",

@@ -11,7 +11,8 @@
 namespace phm::prognostics::detail {
 
 Matrix IndicatorState::standardized(const UnitHistory& unit) const {
-  const auto scale = RobustScale::fit(unit.features.topRows(baseline_rows));
+  auto scale = RobustScale::fit(unit.features.topRows(baseline_rows));
+  if (fleet_scale.size() > 0) scale.scale = fleet_scale;
   return scale.transform(unit.features);
 }
 
@@ -80,7 +81,9 @@ std::vector<RulPrediction> predict_rows(const RulEstimatorState& s, const UnitHi
             continue;
           }
           for (; fed <= row; ++fed) model.update(unit.time[fed], hi[fed]);
-          if (hi[row] >= s.threshold) {
+          // Failed only when past every threshold sample: in between, the models give RUL 0 to the
+          // samples already crossed, so the distribution says how likely failure already is.
+          if (hi[row] >= *std::max_element(s.threshold_samples.begin(), s.threshold_samples.end())) {
             RulDistribution d;
             d.level = level;
             d.status = RulStatus::already_failed;

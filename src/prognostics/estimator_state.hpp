@@ -25,6 +25,7 @@ struct IndicatorState {
   SmoothingOptions smoothing{};
   Vector weights;                                     // fused
   std::shared_ptr<const health::HealthIndicator> health;  // mahalanobis / gmm_nll on the standardised features
+  Vector fleet_scale;                                 // empty: per-unit baseline scales
   Index feature_column = -1;                          // feature
   std::string feature_name;                           // feature
   IndicatorQuality quality{};                         // of the training units (fused: what was maximised)

@@ -91,7 +91,7 @@ class BayesianLine {
 
 /// Options of ExponentialDegradationModel::fit().
 struct ExponentialOptions {
-  double phi = std::numeric_limits<double>::quiet_NaN();  ///< NaN: min training value − 5 % of the range
+  double phi = std::numeric_limits<double>::quiet_NaN();  ///< NaN: maximum profile likelihood (see fit)
   double ridge = 1e-6;  ///< added to the prior covariance diagonal
 };
 
@@ -99,7 +99,8 @@ struct ExponentialOptions {
  * @brief Exponential degradation model (MATLAB Predictive Maintenance Toolbox
  *        `exponentialDegradationModel`): S(t) = φ + θ·exp(β t + ε − σ²/2), ε ~ N(0, σ²).
  *        log(S − φ) + σ²/2 = log θ + β t + ε is linear-Gaussian in (log θ, β): a BayesianLine.
- *        φ is below every training value; the mean path E[S] = φ + θ e^{βt} crosses the threshold D
+ *        φ, when not given, maximises the profile likelihood −Σ log(S_i − φ) − (n/2) log σ̂²(φ) over
+ *        φ = min − δ·range (δ from 1e-3 to 30, log grid), per-unit least-squares lines on log(S − φ); the mean path E[S] = φ + θ e^{βt} crosses the threshold D
  *        at t* = (log(D − φ) − log θ)/β (β > 0; never otherwise). The RUL distribution samples
  *        (log θ, β) from the posterior and D from the thresholds.
  */

@@ -49,6 +49,11 @@ struct BaselineOptions {
   double fraction = 0.1;  ///< used when rows == 0: fraction × the median training-unit row count (stored
                           ///< as a row count, since a cut-short unit's life is unknown)
   Index min_rows = 5;     ///< never fewer rows than this
+  /// false: each unit's features are scaled by its own baseline 1.4826·MAD; true: by the median over
+  /// the training units of those scales (location stays per unit). Per-unit scales follow each unit's
+  /// own noise level; the fleet scale keeps the indicator comparable across units whose short
+  /// baselines give noisy scale estimates.
+  bool fleet_scale = true;
 };
 
 /// Health indicator on the baseline-standardised features.

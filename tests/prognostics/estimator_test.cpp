@@ -1,0 +1,203 @@
+// RulEstimator end to end on synthetic fleets with known failure times: selection report, accuracy,
+// JSON round trip, determinism over thread counts, statuses, user thresholds and bad input.
+#include <phm/prognostics.hpp>
+
+#include <catch2/catch.hpp>
+
+#include "synthetic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pr = phm::prognostics;
+using Catch::Matchers::Contains;
+
+namespace {
+
+pr::RulEstimatorOptions small_options() {
+  pr::RulEstimatorOptions o;
+  o.samples = 500;
+  return o;
+}
+
+const pr::Fleet& training_fleet() {
+  static const pr::Fleet fleet = synthetic::exponential_fleet(8, 0.05, 21);
+  return fleet;
+}
+
+const pr::RulEstimator& fitted() {
+  static const pr::RulEstimator estimator = pr::RulEstimator::fit(training_fleet(), small_options());
+  return estimator;
+}
+
+// Score and coverage of `est` on 6 new units cut at 30, 60 and 90 % of their lives.
+std::pair<double, double> evaluate(const pr::RulEstimator& est) {
+  const auto test = synthetic::exponential_fleet(6, 0.05, 99, 20);
+  std::vector<double> truth, pred, lo, hi;
+  for (const auto& u : test.units)
+    for (const double f : {0.3, 0.6, 0.9}) {
+      const auto p = est.predict(u.prefix(static_cast<phm::Index>(f * static_cast<double>(u.rows()))), 0.9);
+      truth.push_back(u.last_time() - p.time);
+      pred.push_back(p.rul);
+      lo.push_back(p.lower);
+      hi.push_back(p.upper);
+    }
+  const auto map = [](const std::vector<double>& v) { return Eigen::Map<const phm::Vector>(v.data(), static_cast<phm::Index>(v.size())); };
+  return {pr::phm2012_score(map(pred), map(truth)), pr::interval_coverage(map(lo), map(hi), map(truth))};
+}
+
+bool same(const std::vector<pr::RulPrediction>& a, const std::vector<pr::RulPrediction>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].rul != b[i].rul || a[i].lower != b[i].lower || a[i].upper != b[i].upper || a[i].status != b[i].status ||
+        a[i].time != b[i].time || a[i].model != b[i].model)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("RulEstimator: leave-one-unit-out selection and accuracy on units with known lives", "[prognostics][estimator]") {
+  const auto& est = fitted();
+  const auto& report = est.selection_report();
+  REQUIRE(report.models.size() == 5);
+  const auto best = std::max_element(report.models.begin(), report.models.end(),
+                                     [](const auto& a, const auto& b) { return a.criterion < b.criterion; });
+  CHECK(report.chosen == best->model);
+  CHECK(report.chosen == pr::to_string(est.model()));
+  for (const auto& m : report.models) {
+    CHECK(m.score > 0);
+    CHECK(m.score <= 1);
+    CHECK(m.true_rul.size() == 8 * 4);  // 8 folds x 4 cuts
+  }
+  // Measured 0.660 / 0.889 (16 of 18) with the particle filter chosen; the bounds leave room for other
+  // (correct) choices but fail for a broken pipeline (a constant guess scores ~0.2 here).
+  const auto [score, coverage] = evaluate(est);
+  CHECK(score > 0.45);
+  CHECK(coverage >= 0.75);
+}
+
+TEST_CASE("RulEstimator: JSON round trip predicts identically; same seed same bytes for any thread count",
+          "[prognostics][estimator]") {
+  const auto& est = fitted();
+  const auto doc = est.to_json();
+  CHECK(doc.at("format") == "phm.rul");
+  CHECK(doc.at("version") == 1);
+  const auto back = pr::RulEstimator::from_json(nlohmann::json::parse(doc.dump()));
+  CHECK(back.to_json().dump() == doc.dump());
+  CHECK(back.feature_names() == est.feature_names());
+  const auto unit = synthetic::exponential_unit("probe", 1.0 / 380.0, 5.0, 0.05, 4242);
+  CHECK(same(back.predict_all_times(unit, 0.8), est.predict_all_times(unit, 0.8)));
+  auto o = small_options();
+  o.threads = 2;
+  CHECK(pr::RulEstimator::fit(training_fleet(), o).to_json().dump() == doc.dump());
+  o.threads = 3;
+  CHECK(pr::RulEstimator::fit(training_fleet(), o).to_json().dump() == doc.dump());
+}
+
+TEST_CASE("RulEstimator: predictions are causal; early rows are insufficient_data", "[prognostics][estimator]") {
+  const auto& est = fitted();
+  const auto unit = synthetic::exponential_unit("probe", 1.0 / 420.0, 5.0, 0.05, 77);
+  const auto all = est.predict_all_times(unit, 0.9);
+  REQUIRE(all.size() == static_cast<std::size_t>(unit.rows()));
+  CHECK(all.front().status == pr::RulStatus::insufficient_data);
+  CHECK(all.front().model == "weibull");
+  CHECK(std::isnan(all.front().indicator));
+  for (const phm::Index n : {phm::Index{2}, phm::Index{40}, unit.rows() / 2, unit.rows() - 1}) {
+    const auto p = est.predict(unit.prefix(n), 0.9);
+    const auto& q = all[static_cast<std::size_t>(n - 1)];
+    CHECK(p.rul == q.rul);
+    CHECK(p.upper == q.upper);
+    CHECK(p.status == q.status);
+  }
+  CHECK(all.back().status == pr::RulStatus::ok);
+  const auto indicator = est.indicator(unit);
+  CHECK(indicator[indicator.size() - 1] == Approx(all.back().indicator).epsilon(0).margin(0));
+}
+
+TEST_CASE("RulEstimator: already_failed past every threshold; beyond_horizon when nothing grows", "[prognostics][estimator]") {
+  const auto& est = fitted();
+  // A unit that keeps degrading to h = 12 (three times the failure level).
+  auto unit = synthetic::exponential_unit("worn", 1.0 / 400.0, 5.0, 0.05, 5);
+  unit.features.col(0) = (1.0 + 3.0 * (unit.features.col(0).array() - 1.0)).matrix();
+  unit.features.col(1) = (10.0 - 3.0 * (10.0 - unit.features.col(1).array())).matrix();
+  const auto p = est.predict(unit, 0.9);
+  CHECK(p.status == pr::RulStatus::already_failed);
+  CHECK(p.rul == 0);
+  CHECK(p.upper == 0);
+  // A unit whose features never move: linear model, no crossing within the horizon.
+  auto o = small_options();
+  o.model = pr::ModelKind::linear;
+  const auto linear = pr::RulEstimator::fit(training_fleet(), o);
+  pr::UnitHistory flat{"flat", phm::Vector::LinSpaced(400, 5, 2000), phm::Matrix(400, 3), false};
+  phm::Rng rng(1);
+  for (phm::Index i = 0; i < flat.features.size(); ++i) flat.features.data()[i] = 0.05 * phm::standard_normal(rng);
+  flat.features.col(0).array() += 1.0;
+  flat.features.col(1).array() += 10.0;
+  const auto q = linear.predict(flat, 0.9);
+  CHECK(q.status == pr::RulStatus::beyond_horizon);
+  CHECK(std::isinf(q.upper));
+  CHECK(q.model == "linear");
+}
+
+TEST_CASE("RulEstimator: a user limit on a named raw feature", "[prognostics][estimator]") {
+  auto o = small_options();
+  o.model = pr::ModelKind::exponential;
+  o.threshold.learned = false;
+  o.threshold.feature = "f_up";
+  o.threshold.value = 5.0;  // f_up = 1 + h reaches 5 at failure (h = 4)
+  const auto est = pr::RulEstimator::fit(training_fleet(), o);
+  CHECK(est.threshold() == 5.0);
+  const auto unit = synthetic::exponential_unit("probe", 1.0 / 400.0, 5.0, 0.05, 8);
+  const auto p = est.predict(unit.prefix(unit.rows() * 3 / 4), 0.9);
+  const double truth = unit.last_time() - p.time;
+  CHECK(p.status == pr::RulStatus::ok);
+  CHECK(std::abs(p.rul - truth) <= 0.2 * truth);  // measured: 11.8 of 160 late (7 %)
+  CHECK(p.lower < p.rul);  // (the exponential model's 90 % interval is too narrow here: [169, 190] for 160)
+  CHECK(p.rul < p.upper);
+  CHECK(est.to_json().at("indicator").at("feature") == "f_up");
+  o.threshold.feature = "f_missing";
+  CHECK_THROWS_WITH(pr::RulEstimator::fit(training_fleet(), o), Contains("feature 'f_missing' is missing"));
+}
+
+TEST_CASE("RulEstimator: Mahalanobis and GMM-NLL indicators", "[prognostics][estimator]") {
+  for (const auto kind : {pr::IndicatorKind::mahalanobis, pr::IndicatorKind::gmm_nll}) {
+    auto o = small_options();
+    o.indicator = kind;
+    o.model = pr::ModelKind::similarity;
+    const auto est = pr::RulEstimator::fit(training_fleet(), o);
+    const auto [score, coverage] = evaluate(est);
+    INFO(pr::to_string(kind) << " score " << score << " coverage " << coverage);
+    CHECK(score > 0.2);
+    const auto back = pr::RulEstimator::from_json(nlohmann::json::parse(est.to_json().dump()));
+    const auto unit = synthetic::exponential_unit("probe", 1.0 / 400.0, 5.0, 0.05, 9);
+    CHECK(same(back.predict_all_times(unit, 0.9), est.predict_all_times(unit, 0.9)));
+  }
+}
+
+TEST_CASE("RulEstimator: bad input names the unit, row or key", "[prognostics][estimator]") {
+  const auto& est = fitted();
+  auto unit = synthetic::exponential_unit("bad", 1.0 / 400.0, 5.0, 0.05, 3);
+  auto nan = unit;
+  nan.features(3, 1) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(est.predict(nan, 0.9), Contains("unit 'bad' row 3") && Contains("non-finite"));
+  auto backwards = unit;
+  backwards.time[7] = backwards.time[6];
+  CHECK_THROWS_WITH(est.predict(backwards, 0.9), Contains("unit 'bad' row 7"));
+  CHECK_THROWS_WITH(est.predict(unit.prefix(1), 0.9), Contains("unit 'bad' has 1 row"));
+  auto narrow = unit;
+  narrow.features = unit.features.leftCols(2);
+  CHECK_THROWS_WITH(est.predict(narrow, 0.9), Contains("unit 'bad' has 2 feature columns but 3"));
+  CHECK_THROWS_WITH(est.predict(unit, 1.5), Contains("level"));
+  auto training = training_fleet();
+  training.units[2] = training.units[2].prefix(8);
+  training.units[2].complete = true;
+  CHECK_THROWS_WITH(pr::RulEstimator::fit(training, small_options()), Contains("unit '") && Contains("baseline needs"));
+  auto doc = est.to_json();
+  doc.erase("threshold");
+  CHECK_THROWS_WITH(pr::RulEstimator::from_json(doc), Contains("missing key \"threshold\""));
+  doc = est.to_json();
+  doc["version"] = 2;
+  CHECK_THROWS_WITH(pr::RulEstimator::from_json(doc), Contains("unsupported version 2"));
+}
