@@ -18,6 +18,7 @@ namespace {
 pr::RulEstimatorOptions small_options() {
   pr::RulEstimatorOptions o;
   o.samples = 500;
+  o.baseline.fleet_scale = true;  // short baselines with a growing trend: per-unit MAD scales are noisy
   return o;
 }
 

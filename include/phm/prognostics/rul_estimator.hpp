@@ -53,7 +53,7 @@ struct BaselineOptions {
   /// the training units of those scales (location stays per unit). Per-unit scales follow each unit's
   /// own noise level; the fleet scale keeps the indicator comparable across units whose short
   /// baselines give noisy scale estimates.
-  bool fleet_scale = true;
+  bool fleet_scale = false;
 };
 
 /// Health indicator on the baseline-standardised features.
