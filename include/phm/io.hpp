@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,7 +40,8 @@ class Table {
 
   /// Values of numeric column `name`. @throws phm::invalid_argument if missing or text.
   [[nodiscard]] Vector column(std::string_view name) const;
-  /// Cells of column `name` as text (numeric columns are formatted).
+  /// Cells of column `name` as text. A column read from CSV keeps its cells' original text
+  /// (`007` stays `007`); a numeric column added in memory is formatted (format_number).
   [[nodiscard]] std::vector<std::string> text(std::string_view name) const;
   /// N x names.size() matrix of the given numeric columns, in that order.
   [[nodiscard]] Matrix matrix(const std::vector<std::string>& names) const;
@@ -57,18 +59,34 @@ class Table {
     bool numeric = true;
     std::vector<double> values;      // when numeric
     std::vector<std::string> cells;  // when text
+    std::size_t source_field = npos; // field index in source_ when read from CSV
+    std::string first_text;          // when text: where it stopped being numeric (for messages)
   };
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  friend Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source);
   void check_new_column(const std::string& name, std::size_t length) const;
   const Column& get(std::string_view name) const;
 
   std::size_t rows_ = 0;
   std::vector<std::string> names_;
   std::vector<Column> columns_;
+  // The CSV text this table was parsed from (shared, never copied): text() of a numeric
+  // column reads its cells back from it, so labels keep their exact spelling.
+  std::shared_ptr<const std::string> source_text_;
+  std::size_t data_offset_ = 0;
+  std::size_t data_line_ = 1;
 };
 
+/// parse_csv on text the table may keep (no copy).
+[[nodiscard]] Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source);
+
 /// Parse CSV text. `source` names the input in error messages (a path or "<stdin>").
-/// @throws phm::invalid_argument on an empty input, a missing or duplicated header name,
-///         or a row whose field count differs from the header's (with its line number).
+/// Numbers follow the grammar of docs/file_formats.md (parse_number); a column is numeric
+/// when all its cells are numbers.
+/// @throws phm::invalid_argument on an empty input, a missing or duplicated header name, a
+///         header that is not UTF-8 (with its byte offset), a row whose field count differs
+///         from the header's (with its line number), or a number beyond the double range in
+///         a numeric column (with its line and column).
 [[nodiscard]] Table parse_csv(std::string_view text, std::string_view source = "<csv>");
 /// Read and parse a CSV file. @throws phm::runtime_error if it cannot be read.
 [[nodiscard]] Table read_csv(const std::filesystem::path& path);

@@ -17,17 +17,6 @@ namespace phm::io {
 
 namespace {
 
-bool parse_double(std::string_view cell, double& out) {
-  // Leading/trailing blanks are tolerated; from_chars itself rejects a leading '+'.
-  while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
-  while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
-  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
-  if (cell.empty()) return false;
-  const auto* end = cell.data() + cell.size();
-  const auto result = std::from_chars(cell.data(), end, out);
-  return result.ec == std::errc() && result.ptr == end;
-}
-
 // Splits one CSV record starting at `pos`; handles RFC 4180 quoting. Returns false at end of input.
 bool next_record(std::string_view text, std::size_t& pos, std::vector<std::string>& fields, std::size_t& line,
                  std::string_view source) {
@@ -78,6 +67,9 @@ bool next_record(std::string_view text, std::size_t& pos, std::vector<std::strin
   return true;
 }
 
+std::vector<std::string> source_cells(std::string_view text, std::size_t offset, std::size_t line, std::size_t field,
+                                      std::size_t rows, std::string_view source);
+
 bool needs_quotes(std::string_view cell) {
   return cell.find_first_of(",\"\n\r") != std::string_view::npos;
 }
@@ -127,13 +119,17 @@ const Table::Column& Table::get(std::string_view name) const { return columns_[i
 
 Vector Table::column(std::string_view name) const {
   const Column& c = get(name);
-  PHM_CHECK(c.numeric, "phm::io::Table::column", "column '", name, "' is not numeric");
+  PHM_CHECK(c.numeric, "phm::io::Table::column", "column '", name, "' is not numeric (", c.first_text.empty() ? std::string("text cells") : c.first_text, ")");
   return Eigen::Map<const Vector>(c.values.data(), static_cast<Index>(c.values.size()));
 }
 
 std::vector<std::string> Table::text(std::string_view name) const {
   const Column& c = get(name);
   if (!c.numeric) return c.cells;
+  if (source_text_ && c.source_field != npos) {
+    const std::string_view all(*source_text_);
+    return source_cells(all.substr(data_offset_), 0, data_line_, c.source_field, rows_, "<csv>");
+  }
   std::vector<std::string> out;
   out.reserve(c.values.size());
   for (const double v : c.values) out.push_back(format_number(v));
@@ -186,49 +182,170 @@ void Table::add_columns(const std::vector<std::string>& names, const Eigen::Ref<
   for (std::size_t j = 0; j < names.size(); ++j) add_column(names[j], values.col(static_cast<Index>(j)));
 }
 
-Table parse_csv(std::string_view text, std::string_view source) {
-  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF) text.remove_prefix(3);  // UTF-8 BOM
-  std::size_t pos = 0, line = 1;
+namespace {
+
+// One record of the data part: fields as views. Lines without a quote are split in place
+// (the fast path); a line with a quote goes through next_record (RFC 4180, may span lines).
+class RecordReader {
+ public:
+  RecordReader(std::string_view text, std::size_t offset, std::size_t line, std::string_view source)
+      : text_(text), pos_(offset), line_(line), source_(source) {}
+
+  /// Next non-blank record; false at the end. `record_line` is its first line.
+  bool next(std::vector<std::string_view>& fields, std::size_t& record_line) {
+    while (pos_ < text_.size()) {
+      record_line = line_;
+      const char* base = text_.data();
+      const std::size_t rest = text_.size() - pos_;
+      const void* nl = std::memchr(base + pos_, '\n', rest);
+      const std::size_t end = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - base) : text_.size();
+      std::size_t content_end = end;
+      if (content_end > pos_ && base[content_end - 1] == '\r') --content_end;
+      const std::string_view content = text_.substr(pos_, content_end - pos_);
+      fields.clear();
+      if (content.find('"') != std::string_view::npos) {
+        std::size_t line = line_;
+        next_record(text_, pos_, owned_, line, source_);
+        line_ = line;
+        for (const auto& f : owned_) fields.emplace_back(f);
+        return true;
+      }
+      pos_ = nl ? end + 1 : text_.size();
+      ++line_;
+      if (content.empty()) continue;  // blank line
+      std::size_t start = 0;
+      while (true) {
+        const std::size_t comma = content.find(',', start);
+        if (comma == std::string_view::npos) {
+          fields.push_back(content.substr(start));
+          break;
+        }
+        fields.push_back(content.substr(start, comma - start));
+        start = comma + 1;
+      }
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_;
+  std::size_t line_;
+  std::string_view source_;
+  std::vector<std::string> owned_;
+};
+
+// A numeric cell: the in-place fast path of from_chars, else the full grammar.
+NumberStatus read_number(std::string_view cell, double& out) noexcept {
+  if (!cell.empty()) {
+    const char c = cell.front();
+    if ((c >= '0' && c <= '9') || c == '-' || c == '.') {
+      const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), out);
+      if (r.ec == std::errc() && r.ptr == cell.data() + cell.size()) return NumberStatus::ok;
+    }
+  }
+  return parse_number(cell, out);
+}
+
+// The original text of field `field` in the first `rows` records from `offset`.
+std::vector<std::string> source_cells(std::string_view text, std::size_t offset, std::size_t line, std::size_t field,
+                                      std::size_t rows, std::string_view source) {
+  std::vector<std::string> cells;
+  cells.reserve(rows);
+  RecordReader reader(text, offset, line, source);
+  std::vector<std::string_view> fields;
+  std::size_t record_line = 0;
+  while (cells.size() < rows && reader.next(fields, record_line)) {
+    if (fields.size() == 1 && fields[0].empty()) continue;
+    cells.emplace_back(fields[field]);
+  }
+  return cells;
+}
+
+std::vector<std::string> read_header(std::string_view text, std::size_t& pos, std::size_t& line, std::string_view source) {
   std::vector<std::string> header;
+  const std::size_t bad = detail::invalid_utf8_offset(text.substr(0, std::min(text.find('\n'), text.size())));
   if (!next_record(text, pos, header, line, source) || (header.size() == 1 && header[0].empty()))
     detail::raise<invalid_argument>(source, ": empty CSV input (a header row is required)");
+  if (bad != std::string_view::npos && bad < pos)
+    detail::raise<invalid_argument>(source, ": the header row is not valid UTF-8 (byte ", static_cast<unsigned>(
+                                        static_cast<unsigned char>(text[bad])), " at byte offset ", bad,
+                                    " of the text after any BOM; re-save the file as UTF-8)");
   for (std::size_t j = 0; j < header.size(); ++j) {
     if (header[j].empty()) detail::raise<invalid_argument>(source, ": header column ", j + 1, " has no name");
     for (std::size_t i = 0; i < j; ++i)
       if (header[i] == header[j]) detail::raise<invalid_argument>(source, ": duplicate column name '", header[j], "'");
   }
+  return header;
+}
+
+}  // namespace
+
+Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view source) {
+  PHM_CHECK(owned != nullptr, "phm::io::parse_csv_owned", "text must not be null");
+  const std::string_view all(*owned);
+  const std::string_view text = detail::strip_bom(all);
+  const std::size_t bom = all.size() - text.size();
+  std::size_t pos = 0, line = 1;
+  const std::vector<std::string> header = read_header(text, pos, line, source);
   const std::size_t n_cols = header.size();
-  std::vector<std::vector<double>> numbers(n_cols);
-  std::vector<std::vector<std::string>> cells(n_cols);
-  std::vector<bool> numeric(n_cols, true);
-  std::vector<std::string> fields;
-  std::size_t n_rows = 0;
-  while (true) {
-    const std::size_t record_line = line;
-    if (!next_record(text, pos, fields, line, source)) break;
-    if (fields.size() == 1 && fields[0].empty()) continue;  // blank line
+  const std::size_t data_offset = pos, data_line = line;
+
+  std::vector<Table::Column> columns(n_cols);
+  std::vector<std::string> overflow(n_cols);  // first out-of-range number per column
+  // A guess of the row count from the size of the first record keeps reallocations rare.
+  const std::size_t guess = std::min<std::size_t>(text.size() / (2 * n_cols + 1) + 1, std::size_t{1} << 24);
+  for (auto& c : columns) c.values.reserve(guess);
+  RecordReader reader(text, pos, line, source);
+  std::vector<std::string_view> fields;
+  std::size_t n_rows = 0, record_line = 0;
+  while (reader.next(fields, record_line)) {
+    if (fields.size() == 1 && fields[0].empty()) continue;  // a blank line
     if (fields.size() != n_cols)
       detail::raise<invalid_argument>(source, ": line ", record_line, " has ", fields.size(), " fields but the header has ",
                                       n_cols);
     for (std::size_t j = 0; j < n_cols; ++j) {
-      double v = 0;
-      if (numeric[j] && !parse_double(fields[j], v)) {
-        numeric[j] = false;  // demote: keep the text of the rows seen so far
-        cells[j].reserve(numbers[j].size() + 1);
-        for (const double old : numbers[j]) cells[j].push_back(format_number(old));
-        numbers[j].clear();
+      Table::Column& c = columns[j];
+      if (c.numeric) {
+        double v = 0;
+        const NumberStatus status = read_number(fields[j], v);
+        if (status == NumberStatus::ok) {
+          c.values.push_back(v);
+          continue;
+        }
+        if (status == NumberStatus::overflow) {
+          if (overflow[j].empty())
+            overflow[j] = detail::concat("line ", record_line, ", column '", header[j], "': '", fields[j],
+                                         "' is outside the range of a double (|x| <= 1.7976931348623157e308)");
+          c.values.push_back(0.0);
+          continue;
+        }
+        // Demote: the earlier cells come back from the text with their exact spelling.
+        c.numeric = false;
+        c.first_text = detail::concat("line ", record_line, ": '", fields[j], "'");
+        c.cells = source_cells(text, data_offset, data_line, j, n_rows, source);
+        c.values = {};
       }
-      if (numeric[j]) numbers[j].push_back(v);
-      else cells[j].push_back(std::move(fields[j]));
+      c.cells.emplace_back(fields[j]);
     }
     ++n_rows;
   }
+  for (std::size_t j = 0; j < n_cols; ++j)
+    if (columns[j].numeric && !overflow[j].empty()) detail::raise<invalid_argument>(source, ": ", overflow[j]);
   Table table;
-  for (std::size_t j = 0; j < n_cols; ++j) {
-    if (numeric[j]) table.add_column(header[j], Eigen::Map<const Vector>(numbers[j].data(), static_cast<Index>(n_rows)));
-    else table.add_column(header[j], std::move(cells[j]));
-  }
+  table.rows_ = n_rows;
+  table.names_ = header;
+  for (std::size_t j = 0; j < n_cols; ++j) columns[j].source_field = j;
+  table.columns_ = std::move(columns);
+  table.source_text_ = std::move(owned);
+  table.data_offset_ = bom + data_offset;
+  table.data_line_ = data_line;
   return table;
+}
+
+Table parse_csv(std::string_view text, std::string_view source) {
+  return parse_csv_owned(std::make_shared<const std::string>(text), source);
 }
 
 std::string read_file(const std::filesystem::path& path) {
@@ -262,8 +379,7 @@ std::string read_file(const std::filesystem::path& path) {
 }
 
 Table read_csv(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
-  return parse_csv(text, path.string());
+  return parse_csv_owned(std::make_shared<const std::string>(read_file(path)), path.string());
 }
 
 std::string format_csv(const Table& table) {

@@ -134,3 +134,35 @@ TEST_CASE("read_delimited: a folder is refused with the OS reason", "[io][delimi
   REQUIRE_THROWS_WITH(phm::io::read_delimited(dir / "missing.csv"), Catch::Contains("No such file or directory"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("parse_csv: labels keep their text, BOM exact, grammar, overflow with row and cell", "[io][csv]") {
+  std::string csv = "x,label\n";
+  for (int i = 0; i < 200; ++i) csv += "1,007\n";
+  csv += "2,7\n";
+  const auto t = phm::io::parse_csv(csv, "l.csv");
+  REQUIRE(t.is_numeric(1));
+  const auto labels = t.text("label");
+  REQUIRE(labels.size() == 201);
+  CHECK(labels.front() == "007");
+  CHECK(labels.back() == "7");
+  // A column that turns to text later keeps the spelling of its earlier cells.
+  const auto demoted = phm::io::parse_csv("x,label\n1,007\n2,1e0\n3,\"a,b\"\n4,M0\n", "d.csv");
+  REQUIRE_FALSE(demoted.is_numeric(1));
+  CHECK(demoted.text("label") == std::vector<std::string>{"007", "1e0", "a,b", "M0"});
+  REQUIRE_THROWS_WITH(demoted.column("label"), Catch::Contains("line 4: 'a,b'"));
+  // BOM: exactly EF BB BF.
+  CHECK(phm::io::parse_csv("\xEF\xBB\xBFt,a\n0,1\n").names()[0] == "t");
+  CHECK(phm::io::parse_csv("\xEF\xBD\x94,alpha\n0,1\n").names()[0] == "\xEF\xBD\x94");
+  // Grammar: one sign only.
+  const auto signs = phm::io::parse_csv("x\n+-1.5\n2\n");
+  CHECK_FALSE(signs.is_numeric(0));
+  CHECK(phm::io::parse_csv("x\n+1.5\n 2 \n").column("x")[0] == 1.5);
+  REQUIRE_THROWS_WITH(phm::io::parse_csv("x\n1\n1.8e308\n", "o.csv"),
+                      Catch::Contains("o.csv: line 3, column 'x': '1.8e308' is outside the range"));
+  CHECK(phm::io::parse_csv("x\n1\n2e-324\n").column("x")[1] == 0.0);
+  // A text column may hold anything, including what would overflow as a number.
+  CHECK(phm::io::parse_csv("x\n1e999\nM0\n").text("x") == std::vector<std::string>{"1e999", "M0"});
+  // Latin-1 header: refused at parse time with the byte and its offset.
+  REQUIRE_THROWS_WITH(phm::io::parse_csv("t,caf\xE9\n0,1\n", "h.csv"),
+                      Catch::Contains("h.csv: the header row is not valid UTF-8 (byte 233 at byte offset 5"));
+}
