@@ -5,3 +5,28 @@ find_package(Boost 1.74 REQUIRED CONFIG)   # Boost.Odeint is header-only: Boost:
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(FFTW3 REQUIRED)               # cmake/FindFFTW3.cmake (FFTW's own config is broken on Debian)
 find_package(Threads REQUIRED)
+
+# ---- Optional readers of recording formats (docs/io.md) -------------------------------
+# Each one found compiles its reader and defines PHM_HAVE_<X>; a missing one leaves a reader
+# that throws phm::runtime_error naming the Debian package to install.
+find_package(PkgConfig QUIET)
+set(phm_optional_io_libs "")
+set(phm_optional_io_defs "")
+set(phm_optional_io_modules "")
+if(PkgConfig_FOUND)
+  foreach(dep IN ITEMS "LIBZIP;libzip" "MATIO;matio" "HDF5;hdf5" "SNDFILE;sndfile")
+    list(GET dep 0 macro)
+    list(GET dep 1 module)
+    if(NOT DEFINED PHM_WITH_${macro} OR PHM_WITH_${macro})
+      pkg_check_modules(phm_${macro} QUIET IMPORTED_TARGET GLOBAL ${module})
+    endif()
+    if(phm_${macro}_FOUND)
+      list(APPEND phm_optional_io_libs PkgConfig::phm_${macro})
+      list(APPEND phm_optional_io_defs PHM_HAVE_${macro})
+      list(APPEND phm_optional_io_modules "${macro}:${module}")
+      message(STATUS "phm: ${module} found: its reader is compiled in")
+    else()
+      message(STATUS "phm: ${module} not found: its reader reports the missing package at run time")
+    endif()
+  endforeach()
+endif()

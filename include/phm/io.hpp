@@ -115,4 +115,7 @@ int check_format(const nlohmann::json& doc, std::string_view format, int max_ver
 
 }  // namespace phm::io
 
+#include <phm/io/formats.hpp>
+#include <phm/io/npy.hpp>
+
 #endif  // PHM_IO_HPP

@@ -1,0 +1,75 @@
+// phm::io recordings: one entry point for every file format phm reads (docs/io.md).
+// A recording is a table of named channels plus what the file says about its sampling
+// rate; the format comes from the extension or is given (`--format` in the tool).
+#ifndef PHM_IO_FORMATS_HPP
+#define PHM_IO_FORMATS_HPP
+
+#include <phm/io/delimited.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace phm::io {
+
+class Table;
+
+enum class Format { automatic, csv, npy, npz, mat, hdf5, wav, flac };
+
+/// "csv", "npy", "npz", "mat", "hdf5" (or "h5"), "wav", "flac", "auto".
+/// @throws phm::invalid_argument listing the names.
+[[nodiscard]] Format parse_format(std::string_view name);
+[[nodiscard]] std::string_view to_string(Format format) noexcept;
+/// `given` unless automatic; else from the extension (.csv/.txt/.tsv/.dat, .npy, .npz, .mat,
+/// .h5/.hdf5/.hdf, .wav, .flac). @throws phm::invalid_argument for an unknown extension.
+[[nodiscard]] Format format_of(const std::filesystem::path& path, Format given = Format::automatic);
+
+struct ReadOptions {
+  Format format = Format::automatic;
+  /// Layout of text files. With the defaults a CSV with a header row keeps its text
+  /// columns (labels); a headerless or non-comma file is read as numbers only.
+  DelimitedOptions text;
+  /// .mat / .npz: variable names, or a suffix that matches exactly one (`_DE_time`);
+  /// HDF5: dataset paths (`/bearing1/acc`). Empty: every numeric variable or dataset whose
+  /// row count is the largest in the file (scalars such as CWRU's `X097RPM` are left out).
+  std::vector<std::string> variables;
+};
+
+/// A recording: the channels as table columns, and the sampling rate the file states
+/// (WAV/FLAC header, HDF5 attribute `sample_rate` in Hz on the dataset or a parent group).
+struct Recording {
+  Table table;
+  std::optional<double> sample_rate;
+  std::string rate_origin;  ///< where sample_rate came from, for messages
+};
+
+/// Read any supported file. Missing optional libraries give phm::runtime_error naming the
+/// Debian package; corrupt or truncated files, a missing variable or a wrong type give
+/// phm::invalid_argument naming the file and the variable.
+[[nodiscard]] Recording read_recording(const std::filesystem::path& path, const ReadOptions& options = {});
+[[nodiscard]] Table read_table(const std::filesystem::path& path, const ReadOptions& options = {});
+
+/// Write a table as CSV or .npy (by extension unless `format` is given).
+void write_table(const std::filesystem::path& path, const Table& table, Format format = Format::automatic);
+
+/// The column `selector` names: exactly, else the only column ending with it.
+/// @throws phm::invalid_argument listing the columns when none or several match.
+[[nodiscard]] std::string resolve_column(const Table& table, std::string_view selector, std::string_view where);
+
+/// Sampling rate by the documented precedence (docs/io.md): `given` (> 0, e.g. --fs) must
+/// agree with the file's own rate when it states one; else the file's rate; else the
+/// uniform step of `time_column` if the table has it. A time column with a gap or a jump
+/// (a step off the median step by more than 1e-6 relative, or not increasing) is refused
+/// naming the first offending row. No rate at all is an error, never a default.
+[[nodiscard]] double sample_rate(const Recording& recording, double given, std::string_view time_column,
+                                 std::string_view where);
+
+/// 1 / step of a uniformly sampled time axis. @throws as for sample_rate.
+[[nodiscard]] double rate_from_time_axis(const Eigen::Ref<const Vector>& t, std::string_view name,
+                                         std::string_view where);
+
+}  // namespace phm::io
+
+#endif  // PHM_IO_FORMATS_HPP

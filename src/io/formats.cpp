@@ -1,0 +1,469 @@
+// Dispatch of phm::io::read_recording by format, and the readers built on optional
+// libraries: MATLAB .mat through libmatio, HDF5 through libhdf5, WAV/FLAC through
+// libsndfile (docs/io.md says why each is there). A library missing at build time leaves
+// a reader that names the Debian package to install.
+#include <phm/io.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#ifdef PHM_HAVE_MATIO
+#include <matio.h>
+#endif
+#ifdef PHM_HAVE_HDF5
+#include <hdf5.h>
+#endif
+#ifdef PHM_HAVE_SNDFILE
+#include <sndfile.h>
+#endif
+
+namespace phm::io {
+
+namespace {
+
+[[noreturn]] [[maybe_unused]] void missing_library(const std::filesystem::path& path, std::string_view what, std::string_view package) {
+  detail::raise<runtime_error>(path.string(), ": reading ", what, " needs a library this phm was built without (install "
+                               "the Debian package ", package, " and rebuild)");
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// The variable a selector names: exact, else the only one ending with it.
+std::string pick(const std::vector<std::string>& names, std::string_view selector, std::string_view where,
+                 std::string_view kind) {
+  if (std::find(names.begin(), names.end(), selector) != names.end()) return std::string(selector);
+  std::vector<std::string> hits;
+  for (const auto& n : names)
+    if (n.size() > selector.size() && std::string_view(n).ends_with(selector)) hits.push_back(n);
+  if (hits.size() == 1) return hits.front();
+  if (hits.empty())
+    detail::raise<invalid_argument>(where, ": no ", kind, " named or ending with '", selector, "' (present: ", join(names),
+                                    ")");
+  detail::raise<invalid_argument>(where, ": '", selector, "' matches several ", kind, "s (", join(hits),
+                                  "); give the full name");
+}
+
+// Columns of one variable (rows x cols, column-major values) added to `t`.
+void add_variable(Table& t, const std::string& name, const std::vector<double>& values, std::size_t rows,
+                  std::size_t cols) {
+  if (cols == 1) {
+    t.add_column(name, Eigen::Map<const Vector>(values.data(), static_cast<Index>(rows)));
+    return;
+  }
+  for (std::size_t j = 0; j < cols; ++j)
+    t.add_column(name + ":" + std::to_string(j + 1),
+                 Eigen::Map<const Vector>(values.data() + j * rows, static_cast<Index>(rows)));
+}
+
+struct Variable {
+  std::string name;
+  std::vector<double> values;  // column-major
+  std::size_t rows = 0, cols = 0;
+};
+
+// Variables chosen by the selectors (or, without selectors, those with the most rows).
+Table assemble(std::vector<Variable> vars, bool all, std::string_view where) {
+  if (all) {
+    std::size_t longest = 0;
+    for (const auto& v : vars) longest = std::max(longest, v.rows);
+    std::erase_if(vars, [&](const Variable& v) { return v.rows != longest || longest < 2; });
+    if (vars.empty()) detail::raise<invalid_argument>(where, ": no numeric variable with more than one sample");
+  }
+  Table t;
+  for (const auto& v : vars) {
+    if (!t.names().empty() && v.rows != t.rows())
+      detail::raise<invalid_argument>(where, ": variable '", v.name, "' has ", v.rows, " samples but '", t.names().front(),
+                                      "' has ", t.rows(), "; read them separately");
+    add_variable(t, v.name, v.values, v.rows, v.cols);
+  }
+  return t;
+}
+
+// ---- MATLAB .mat (libmatio: v4, v5 and, through HDF5, v7.3) ---------------------------
+#ifdef PHM_HAVE_MATIO
+thread_local std::string matio_message;
+void matio_log(int /*level*/, char* message) { matio_message = message ? message : ""; }
+
+template <class T>
+void convert(const void* data, std::size_t n, std::vector<double>& out) {
+  const T* p = static_cast<const T*>(data);
+  out.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(p[i]);
+}
+
+bool numeric_class(matio_classes c) {
+  return c == MAT_C_DOUBLE || c == MAT_C_SINGLE || c == MAT_C_INT8 || c == MAT_C_UINT8 || c == MAT_C_INT16 ||
+         c == MAT_C_UINT16 || c == MAT_C_INT32 || c == MAT_C_UINT32 || c == MAT_C_INT64 || c == MAT_C_UINT64;
+}
+
+Variable mat_variable(mat_t* mat, const std::string& name, std::string_view where) {
+  matvar_t* v = Mat_VarRead(mat, name.c_str());
+  if (v == nullptr)
+    detail::raise<invalid_argument>(where, ": cannot read variable '", name, "' (corrupt or truncated file",
+                                    matio_message.empty() ? "" : ": " + matio_message, ")");
+  struct Freer {
+    matvar_t* v;
+    ~Freer() { Mat_VarFree(v); }
+  } freer{v};
+  if (!numeric_class(v->class_type) || v->isComplex || v->rank != 2 || v->data == nullptr)
+    detail::raise<invalid_argument>(where, ": variable '", name, "' is not a real numeric vector or matrix (",
+                                    v->isComplex ? "complex" : v->rank != 2 ? "more than 2 dimensions" : "class ",
+                                    v->isComplex || v->rank != 2 ? "" : std::to_string(static_cast<int>(v->class_type)),
+                                    ")");
+  Variable out;
+  out.name = name;
+  std::size_t r = v->dims[0], c = v->dims[1];
+  const std::size_t n = r * c;
+  switch (v->data_type) {
+    case MAT_T_DOUBLE: convert<double>(v->data, n, out.values); break;
+    case MAT_T_SINGLE: convert<float>(v->data, n, out.values); break;
+    case MAT_T_INT8: convert<std::int8_t>(v->data, n, out.values); break;
+    case MAT_T_UINT8: convert<std::uint8_t>(v->data, n, out.values); break;
+    case MAT_T_INT16: convert<std::int16_t>(v->data, n, out.values); break;
+    case MAT_T_UINT16: convert<std::uint16_t>(v->data, n, out.values); break;
+    case MAT_T_INT32: convert<std::int32_t>(v->data, n, out.values); break;
+    case MAT_T_UINT32: convert<std::uint32_t>(v->data, n, out.values); break;
+    case MAT_T_INT64: convert<std::int64_t>(v->data, n, out.values); break;
+    case MAT_T_UINT64: convert<std::uint64_t>(v->data, n, out.values); break;
+    default: detail::raise<invalid_argument>(where, ": variable '", name, "' has an unsupported storage type");
+  }
+  if (r == 1) std::swap(r, c);  // a row vector is one channel too
+  out.rows = r;
+  out.cols = c;
+  return out;
+}
+
+Table read_mat(const std::filesystem::path& path, const ReadOptions& o) {
+  (void)read_file(path).size();  // the OS reason for a missing file or a folder
+  Mat_LogInitFunc("phm", matio_log);
+  matio_message.clear();
+  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  const std::string where = path.string();
+  if (mat == nullptr)
+    detail::raise<invalid_argument>(where, ": not a MATLAB .mat file (v4, v5 or v7.3) or corrupt",
+                                    matio_message.empty() ? "" : ": " + matio_message);
+  struct Closer {
+    mat_t* m;
+    ~Closer() { Mat_Close(m); }
+  } closer{mat};
+  std::vector<std::string> names, numeric;
+  while (matvar_t* info = Mat_VarReadNextInfo(mat)) {
+    if (info->name != nullptr) {
+      names.emplace_back(info->name);
+      if (numeric_class(info->class_type) && !info->isComplex) numeric.emplace_back(info->name);
+    }
+    Mat_VarFree(info);
+  }
+  std::vector<Variable> vars;
+  for (const auto& s : o.variables) vars.push_back(mat_variable(mat, pick(names, s, where, "variable"), where));
+  if (o.variables.empty())
+    for (const auto& n : numeric) vars.push_back(mat_variable(mat, n, where));
+  return assemble(std::move(vars), o.variables.empty(), where);
+}
+#else
+Table read_mat(const std::filesystem::path& path, const ReadOptions&) {
+  missing_library(path, "MATLAB .mat files", "libmatio-dev");
+}
+#endif
+
+// ---- HDF5 (libhdf5) ------------------------------------------------------------------
+#ifdef PHM_HAVE_HDF5
+struct H5Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~H5Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+herr_t collect_dataset(hid_t group, const char* name, const H5L_info_t*, void* data) {
+  const hid_t obj = H5Oopen(group, name, H5P_DEFAULT);
+  if (obj < 0) return 0;
+  if (H5Iget_type(obj) == H5I_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
+  H5Oclose(obj);
+  return 0;
+}
+
+std::optional<double> h5_rate(hid_t file, const std::string& path, std::string& origin) {
+  // The dataset's own attribute first, then each parent group up to the root.
+  std::string p = path;
+  while (true) {
+    const hid_t obj = H5Oopen(file, p.empty() ? "/" : p.c_str(), H5P_DEFAULT);
+    if (obj >= 0) {
+      const H5Handle o{obj, H5Oclose};
+      if (H5Aexists(obj, "sample_rate") > 0) {
+        const H5Handle a{H5Aopen(obj, "sample_rate", H5P_DEFAULT), H5Aclose};
+        double v = 0;
+        if (a.id >= 0 && H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) >= 0) {
+          origin = "HDF5 attribute sample_rate of '" + (p.empty() ? std::string("/") : p) + "'";
+          return v;
+        }
+      }
+    }
+    if (p.empty() || p == "/") return std::nullopt;
+    p = p.substr(0, p.rfind('/'));
+  }
+}
+
+Variable h5_variable(hid_t file, const std::string& path, std::string_view where) {
+  const H5Handle d{H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose};
+  if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "'");
+  const H5Handle type{H5Dget_type(d.id), H5Tclose};
+  const H5T_class_t cls = H5Tget_class(type.id);
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER)
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' is not numeric (integer or float)");
+  const H5Handle space{H5Dget_space(d.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  if (rank < 1 || rank > 2) detail::raise<invalid_argument>(where, ": dataset '", path, "' must be 1-D or 2-D, it is ", rank, "-D");
+  hsize_t dims[2] = {1, 1};
+  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  std::vector<double> rowmajor(static_cast<std::size_t>(dims[0] * dims[1]));
+  if (H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data()) < 0)
+    detail::raise<invalid_argument>(where, ": cannot read dataset '", path, "' (corrupt or truncated file)");
+  Variable v;
+  v.name = path.substr(path.rfind('/') + 1);
+  v.rows = static_cast<std::size_t>(dims[0]);
+  v.cols = rank == 2 ? static_cast<std::size_t>(dims[1]) : 1;
+  v.values.resize(rowmajor.size());
+  for (std::size_t i = 0; i < v.rows; ++i)
+    for (std::size_t j = 0; j < v.cols; ++j) v.values[j * v.rows + i] = rowmajor[i * v.cols + j];
+  return v;
+}
+
+Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
+  (void)read_file(path).size();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
+  const std::string where = path.string();
+  if (H5Fis_hdf5(path.c_str()) <= 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
+  const H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
+  std::vector<std::string> datasets;
+  H5Lvisit(file.id, H5_INDEX_NAME, H5_ITER_NATIVE, collect_dataset, &datasets);
+  std::vector<std::string> chosen;
+  for (auto s : o.variables) {
+    if (!s.starts_with("/")) s = "/" + s;
+    chosen.push_back(pick(datasets, s, where, "dataset"));
+  }
+  std::vector<Variable> vars;
+  if (o.variables.empty()) {
+    for (const auto& p : datasets) {
+      const H5Handle d{H5Dopen2(file.id, p.c_str(), H5P_DEFAULT), H5Dclose};
+      const H5Handle type{H5Dget_type(d.id), H5Tclose};
+      const H5T_class_t cls = H5Tget_class(type.id);
+      if (cls == H5T_FLOAT || cls == H5T_INTEGER) chosen.push_back(p);
+    }
+  }
+  for (const auto& p : chosen) vars.push_back(h5_variable(file.id, p, where));
+  Recording r;
+  r.table = assemble(std::move(vars), o.variables.empty(), where);
+  if (!chosen.empty()) r.sample_rate = h5_rate(file.id, chosen.front(), r.rate_origin);
+  return r;
+}
+#else
+Recording read_hdf5(const std::filesystem::path& path, const ReadOptions&) {
+  missing_library(path, "HDF5 files", "libhdf5-dev");
+}
+#endif
+
+// ---- WAV / FLAC (libsndfile) ---------------------------------------------------------
+#ifdef PHM_HAVE_SNDFILE
+Recording read_sound(const std::filesystem::path& path) {
+  (void)read_file(path).size();
+  SF_INFO info{};
+  SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
+  if (f == nullptr)
+    detail::raise<invalid_argument>(path.string(), ": not a readable sound file: ", sf_strerror(nullptr));
+  struct Closer {
+    SNDFILE* f;
+    ~Closer() { sf_close(f); }
+  } closer{f};
+  const auto channels = static_cast<std::size_t>(info.channels);
+  const auto frames = static_cast<std::size_t>(info.frames);
+  std::vector<double> interleaved(frames * channels);
+  const sf_count_t got = sf_readf_double(f, interleaved.data(), info.frames);
+  if (got != info.frames)
+    detail::raise<invalid_argument>(path.string(), ": truncated sound file (", got, " of ", info.frames, " frames read)");
+  Recording r;
+  Vector column(static_cast<Index>(frames));
+  for (std::size_t c = 0; c < channels; ++c) {
+    for (std::size_t i = 0; i < frames; ++i) column[static_cast<Index>(i)] = interleaved[i * channels + c];
+    r.table.add_column(std::to_string(c + 1), column);
+  }
+  r.sample_rate = static_cast<double>(info.samplerate);
+  r.rate_origin = "the sound file header";
+  return r;
+}
+#else
+Recording read_sound(const std::filesystem::path& path) { missing_library(path, "WAV/FLAC files", "libsndfile1-dev"); }
+#endif
+
+Table read_text(const std::filesystem::path& path, const ReadOptions& o) {
+  auto text = std::make_shared<const std::string>(read_file(path));
+  const std::string_view body = detail::strip_bom(*text);
+  const bool defaults = o.text.header == DelimitedOptions::Header::automatic && o.text.comment == '\0' &&
+                        (o.text.delimiter == '\0' || o.text.delimiter == ',');
+  if (defaults && !body.empty()) {
+    const detail::DelimitedLayout layout = detail::detect_layout(body, o.text, path.string());
+    // A comma file with a header keeps its text columns (labels) through io::Table.
+    if (layout.delimiter == ',' && layout.had_header) return parse_csv_owned(std::move(text), path.string());
+  }
+  const NumericTable n = parse_delimited(*text, o.text, path.string());
+  Table t;
+  t.add_columns(n.names, n.values);
+  return t;
+}
+
+Table read_npz_table(const std::filesystem::path& path, const ReadOptions& o) {
+  auto arrays = read_npz(path);
+  std::vector<std::string> names;
+  for (const auto& [name, a] : arrays) names.push_back(name);
+  const std::string where = path.string();
+  std::vector<std::string> chosen;
+  for (const auto& s : o.variables) chosen.push_back(pick(names, s, where, "array"));
+  if (o.variables.empty()) {
+    std::size_t longest = 0;
+    for (const auto& [name, a] : arrays)
+      if (!a.structured() && !a.shape.empty()) longest = std::max(longest, a.shape[0]);
+    for (const auto& [name, a] : arrays)
+      if (!a.structured() && !a.shape.empty() && a.shape[0] == longest && longest > 1) chosen.push_back(name);
+  }
+  Table t;
+  for (const auto& c : chosen) {
+    const auto it = std::find_if(arrays.begin(), arrays.end(), [&](const auto& p) { return p.first == c; });
+    const Table part = table_from_npy(it->second, c, where + ":" + c);
+    for (const auto& n : part.names()) {
+      if (!t.names().empty() && part.rows() != t.rows())
+        detail::raise<invalid_argument>(where, ": array '", c, "' has ", part.rows(), " rows but the others have ",
+                                        t.rows());
+      if (part.is_numeric(part.index(n))) t.add_column(n, part.column(n));
+      else t.add_column(n, part.text(n));
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
+Format parse_format(std::string_view name) {
+  const std::string n = lower(std::string(name));
+  if (n == "auto" || n.empty()) return Format::automatic;
+  if (n == "csv" || n == "txt" || n == "text") return Format::csv;
+  if (n == "npy") return Format::npy;
+  if (n == "npz") return Format::npz;
+  if (n == "mat") return Format::mat;
+  if (n == "hdf5" || n == "h5") return Format::hdf5;
+  if (n == "wav") return Format::wav;
+  if (n == "flac") return Format::flac;
+  detail::raise<invalid_argument>("--format: unknown format '", name, "' (auto, csv, npy, npz, mat, hdf5, wav, flac)");
+}
+
+std::string_view to_string(Format f) noexcept {
+  switch (f) {
+    case Format::csv: return "csv";
+    case Format::npy: return "npy";
+    case Format::npz: return "npz";
+    case Format::mat: return "mat";
+    case Format::hdf5: return "hdf5";
+    case Format::wav: return "wav";
+    case Format::flac: return "flac";
+    default: return "auto";
+  }
+}
+
+Format format_of(const std::filesystem::path& path, Format given) {
+  if (given != Format::automatic) return given;
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".csv" || ext == ".txt" || ext == ".tsv" || ext == ".dat" || ext.empty()) return Format::csv;
+  if (ext == ".npy") return Format::npy;
+  if (ext == ".npz") return Format::npz;
+  if (ext == ".mat") return Format::mat;
+  if (ext == ".h5" || ext == ".hdf5" || ext == ".hdf") return Format::hdf5;
+  if (ext == ".wav") return Format::wav;
+  if (ext == ".flac") return Format::flac;
+  detail::raise<invalid_argument>(path.string(), ": unknown file extension '", ext,
+                                  "' (give --format csv, npy, npz, mat, hdf5, wav or flac)");
+}
+
+Recording read_recording(const std::filesystem::path& path, const ReadOptions& o) {
+  switch (format_of(path, o.format)) {
+    case Format::npy: {
+      const NpyArray a = read_npy(path);
+      const std::string name = o.variables.empty() ? "" : o.variables.front();
+      return Recording{table_from_npy(a, a.shape.size() == 1 ? name : "", path.string()), std::nullopt, ""};
+    }
+    case Format::npz: return Recording{read_npz_table(path, o), std::nullopt, ""};
+    case Format::mat: return Recording{read_mat(path, o), std::nullopt, ""};
+    case Format::hdf5: return read_hdf5(path, o);
+    case Format::wav:
+    case Format::flac: return read_sound(path);
+    default: return Recording{read_text(path, o), std::nullopt, ""};
+  }
+}
+
+Table read_table(const std::filesystem::path& path, const ReadOptions& options) {
+  return read_recording(path, options).table;
+}
+
+void write_table(const std::filesystem::path& path, const Table& table, Format format) {
+  const Format f = format_of(path, format);
+  if (f == Format::npy) return write_npy(path, table);
+  if (f == Format::csv) return write_csv(path, table);
+  detail::raise<invalid_argument>(path.string(), ": phm writes tables as .csv or .npy, not ", to_string(f));
+}
+
+std::string resolve_column(const Table& table, std::string_view selector, std::string_view where) {
+  return pick(table.names(), selector, where, "column");
+}
+
+double rate_from_time_axis(const Eigen::Ref<const Vector>& t, std::string_view name, std::string_view where) {
+  const Index n = t.size();
+  if (n < 2) detail::raise<invalid_argument>(where, ": time column '", name, "' has fewer than 2 rows");
+  std::vector<double> steps(static_cast<std::size_t>(n - 1));
+  for (Index i = 0; i + 1 < n; ++i) steps[static_cast<std::size_t>(i)] = t[i + 1] - t[i];
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  if (!(median > 0.0) || !std::isfinite(median))
+    detail::raise<invalid_argument>(where, ": time column '", name, "' does not increase (median step ", median, ")");
+  // 1e-6 relative: the rounding of time stamps written with ~9 significant digits passes,
+  // a missing sample (a step of 2) or a gap between snapshots does not.
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    if (!(std::abs(steps[i] - median) <= 1e-6 * median))
+      detail::raise<invalid_argument>(where, ": time column '", name, "' is not uniformly sampled: the step from data row ",
+                                      i + 1, " to row ", i + 2, " is ", steps[i], " s but the median step is ", median,
+                                      " s (give --fs and drop the time column, or split the recording)");
+  // The mean step over the whole axis is the most accurate estimate once uniformity holds.
+  return static_cast<double>(n - 1) / (t[n - 1] - t[0]);
+}
+
+double sample_rate(const Recording& r, double given, std::string_view time_column, std::string_view where) {
+  if (given != 0.0 && !(given > 0.0 && std::isfinite(given)))
+    detail::raise<invalid_argument>(where, ": --fs must be a positive number of Hz, got ", given);
+  if (given > 0.0) {
+    if (r.sample_rate && std::abs(*r.sample_rate - given) > 1e-9 * given)
+      detail::raise<invalid_argument>(where, ": --fs ", given, " disagrees with ", r.rate_origin, " (", *r.sample_rate,
+                                      " Hz)");
+    return given;
+  }
+  if (r.sample_rate) {
+    if (!(*r.sample_rate > 0.0) || !std::isfinite(*r.sample_rate))
+      detail::raise<invalid_argument>(where, ": ", r.rate_origin, " gives an invalid sampling rate ", *r.sample_rate);
+    return *r.sample_rate;
+  }
+  if (!time_column.empty() && r.table.has(time_column))
+    return rate_from_time_axis(r.table.column(time_column), time_column, where);
+  detail::raise<invalid_argument>(where, ": the sampling rate is unknown: give --fs (the file has no rate and no time "
+                                  "column '", time_column, "')");
+}
+
+}  // namespace phm::io
