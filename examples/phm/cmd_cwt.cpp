@@ -11,6 +11,7 @@
 //   --frames: one row per window (the CWT–LSTM input); columns window_start_s, then
 //       f<frequency in Hz>: the mean of log(1 + |W|) over the window (--window, --hop samples).
 #include "command.hpp"
+#include "input.hpp"
 
 #include <phm/cwt.hpp>
 #include <phm/io.hpp>
@@ -27,7 +28,8 @@ struct CwtArgs {
   std::string in;
   std::string column = "alpha";
   std::string out;
-  double fs = 1000.0;
+  double fs = 0.0;  // 0: the file's own rate, else a uniform time column "t"
+  phm::cli::InputOptions input;
   std::string wavelet = "morlet";
   std::string norm = "l1";
   double voices = 8.0;
@@ -154,10 +156,12 @@ std::string run(const phm::Vector& x, const CwtArgs& a) {
 void setup_cwt(CLI::App& app) {
   auto args = std::make_shared<CwtArgs>();
   auto* cmd = app.add_subcommand("cwt", "Continuous wavelet transform (scalogram or CWT-LSTM frames) of a CSV column");
-  cmd->add_option("--in", args->in, "input CSV with a header row")->required();
-  cmd->add_option("--column", args->column, "column to transform")->capture_default_str();
+  cmd->add_option("--in", args->in, "input recording (.csv, .npy, .npz, .mat, .h5, .wav, .flac)")->required();
+  cmd->add_option("--column", args->column, "column, .mat variable or HDF5 dataset to transform (name or suffix)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "output CSV")->required();
-  cmd->add_option("--fs", args->fs, "sampling rate [Hz]")->capture_default_str();
+  cmd->add_option("--fs", args->fs, "sampling rate [Hz]; default: the file's own rate, else a uniform time column t");
+  phm::cli::add_input_options(cmd, args->input);
   cmd->add_option("--wavelet", args->wavelet, "morlet[:w0], morse[:gamma,beta], paul[:m], dog[:m], mexh")
       ->capture_default_str();
   cmd->add_option("--norm", args->norm, "l1 (|W| = amplitude of a tone) or l2 (Torrence & Compo)")
@@ -180,13 +184,14 @@ void setup_cwt(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "threads over scales (0 = all cores)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   cmd->callback([args] {
-    const CwtArgs& a = *args;
+    CwtArgs& a = *args;
     if (a.layout != "scales" && a.layout != "time")
       throw phm::invalid_argument("phm cwt: --layout must be scales or time, got '" + a.layout + "'");
     const phm::cli::Progress progress(a.quiet);
     phm::cli::Stopwatch clock;
-    const auto table = phm::io::read_csv(a.in);
-    const phm::Vector x = table.column(a.column);
+    const phm::io::Recording recording = phm::cli::read_input(a.in, a.input, {a.column});
+    const phm::Vector x = recording.table.column(phm::io::resolve_column(recording.table, a.column, "phm cwt: --column"));
+    a.fs = phm::io::sample_rate(recording, a.fs, "t", "phm cwt");
     PHM_CHECK(x.size() >= 1, "phm cwt", "column '", a.column, "' of ", a.in, " is empty");
     progress.stage_done("read " + std::to_string(x.size()) + " samples", clock.seconds());
     phm::cli::Stopwatch transform_clock;

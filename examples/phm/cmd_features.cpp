@@ -3,6 +3,7 @@
 //   phm features --in sim.csv --column alpha --window 100 --hop 100 --out features.csv
 //   phm features --in sim.csv --column alpha --label-column mode --skip-seconds 1 --extended --out f.csv
 #include "command.hpp"
+#include "input.hpp"
 
 #include <phm/features.hpp>
 #include <phm/io.hpp>
@@ -28,6 +29,7 @@ struct FeaturesArgs {
   std::string remainder = "drop";
   bool extended = false;
   bool quiet = false;
+  phm::cli::InputOptions input;
 };
 
 phm::features::Remainder parse_remainder(const std::string& s) {
@@ -37,27 +39,17 @@ phm::features::Remainder parse_remainder(const std::string& s) {
   throw phm::invalid_argument("phm features: --remainder must be drop, keep or reject, got '" + s + "'");
 }
 
-/// Sampling rate from a time column: 1 / median-free mean step, checked for uniform sampling.
-double rate_from_time(const phm::Vector& t, const std::string& name) {
-  if (t.size() < 2) throw phm::invalid_argument("phm features: time column '" + name + "' has fewer than 2 rows");
-  const double dt = (t[t.size() - 1] - t[0]) / static_cast<double>(t.size() - 1);
-  if (!(dt > 0.0))
-    throw phm::invalid_argument("phm features: time column '" + name + "' does not increase");
-  return 1.0 / dt;
-}
-
 void run(const FeaturesArgs& a) {
   using namespace phm;
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
-  const io::Table table = io::read_csv(a.in);
-  const Vector signal = table.column(a.column);
+  const io::Recording recording = cli::read_input(a.in, a.input, {a.column});
+  const io::Table& table = recording.table;
+  const Vector signal = table.column(io::resolve_column(table, a.column, "phm features: --column"));
 
-  double fs = a.sampling_rate;
+  // --fs, else the file's own rate, else a uniform time column; never a silent default.
   const bool has_time = table.has(a.time_column);
-  if (fs <= 0.0) fs = has_time ? rate_from_time(table.column(a.time_column), a.time_column) : 1000.0;
-  if (!std::isfinite(fs) || fs <= 0.0)
-    throw invalid_argument("phm features: --sampling-rate must be positive, got " + std::to_string(fs));
+  const double fs = io::sample_rate(recording, a.sampling_rate, a.time_column, "phm features");
 
   features::WindowOptions options;
   options.length = a.window;
@@ -118,7 +110,7 @@ void run(const FeaturesArgs& a) {
   out.add_column("window_start", Eigen::Map<const Vector>(starts.data(), static_cast<Index>(starts.size())));
   if (has_time) out.add_column(a.time_column, Eigen::Map<const Vector>(times.data(), static_cast<Index>(times.size())));
   out.add_columns(set.names(), values);
-  io::write_csv(a.out, out);
+  io::write_table(a.out, out);
   progress.stage_done("features", clock.seconds());
 }
 
@@ -128,9 +120,11 @@ void setup_features(CLI::App& app) {
                                  "Time-domain features of fixed windows of one signal column (paper §4).\n"
                                  "Writes one row per window: [label], window_start (sample index), [time], then the "
                                  "features (mean, rms, std, var, peak_to_peak, max, min, crest_factor [, extended]).");
-  cmd->add_option("--in", args->in, "input CSV with a header row")->required();
-  cmd->add_option("--out", args->out, "output CSV (written atomically)")->required();
-  cmd->add_option("--column", args->column, "signal column")->capture_default_str();
+  cmd->add_option("--in", args->in, "input recording (.csv, .npy, .npz, .mat, .h5, .wav, .flac)")->required();
+  cmd->add_option("--out", args->out, "output table, .csv or .npy (written atomically)")->required();
+  cmd->add_option("--column", args->column, "signal column, .mat variable or HDF5 dataset (name or suffix)")
+      ->capture_default_str();
+  phm::cli::add_input_options(cmd, args->input);
   cmd->add_option("--window", args->window, "window length [samples]")->capture_default_str();
   cmd->add_option("--hop", args->hop, "hop between window starts [samples]")->capture_default_str();
   cmd->add_option("--offset", args->offset, "first sample of the first window [samples]")->capture_default_str();
@@ -140,8 +134,9 @@ void setup_features(CLI::App& app) {
   cmd->add_option("--time-column", args->time_column,
                   "time column [s]: gives the sampling rate and is passed through if present")
       ->capture_default_str();
-  cmd->add_option("--sampling-rate", args->sampling_rate,
-                  "sampling rate [Hz]; default: from the time column, else 1000");
+  cmd->add_option("--fs,--sampling-rate", args->sampling_rate,
+                  "sampling rate [Hz]; default: the file's own rate (WAV, HDF5 sample_rate), else a uniform time "
+                  "column; else an error");
   cmd->add_option("--label-column", args->label_column,
                   "mode/label column passed through; each run of equal labels is windowed separately");
   cmd->add_option("--remainder", args->remainder, "tail shorter than a window: drop, keep or reject")

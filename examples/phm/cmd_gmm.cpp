@@ -5,12 +5,15 @@
 //   phm gmm fit --in features.csv --label-column mode --healthy M0,M1,M2 --select-bic 1..8 --standardize --out m.json
 //   phm gmm score --model model.json --in features.csv --out nll.csv      (one column "nll")
 #include "command.hpp"
+#include "input.hpp"
 
 #include <phm/features/standardizer.hpp>
 #include <phm/gmm.hpp>
 #include <phm/io.hpp>
 
 #include <algorithm>
+#include <charconv>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,13 +43,17 @@ struct FitArgs {
   unsigned threads = 0;
   bool standardize = false;
   bool reseed = false;
+  bool force = false;
   bool quiet = false;
+  phm::cli::InputOptions input;
 };
 
 struct ScoreArgs {
   std::string model, in, out;
+  std::vector<std::string> keep;  // passed through; default: text columns and window_start/t/time
   unsigned threads = 0;
   bool quiet = false;
+  phm::cli::InputOptions input;
 };
 
 /// Feature columns: the given ones, else every numeric column except the excluded and the label.
@@ -59,29 +66,75 @@ std::vector<std::string> feature_columns(const phm::io::Table& t, const std::vec
   return names;
 }
 
+/// A positive integer made of digits only (no sign, no trailing characters).
+Index parse_count(const std::string& text, const std::string& whole) {
+  Index v = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < 1)
+    throw phm::invalid_argument("phm gmm fit: --select-bic must be a range such as 1..8 or 1-8, or a list of "
+                                "consecutive counts such as 1,2,3; got '" + whole + "'");
+  return v;
+}
+
+/// --select-bic: "1..8", "1-8" or "1,2,3" (consecutive) -> [k_min, k_max]; anything else is refused.
 std::pair<Index, Index> parse_range(const std::string& s) {
-  const auto dots = s.find("..");
-  try {
-    if (dots == std::string::npos) {
-      const long k = std::stol(s);
-      return {k, k};
-    }
-    return {std::stol(s.substr(0, dots)), std::stol(s.substr(dots + 2))};
-  } catch (const std::exception&) {
-    throw phm::invalid_argument("phm gmm fit: --select-bic must look like 1..8, got '" + s + "'");
+  for (const char* sep : {"..", "-"}) {
+    const auto at = s.find(sep);
+    if (at == std::string::npos) continue;
+    const Index lo = parse_count(s.substr(0, at), s), hi = parse_count(s.substr(at + std::strlen(sep)), s);
+    if (lo > hi) throw phm::invalid_argument("phm gmm fit: --select-bic range '" + s + "' is empty (first > last)");
+    return {lo, hi};
   }
+  std::vector<Index> list;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = s.find(',', start);
+    list.push_back(parse_count(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start), s));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  for (std::size_t i = 1; i < list.size(); ++i)
+    if (list[i] != list[i - 1] + 1)
+      throw phm::invalid_argument("phm gmm fit: --select-bic list '" + s +
+                                  "' must be consecutive ascending counts (BIC selection scans a range)");
+  return {list.front(), list.back()};
+}
+
+/// Labels of a column, each once, in order of appearance.
+std::string distinct_labels(const std::vector<std::string>& labels) {
+  std::vector<std::string> seen;
+  for (const auto& l : labels)
+    if (std::find(seen.begin(), seen.end(), l) == seen.end()) seen.push_back(l);
+  std::string out;
+  for (const auto& l : seen) out += (out.empty() ? "" : ", ") + l;
+  return out;
+}
+
+/// A mixture with more free parameters than samples cannot be estimated (the likelihood is
+/// unbounded): refused unless --force.
+void check_parameter_count(phm::gmm::CovarianceType type, Index k, Index d, Index n, bool force) {
+  const Index p = phm::gmm::n_parameters(type, k, d);
+  if (p > n && !force)
+    throw phm::invalid_argument("phm gmm fit: K = " + std::to_string(k) + " " + std::string(phm::gmm::to_string(type)) +
+                                " mixture on " + std::to_string(d) + " features has " + std::to_string(p) +
+                                " free parameters but only " + std::to_string(n) +
+                                " samples; use fewer components, another --covariance, or --force");
 }
 
 void run_fit(const FitArgs& a) {
   using namespace phm;
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
-  const io::Table table = io::read_csv(a.in);
+  const io::Table table = cli::read_input(a.in, a.input, a.columns).table;
   const auto names = feature_columns(table, a.columns, a.exclude, a.label_column);
   Matrix X = table.matrix(names);
   if (!a.healthy.empty()) {
     if (a.label_column.empty()) throw invalid_argument("phm gmm fit: --healthy needs --label-column");
     const auto labels = table.text(a.label_column);
+    for (const auto& h : a.healthy)
+      if (std::find(labels.begin(), labels.end(), h) == labels.end())
+        throw invalid_argument("phm gmm fit: --healthy label '" + h + "' is not in column '" + a.label_column +
+                               "' (labels present: " + distinct_labels(labels) + ")");
     std::vector<Index> rows;
     for (std::size_t i = 0; i < labels.size(); ++i)
       if (std::find(a.healthy.begin(), a.healthy.end(), labels[i]) != a.healthy.end()) rows.push_back(static_cast<Index>(i));
@@ -114,6 +167,7 @@ void run_fit(const FitArgs& a) {
     std::tie(so.k_min, so.k_max) = parse_range(a.select_bic);
     so.covariance_types.clear();
     for (const auto& c : a.covariance) so.covariance_types.push_back(gmm::parse_covariance_type(c));
+    for (const auto type : so.covariance_types) check_parameter_count(type, so.k_max, X.cols(), X.rows(), a.force);
     so.fit = fo;
     const auto total = static_cast<std::size_t>(std::max<Index>(0, so.k_max - so.k_min + 1)) * so.covariance_types.size();
     std::size_t done = 0;
@@ -133,6 +187,7 @@ void run_fit(const FitArgs& a) {
     doc["selection"] = {{"criterion", "bic"}, {"candidates", curve}};
     result = std::move(sel.best_fit);
   } else {
+    check_parameter_count(fo.covariance_type, fo.n_components, X.cols(), X.rows(), a.force);
     fo.progress = [&](std::string_view, std::size_t it, std::size_t total) { progress("gmm em", it, total); };
     result = gmm::fit(X, fo);
     doc = result.model.to_json();
@@ -162,7 +217,7 @@ void run_score(const ScoreArgs& a) {
   const cli::Progress progress(a.quiet);
   const nlohmann::json doc = io::read_json(a.model);
   const gmm::GaussianMixture model = gmm::GaussianMixture::from_json(doc);
-  const io::Table table = io::read_csv(a.in);
+  const io::Table table = cli::read_input(a.in, a.input, {}).table;
   std::vector<std::string> names;
   if (doc.contains("columns")) {
     names = doc["columns"].get<std::vector<std::string>>();
@@ -178,8 +233,19 @@ void run_score(const ScoreArgs& a) {
     X = features::Standardizer::from_json(doc["standardizer"]).transform(X);
   const Vector nll = -model.score_samples(X, a.threads);
   io::Table out;
+  std::vector<std::string> keep = a.keep;
+  if (keep.empty())
+    for (std::size_t j = 0; j < table.cols(); ++j) {
+      const std::string& n = table.names()[j];
+      if (!table.is_numeric(j) || n == "window_start" || n == "t" || n == "time") keep.push_back(n);
+    }
+  for (const auto& k : keep) {
+    if (k == "nll") continue;
+    if (table.is_numeric(table.index(k))) out.add_column(k, table.column(k));
+    else out.add_column(k, table.text(k));
+  }
   out.add_column("nll", nll);
-  io::write_csv(a.out, out);
+  io::write_table(a.out, out);
   progress.stage_done("gmm score", clock.seconds());
 }
 
@@ -190,7 +256,8 @@ void setup_gmm(CLI::App& app) {
   auto f = std::make_shared<FitArgs>();
   auto* fit = cmd->add_subcommand("fit", "Fit a mixture to the rows of a features CSV and write it as JSON "
                                          "(scikit-learn attribute names: weights_, means_, covariances_).");
-  fit->add_option("--in", f->in, "features CSV (header row, one window per row)")->required();
+  fit->add_option("--in", f->in, "features table (.csv, .npy, ...: one window per row)")->required();
+  phm::cli::add_input_options(fit, f->input);
   fit->add_option("--out", f->out, "model JSON (written atomically)")->required();
   fit->add_option("--columns", f->columns, "feature columns (default: every numeric column but the excluded)")
       ->delimiter(',');
@@ -198,7 +265,8 @@ void setup_gmm(CLI::App& app) {
   fit->add_option("--label-column", f->label_column, "label column (e.g. mode); never a feature");
   fit->add_option("--healthy", f->healthy, "fit only on rows with these labels, e.g. M0,M1,M2")->delimiter(',');
   fit->add_option("--components", f->components, "number of components K")->capture_default_str();
-  fit->add_option("--select-bic", f->select_bic, "choose K by BIC over a range, e.g. 1..8 (SPEC)");
+  fit->add_option("--select-bic", f->select_bic, "choose K by BIC over a range: 1..8, 1-8 or 1,2,3");
+  fit->add_flag("--force", f->force, "fit even when the mixture has more free parameters than samples");
   fit->add_option("--covariance", f->covariance, "full, tied, diag or spherical (a list with --select-bic)")
       ->delimiter(',')
       ->capture_default_str();
@@ -219,8 +287,11 @@ void setup_gmm(CLI::App& app) {
   auto* score = cmd->add_subcommand("score", "Negative log-likelihood −log p(x) of every row (Eq. (3)): one "
                                              "column \"nll\", one row per input row.");
   score->add_option("--model", s->model, "model JSON from `phm gmm fit` (or a scikit-learn dump)")->required();
-  score->add_option("--in", s->in, "features CSV with the model's columns")->required();
-  score->add_option("--out", s->out, "output CSV (written atomically)")->required();
+  score->add_option("--in", s->in, "features table with the model's columns (.csv, .npy, ...)")->required();
+  score->add_option("--out", s->out, "output .csv or .npy (written atomically): the kept columns, then nll")->required();
+  score->add_option("--keep", s->keep, "columns passed through (default: text columns, window_start, t, time)")
+      ->delimiter(',');
+  phm::cli::add_input_options(score, s->input);
   score->add_option("--threads", s->threads, "threads (0: all cores)")->capture_default_str();
   score->add_flag("--quiet", s->quiet, "no progress on stderr");
   score->callback([s] { run_score(*s); });

@@ -38,7 +38,7 @@ struct SequenceCsv {
 };
 
 SequenceCsv read_sequences(const std::string& path, bool need_target) {
-  const auto table = phm::io::read_csv(path);
+  const auto table = phm::io::read_table(path);  // any format by extension (docs/io.md)
   const std::string where = "phm lstm: " + path;
   PHM_CHECK(table.has("sequence"), where.c_str(), "missing column \"sequence\" (see `phm lstm --help`)");
   SequenceCsv out;

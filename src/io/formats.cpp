@@ -47,8 +47,8 @@ std::string pick(const std::vector<std::string>& names, std::string_view selecto
     if (n.size() > selector.size() && std::string_view(n).ends_with(selector)) hits.push_back(n);
   if (hits.size() == 1) return hits.front();
   if (hits.empty())
-    detail::raise<invalid_argument>(where, ": no ", kind, " named or ending with '", selector, "' (present: ", join(names),
-                                    ")");
+    detail::raise<invalid_argument>(where, ": no ", kind, " named '", selector, "' nor one ending with it (present: ",
+                                    join(names), ")");
   detail::raise<invalid_argument>(where, ": '", selector, "' matches several ", kind, "s (", join(hits),
                                   "); give the full name");
 }
@@ -70,6 +70,15 @@ struct Variable {
   std::vector<double> values;  // column-major
   std::size_t rows = 0, cols = 0;
 };
+
+// The variable part of a column selector: "acc:2" names column 2 of variable "acc".
+std::string variable_of(const std::string& selector) {
+  const auto colon = selector.rfind(':');
+  if (colon == std::string::npos || colon + 1 == selector.size()) return selector;
+  for (std::size_t i = colon + 1; i < selector.size(); ++i)
+    if (selector[i] < '0' || selector[i] > '9') return selector;
+  return selector.substr(0, colon);
+}
 
 // Variables chosen by the selectors (or, without selectors, those with the most rows).
 Table assemble(std::vector<Variable> vars, bool all, std::string_view where) {
@@ -165,7 +174,8 @@ Table read_mat(const std::filesystem::path& path, const ReadOptions& o) {
     Mat_VarFree(info);
   }
   std::vector<Variable> vars;
-  for (const auto& s : o.variables) vars.push_back(mat_variable(mat, pick(names, s, where, "variable"), where));
+  for (const auto& s : o.variables)
+    vars.push_back(mat_variable(mat, pick(names, variable_of(s), where, "variable"), where));
   if (o.variables.empty())
     for (const auto& n : numeric) vars.push_back(mat_variable(mat, n, where));
   return assemble(std::move(vars), o.variables.empty(), where);
@@ -251,6 +261,7 @@ Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   H5Lvisit(file.id, H5_INDEX_NAME, H5_ITER_NATIVE, collect_dataset, &datasets);
   std::vector<std::string> chosen;
   for (auto s : o.variables) {
+    s = variable_of(s);
     if (!s.starts_with("/")) s = "/" + s;
     chosen.push_back(pick(datasets, s, where, "dataset"));
   }
@@ -329,7 +340,7 @@ Table read_npz_table(const std::filesystem::path& path, const ReadOptions& o) {
   for (const auto& [name, a] : arrays) names.push_back(name);
   const std::string where = path.string();
   std::vector<std::string> chosen;
-  for (const auto& s : o.variables) chosen.push_back(pick(names, s, where, "array"));
+  for (const auto& s : o.variables) chosen.push_back(pick(names, variable_of(s), where, "array"));
   if (o.variables.empty()) {
     std::size_t longest = 0;
     for (const auto& [name, a] : arrays)
@@ -422,6 +433,10 @@ void write_table(const std::filesystem::path& path, const Table& table, Format f
 }
 
 std::string resolve_column(const Table& table, std::string_view selector, std::string_view where) {
+  if (table.has(selector)) return std::string(selector);
+  // An HDF5 path selects its dataset; the columns carry the dataset's name only.
+  const auto slash = selector.rfind('/');
+  if (slash != std::string_view::npos && table.has(selector.substr(slash + 1))) return std::string(selector.substr(slash + 1));
   return pick(table.names(), selector, where, "column");
 }
 

@@ -64,12 +64,15 @@ list(LENGTH rows n_rows)
 if(NOT n_rows EQUAL 21)  # header + 2 s / 0.1 s windows
   message(FATAL_ERROR "phm features wrote ${n_rows} lines, expected 21")
 endif()
-phm_ok(gmm_fit gmm fit --in features.csv --components 2 --seed 42 --quiet --out model.json)
+# 20 windows cannot support 89 free parameters (K = 2 full on 8 features): refused, or --force.
+phm_fails(too_many_parameters "89 free parameters but only 20 samples" bad_model.json
+          gmm fit --in features.csv --components 2 --seed 42 --quiet --out bad_model.json)
+phm_ok(gmm_fit gmm fit --in features.csv --components 2 --seed 42 --force --quiet --out model.json)
 phm_ok(gmm_score gmm score --model model.json --in features.csv --quiet --out nll.csv)
 file(STRINGS "${dir}/nll.csv" nll)
 list(LENGTH nll n_nll)
 list(GET nll 0 nll_header)
-if(NOT nll_header STREQUAL "nll" OR NOT n_nll EQUAL 21)
+if(NOT nll_header MATCHES "^window_start,t,nll$" OR NOT n_nll EQUAL 21)
   message(FATAL_ERROR "phm gmm score: header '${nll_header}', ${n_nll} lines")
 endif()
 phm_ok(cwt cwt --in sim.csv --column alpha --fs 1000 --voices 4 --fmin 5 --fmax 100 --quiet --out scalogram.csv)
@@ -101,6 +104,44 @@ foreach(key weight_ih_l0 weight_hh_l0 bias_ih_l0 bias_hh_l0)
 endforeach()
 file(WRITE "${dir}/wide.csv" "sequence,target,f1,f2,f3\n0,0.5,1,2,3\n")
 phm_fails(lstm_feature_mismatch "feature|input" bad_pred.csv lstm predict --weights weights.json --in wide.csv --quiet --out bad_pred.csv)
+
+# Recordings in other formats (tests/data/io, written by NumPy, SciPy and h5py).
+set(io_data "${CMAKE_CURRENT_LIST_DIR}/../data/io")
+phm_ok(features_mat features --in ${io_data}/cwru_like.mat --column _DE_time --fs 12000 --window 16 --hop 16
+       --quiet --out mat_features.npy)
+phm_ok(features_h5 features --in ${io_data}/recording.h5 --column /bearing1/acc:2 --window 16 --hop 16
+       --quiet --out h5_features.csv)
+phm_ok(gmm_fit_npy gmm fit --in mat_features.npy --columns rms --components 1 --quiet --out npy_model.json)
+phm_ok(gmm_score_npy gmm score --model npy_model.json --in mat_features.npy --quiet --out npy_nll.csv)
+first_line(npy_nll.csv npy_nll_header)
+if(NOT npy_nll_header STREQUAL "window_start,nll")
+  message(FATAL_ERROR "phm gmm score on .npy: header '${npy_nll_header}'")
+endif()
+phm_fails(no_rate "sampling rate is unknown: give --fs" bad_rate.csv
+          features --in ${io_data}/cwru_like.mat --column _DE_time --window 16 --quiet --out bad_rate.csv)
+file(WRITE "${dir}/gap.csv" "t,x\n0,1\n0.001,2\n0.002,3\n0.5,4\n0.501,5\n")
+phm_fails(time_gap "from data row 3 to row 4" bad_gap.csv features --in gap.csv --column x --window 2 --quiet --out bad_gap.csv)
+file(MAKE_DIRECTORY "${dir}/a_folder")
+phm_fails(folder_input "Is a directory" bad_folder.csv cwt --in a_folder --fs 100 --quiet --out bad_folder.csv)
+phm_fails(corrupt_mat "not a MATLAB .mat file" bad_mat.csv
+          features --in ${io_data}/not_a_mat.mat --column x --fs 1 --quiet --out bad_mat.csv)
+phm_fails(missing_variable "no variable named '_BA_time'" bad_var.csv
+          features --in ${io_data}/cwru_like.mat --column _BA_time --fs 1 --quiet --out bad_var.csv)
+phm_fails(truncated_npy "truncated" bad_npy.csv gmm score --model model.json --in ${io_data}/truncated.npy --quiet --out bad_npy.csv)
+foreach(bad "1..2x" "3..1" "1,3" "-1..4")
+  phm_fails(select_bic_${bad} "--select-bic" bad_select.json
+            gmm fit --in features.csv --select-bic ${bad} --force --quiet --out bad_select.json)
+endforeach()
+phm_ok(select_bic_dash gmm fit --in features.csv --columns rms --select-bic 1-2 --quiet --out sel_dash.json)
+phm_ok(select_bic_list gmm fit --in features.csv --columns rms --select-bic 1,2 --quiet --out sel_list.json)
+file(READ "${dir}/sel_dash.json" sel_dash)
+file(READ "${dir}/sel_list.json" sel_list)
+if(NOT sel_dash STREQUAL sel_list OR NOT sel_dash MATCHES "\"n_components\": 2")
+  message(FATAL_ERROR "--select-bic 1-2 and 1,2 differ or do not scan K = 2")
+endif()
+file(WRITE "${dir}/labelled.csv" "mode,x\nM0,1\nM0,2\nM1,3\nM1,5\n")
+phm_fails(unknown_healthy "labels present: M0, M1" bad_healthy.json
+          gmm fit --in labelled.csv --columns x --label-column mode --healthy M7 --quiet --out bad_healthy.json)
 
 # Bad input.
 phm_fails(signal_flag_alone "--healthy: only applies with --signal" out_alone reproduce --healthy ok --quiet --out out_alone)

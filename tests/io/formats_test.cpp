@@ -104,7 +104,7 @@ TEST_CASE("mat: v5 from scipy.io.savemat and v7.3 (HDF5); variables by name or s
   REQUIRE_THROWS_WITH(io::read_table(data / "cwru_like.mat", o), Catch::Contains("matches several"));
   o.variables = {"_BA_time"};
   REQUIRE_THROWS_WITH(io::read_table(data / "cwru_like.mat", o),
-                      Catch::Contains("no variable named or ending with '_BA_time'") && Catch::Contains("X097RPM"));
+                      Catch::Contains("no variable named '_BA_time' nor one ending with it") && Catch::Contains("X097RPM"));
   o.variables = {"label"};
   REQUIRE_THROWS_WITH(io::read_table(data / "cwru_like.mat", o), Catch::Contains("not a real numeric"));
   o.variables = {"X105_DE_time"};
@@ -130,7 +130,7 @@ TEST_CASE("hdf5: dataset by path, sample rate attribute of the dataset", "[io][h
   o.variables = {"/text"};
   REQUIRE_THROWS_WITH(io::read_table(data / "recording.h5", o), Catch::Contains("'/text' is not numeric"));
   o.variables = {"/nope"};
-  REQUIRE_THROWS_WITH(io::read_table(data / "recording.h5", o), Catch::Contains("no dataset named"));
+  REQUIRE_THROWS_WITH(io::read_table(data / "recording.h5", o), Catch::Contains("no dataset named '/nope'"));
 }
 
 TEST_CASE("wav: int16 stereo and float32 mono from scipy.io.wavfile, rate from the header", "[io][wav]") {

@@ -1,0 +1,33 @@
+// Shared input options of the `phm` tool (input.hpp).
+#include "input.hpp"
+
+namespace phm::cli {
+
+void add_input_options(CLI::App* cmd, InputOptions& o) {
+  cmd->add_option("--format", o.format, "input format: auto (by extension), csv, npy, npz, mat, hdf5, wav, flac")
+      ->capture_default_str();
+  cmd->add_option("--delimiter", o.delimiter, "text input: ',', ';', 'tab' or 'space' (default: detected)");
+  cmd->add_flag("--no-header", o.no_header, "text input has no header row (columns are named 1..N)");
+  cmd->add_flag("--header", o.header, "text input's first line is a header even if it looks numeric");
+  cmd->add_option("--comment", o.comment, "text input: skip lines starting with this character");
+}
+
+io::Recording read_input(const std::string& path, const InputOptions& o, const std::vector<std::string>& variables) {
+  io::ReadOptions r;
+  r.format = io::parse_format(o.format);
+  if (o.header && o.no_header) throw invalid_argument("give at most one of --header and --no-header");
+  if (o.header) r.text.header = io::DelimitedOptions::Header::present;
+  if (o.no_header) r.text.header = io::DelimitedOptions::Header::absent;
+  if (o.delimiter == "tab" || o.delimiter == "\\t") r.text.delimiter = '\t';
+  else if (o.delimiter == "space") r.text.delimiter = ' ';
+  else if (o.delimiter.size() == 1) r.text.delimiter = o.delimiter[0];
+  else if (!o.delimiter.empty())
+    throw invalid_argument("--delimiter must be one character, 'tab' or 'space', got '" + o.delimiter + "'");
+  if (o.comment.size() > 1) throw invalid_argument("--comment must be one character, got '" + o.comment + "'");
+  if (!o.comment.empty()) r.text.comment = o.comment[0];
+  const io::Format f = io::format_of(path, r.format);
+  if (f == io::Format::mat || f == io::Format::npz || f == io::Format::hdf5 || f == io::Format::npy) r.variables = variables;
+  return io::read_recording(path, r);
+}
+
+}  // namespace phm::cli

@@ -1,0 +1,33 @@
+// Input and output options every `phm` subcommand shares (docs/io.md): any supported file
+// format by extension or --format, the layout of text files, and the column selector
+// (name, or suffix such as _DE_time) that also picks the .mat variable / HDF5 dataset.
+#ifndef PHM_EXAMPLES_PHM_INPUT_HPP
+#define PHM_EXAMPLES_PHM_INPUT_HPP
+
+#include <CLI/CLI.hpp>
+#include <phm/io.hpp>
+
+#include <string>
+#include <vector>
+
+namespace phm::cli {
+
+struct InputOptions {
+  std::string format = "auto";
+  std::string delimiter;  ///< "", ",", ";", "tab", "space"
+  bool no_header = false;
+  bool header = false;
+  std::string comment;
+};
+
+/// Adds --format, --delimiter, --header/--no-header and --comment to `cmd`.
+void add_input_options(CLI::App* cmd, InputOptions& options);
+
+/// Reads `path`. For .mat / .npz / HDF5 the `variables` (a command's --column) choose what
+/// is read; other formats read every column.
+[[nodiscard]] io::Recording read_input(const std::string& path, const InputOptions& options,
+                                       const std::vector<std::string>& variables);
+
+}  // namespace phm::cli
+
+#endif  // PHM_EXAMPLES_PHM_INPUT_HPP
