@@ -28,6 +28,7 @@ struct FeaturesArgs {
   double skip_seconds = 0.0;
   std::string remainder = "drop";
   bool extended = false;
+  std::vector<double> bands;
   bool quiet = false;
   phm::cli::InputOptions input;
 };
@@ -59,7 +60,12 @@ void run(const FeaturesArgs& a) {
     throw invalid_argument("phm features: --skip-seconds must be >= 0, got " + std::to_string(a.skip_seconds));
   options.offset = a.offset + static_cast<Index>(std::llround(a.skip_seconds * fs));
   options.validate("phm features");
-  const features::FeatureSet set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
+  features::FeatureSet set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
+  if (!a.bands.empty()) {
+    if (!a.extended) throw invalid_argument("phm features: --bands needs --extended");
+    set.band_edges = a.bands;
+    set.validate("phm features: --bands");
+  }
 
   // Runs of equal labels are separate signals: windows never straddle two modes, and the
   // offset (including --skip-seconds) applies from the start of every run.
@@ -143,6 +149,8 @@ void setup_features(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--extended", args->extended,
                 "add skewness, kurtosis, shape/impulse/clearance factors, spectral centroid and band powers");
+  cmd->add_option("--bands", args->bands, "with --extended: band edges [Hz], increasing, e.g. 0,1000,3000,6000")
+      ->delimiter(',');
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   cmd->callback([args] { run(*args); });
 }

@@ -1,7 +1,11 @@
 // phm::features time-domain and spectral features of windows (paper §4).
 #include <phm/features/time_domain.hpp>
 
+#include "../cwt/fftw.hpp"
+
 #include <algorithm>
+#include <mutex>
+#include <new>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -90,8 +94,8 @@ Index band_of(double f, const std::vector<double>& edges) {
 /**
  * Spectral features of `count` windows of equal `length` whose mean-removed samples are the columns
  * of `centered` (length × count). Writes centroid then band powers to out.row(k).segment(col0, ...).
- * The DFT is done as products of (bins × length) cosine/sine blocks with the window matrix, so no
- * table larger than block × length is ever held.
+ * One batched FFTW real-to-complex transform of all the columns (fftw_plan_many_dft_r2c, the
+ * unnormalised DFT X_k = Σ_i x_i e^{-2πi k i / L}), so the cost is O(L log L) per window.
  */
 void spectral(const Matrix& centered, const FeatureSet& set, Matrix& out, Index row0, Index col0) {
   const Index length = centered.rows();
@@ -99,40 +103,52 @@ void spectral(const Matrix& centered, const FeatureSet& set, Matrix& out, Index 
   const Index bins = length / 2 + 1;
   const Index bands = static_cast<Index>(set.band_edges.size()) - 1;
   const double l2 = static_cast<double>(length) * static_cast<double>(length);
-  Matrix band_power = Matrix::Zero(count, bands);
-  Vector total = Vector::Zero(count);
-  Vector moment = Vector::Zero(count);
-  constexpr Index block = 64;
-  Matrix c(block, length);
-  Matrix s(block, length);
-  for (Index k0 = 0; k0 < bins; k0 += block) {
-    const Index nb = std::min(block, bins - k0);
-    for (Index i = 0; i < length; ++i)
-      for (Index b = 0; b < nb; ++b) {
-        // Exact argument reduction: the phase of bin k at sample i is 2π ((k·i) mod L) / L.
-        const double phase = 2.0 * std::numbers::pi * static_cast<double>(((k0 + b) * i) % length) /
-                             static_cast<double>(length);
-        c(b, i) = std::cos(phase);
-        s(b, i) = std::sin(phase);
-      }
-    const Matrix re = c.topRows(nb) * centered;
-    const Matrix im = s.topRows(nb) * centered;
-    for (Index b = 0; b < nb; ++b) {
-      const Index k = k0 + b;
-      const double f = static_cast<double>(k) * set.sampling_rate / static_cast<double>(length);
-      const double wk = bin_weight(k, length) / l2;
-      const Index band = band_of(f, set.band_edges);
-      for (Index w = 0; w < count; ++w) {
-        const double p = wk * (re(b, w) * re(b, w) + im(b, w) * im(b, w));
-        total[w] += p;
-        moment[w] += f * p;
-        if (band >= 0) band_power(w, band) += p;
-      }
+  struct Buffers {
+    double* in;
+    fftw_complex* spectrum;
+    ~Buffers() {
+      fftw_free(in);
+      fftw_free(spectrum);
     }
+  } buf{static_cast<double*>(fftw_malloc(sizeof(double) * static_cast<std::size_t>(length * count))),
+        static_cast<fftw_complex*>(fftw_malloc(sizeof(fftw_complex) * static_cast<std::size_t>(bins * count)))};
+  if (buf.in == nullptr || buf.spectrum == nullptr) throw std::bad_alloc();
+  fftw_plan plan = nullptr;
+  {
+    const int n = static_cast<int>(length);
+    std::lock_guard<std::mutex> lock(cwt::detail::fftw_planner_mutex());  // the planner is not thread-safe
+    plan = fftw_plan_many_dft_r2c(1, &n, static_cast<int>(count), buf.in, nullptr, 1, n, buf.spectrum, nullptr, 1,
+                                  static_cast<int>(bins), FFTW_ESTIMATE);
+  }
+  if (plan == nullptr) throw runtime_error("phm::features: FFTW could not plan a transform of length " +
+                                           std::to_string(length));
+  std::copy(centered.data(), centered.data() + length * count, buf.in);
+  fftw_execute(plan);
+  {
+    std::lock_guard<std::mutex> lock(cwt::detail::fftw_planner_mutex());
+    fftw_destroy_plan(plan);
+  }
+  std::vector<double> weight(static_cast<std::size_t>(bins)), freq(static_cast<std::size_t>(bins));
+  std::vector<Index> band(static_cast<std::size_t>(bins));
+  for (Index k = 0; k < bins; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    freq[ku] = static_cast<double>(k) * set.sampling_rate / static_cast<double>(length);
+    weight[ku] = bin_weight(k, length) / l2;
+    band[ku] = band_of(freq[ku], set.band_edges);
   }
   for (Index w = 0; w < count; ++w) {
-    out(row0 + w, col0) = safe_ratio(moment[w], total[w]);
-    out.row(row0 + w).segment(col0 + 1, bands) = band_power.row(w);
+    const fftw_complex* x = buf.spectrum + w * bins;
+    double total = 0, moment = 0;
+    auto powers = out.row(row0 + w).segment(col0 + 1, bands);
+    powers.setZero();
+    for (Index k = 0; k < bins; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      const double p = weight[ku] * (x[k][0] * x[k][0] + x[k][1] * x[k][1]);
+      total += p;
+      moment += freq[ku] * p;
+      if (band[ku] >= 0) powers[band[ku]] += p;
+    }
+    out(row0 + w, col0) = safe_ratio(moment, total);
   }
 }
 

@@ -85,8 +85,8 @@ struct FeatureMatrix {
  *
  * Each window is read twice (a two-pass mean/variance with the compensating term of
  * Chan, Golub & LeVeque 1983, so offset signals lose no precision); the paper set costs a few
- * nanoseconds per sample and is memory-bandwidth bound. Spectral features cost O(length) per sample
- * (a direct DFT done as blocked matrix products, no FFT plan).
+ * nanoseconds per sample and is memory-bandwidth bound. Spectral features cost O(log length) per
+ * sample (one batched FFTW real-to-complex transform per chunk of windows).
  *
  * @param signal  samples of one channel (e.g. the load angular acceleration α [rad/s²])
  * @param options window length, hop, offset, remainder policy (SPEC: 100, 100, 0, drop)
