@@ -117,6 +117,14 @@ first_line(npy_nll.csv npy_nll_header)
 if(NOT npy_nll_header STREQUAL "window_start,nll")
   message(FATAL_ERROR "phm gmm score on .npy: header '${npy_nll_header}'")
 endif()
+phm_ok(features_bands features --in ${io_data}/stereo_i16.wav --column 2 --window 32 --hop 32 --extended
+       --bands 0,1000,4000 --quiet --out wav_bands.csv)
+first_line(wav_bands.csv bands_header)
+if(NOT bands_header MATCHES "spectral_centroid,band_power_0_1000_hz,band_power_1000_4000_hz$")
+  message(FATAL_ERROR "phm features --bands header: ${bands_header}")
+endif()
+phm_fails(bands_not_increasing "band" bad_bands.csv features --in ${io_data}/stereo_i16.wav --column 1 --window 32
+          --extended --bands 0,4000,1000 --quiet --out bad_bands.csv)
 phm_fails(no_rate "sampling rate is unknown: give --fs" bad_rate.csv
           features --in ${io_data}/cwru_like.mat --column _DE_time --window 16 --quiet --out bad_rate.csv)
 file(WRITE "${dir}/gap.csv" "t,x\n0,1\n0.001,2\n0.002,3\n0.5,4\n0.501,5\n")
