@@ -22,6 +22,7 @@ std::string_view to_string(Status status) noexcept {
     case Status::step_limit: return "step_limit";
     case Status::step_failure: return "step_failure";
     case Status::chattering: return "chattering";
+    case Status::event_failure: return "event_failure";
   }
   return "unknown";
 }
@@ -285,21 +286,36 @@ Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
 
     // State event of the active friction mode?
     bool state_event = false;
+    bool immediate = false;  // breakaway at the step start (see below)
+    FrictionMode immediate_direction = FrictionMode::forward;
     double t_stop = t1;
     if (!model.regularized()) {
       const double g0 = model.event_function(t0, stepper.previous_state(), mode);
       const double g1 = model.event_function(t1, stepper.current_state(), mode);
-      if (g1 < 0 && (g0 > 0 || !just_switched)) {
+      // A stuck bearing whose guard is already <= 0 at the step start (zero breakaway torque,
+      // or a time factor 0 at the start) breaks loose at once: an immediate event at t0.
+      immediate = g1 < 0 && !(g0 > 0) && (!just_switched || mode == FrictionMode::stuck);
+      if (immediate) {
+        state_event = true;
+        t_stop = t0;
+        stepper.calc_state(t1, scratch);  // direction of the breakaway: the sign of sa just after t0
+        immediate_direction = model.forces(t1, scratch, mode).holding >= 0 ? FrictionMode::forward : FrictionMode::backward;
+      } else if (g1 < 0 && g0 > 0) {
         auto g = [&](double s) {
           stepper.calc_state(s, scratch);
           return model.event_function(s, scratch, mode);
         };
         const double tol = std::max(io.event_tol, 8 * std::numeric_limits<double>::epsilon() * std::abs(t1));
         std::uintmax_t iterations = 200;
-        const auto bracket = boost::math::tools::toms748_solve(
-            g, t0, t1, g0, g1, [tol](double a, double b) { return b - a <= tol; }, iterations);
+        try {
+          const auto bracket = boost::math::tools::toms748_solve(
+              g, t0, t1, g0, g1, [tol](double a, double b) { return b - a <= tol; }, iterations);
+          t_stop = bracket.second;
+        } catch (const std::exception&) {  // a numerical outcome, reported as a status
+          st.status = Status::event_failure;
+          break;
+        }
         state_event = true;
-        t_stop = bracket.second;
       }
     }
 
@@ -318,7 +334,9 @@ Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
     if (state_event) {
       stepper.calc_state(t_stop, x);
       FrictionMode next;
-      if (mode == FrictionMode::stuck) {
+      if (mode == FrictionMode::stuck && immediate) {
+        next = immediate_direction;
+      } else if (mode == FrictionMode::stuck) {
         next = model.forces(t_stop, x, mode).holding >= 0 ? FrictionMode::forward : FrictionMode::backward;
       } else {
         x[1] = 0;

@@ -40,6 +40,7 @@ enum class Status {
   step_limit,    ///< IntegratorOptions::max_steps exceeded; the trajectory is truncated
   step_failure,  ///< the step-size control failed (odeint gave up after 500 rejections)
   chattering,    ///< too many events at one instant (a Zeno-like situation); truncated
+  event_failure, ///< an event could not be located (the root finder failed); truncated
 };
 [[nodiscard]] std::string_view to_string(Status status) noexcept;
 
