@@ -16,5 +16,6 @@
 #include <phm/dynamics/modes.hpp>
 #include <phm/dynamics/scenario.hpp>
 #include <phm/dynamics/json.hpp>
+#include <phm/dynamics/rotational.hpp>
 
 #endif  // PHM_DYNAMICS_HPP

@@ -1,5 +1,5 @@
 // Signal sources of the drivetrain model: the Modelica Standard Library (MSL) blocks
-// Blocks.Sources.Constant, Trapezoid, Sine and ExpSine with MSL semantics, and a
+// Blocks.Sources.Constant, Step, Ramp, Trapezoid, Pulse, Sine and ExpSine with MSL semantics, and a
 // piecewise-linear time table. Each source knows its kinks (the instants where it or its
 // derivative is discontinuous) so the integrator can stop exactly there.
 #ifndef PHM_DYNAMICS_SOURCES_HPP
@@ -89,7 +89,7 @@ struct Trapezoid {
   }
 };
 
-/// The paper's drive (§3.2, SPEC): period 0.4 s, rising 0.05 s, width 0.15 s, falling 0.05 s,
+/// The paper's drive (§3.2): period 0.4 s, rising 0.05 s, width 0.15 s, falling 0.05 s,
 /// amplitude 0.25 N·m, offset −0.125 N·m, start 0, repeating; y(0) = −0.125 N·m.
 template <class Scalar = double>
 [[nodiscard]] constexpr Trapezoid<Scalar> paper_trapezoid() noexcept {
@@ -134,6 +134,73 @@ struct ExpSine {
   }
   [[nodiscard]] Scalar next_kink(Scalar after) const noexcept {
     return detail::after_with_slack(after) < start_time ? start_time : detail::infinity<Scalar>();
+  }
+};
+
+/// MSL `Blocks.Sources.Step`: y = offset for t < start_time, offset + height after (a jump,
+/// i.e. a time event at start_time).
+template <class Scalar = double>
+struct Step {
+  Scalar height = 1;      ///< [signal unit]
+  Scalar offset = 0;      ///< [signal unit]
+  Scalar start_time = 0;  ///< [s]
+  [[nodiscard]] Scalar operator()(Scalar t) const noexcept { return t < start_time ? offset : offset + height; }
+  [[nodiscard]] Scalar next_kink(Scalar after) const noexcept {
+    return detail::after_with_slack(after) < start_time ? start_time : detail::infinity<Scalar>();
+  }
+};
+
+/// MSL `Blocks.Sources.Ramp`: offset for t < start_time, a linear rise by `height` over
+/// `duration` seconds, then offset + height.
+template <class Scalar = double>
+struct Ramp {
+  Scalar height = 1;      ///< [signal unit]
+  Scalar duration = 2;    ///< [s], >= 0 (MSL default 2)
+  Scalar offset = 0;      ///< [signal unit]
+  Scalar start_time = 0;  ///< [s]
+  [[nodiscard]] Scalar operator()(Scalar t) const noexcept {
+    if (t < start_time) return offset;
+    if (t < start_time + duration) return offset + (t - start_time) * height / duration;
+    return offset + height;
+  }
+  [[nodiscard]] Scalar next_kink(Scalar after) const noexcept {
+    const Scalar a = detail::after_with_slack(after);
+    if (a < start_time) return start_time;
+    if (a < start_time + duration) return start_time + duration;
+    return detail::infinity<Scalar>();
+  }
+};
+
+/// MSL `Blocks.Sources.Pulse`: offset, plus `amplitude` during the first `width` percent of
+/// every period from start_time on (nperiod < 0: infinitely many periods).
+template <class Scalar = double>
+struct Pulse {
+  Scalar amplitude = 1;    ///< [signal unit]
+  Scalar width = 50;       ///< [%] of the period, in (0, 100]
+  Scalar period = 1;       ///< [s], > 0
+  int nperiod = -1;        ///< number of periods; < 0 means infinitely many
+  Scalar offset = 0;       ///< [signal unit]
+  Scalar start_time = 0;   ///< [s]
+  [[nodiscard]] Scalar operator()(Scalar t) const noexcept {
+    if (t < start_time || nperiod == 0) return offset;
+    const Scalar count = std::floor((t - start_time) / period);
+    if (nperiod > 0 && count >= static_cast<Scalar>(nperiod)) return offset;
+    const Scalar tau = t - start_time - count * period;
+    return tau < period * width / 100 ? offset + amplitude : offset;
+  }
+  [[nodiscard]] Scalar next_kink(Scalar after) const noexcept {
+    const Scalar a = detail::after_with_slack(after);
+    if (nperiod == 0) return detail::infinity<Scalar>();
+    if (a < start_time) return start_time;
+    const Scalar count = std::floor((a - start_time) / period);
+    for (Scalar k = count - 1; k <= count + 1; k += 1) {
+      if (nperiod > 0 && k >= static_cast<Scalar>(nperiod)) break;
+      for (const Scalar c : {Scalar(0), period * width / 100}) {
+        const Scalar tk = start_time + k * period + c;
+        if (tk > a) return tk;
+      }
+    }
+    return detail::infinity<Scalar>();
   }
 };
 
