@@ -17,5 +17,6 @@
 #include <phm/dynamics/scenario.hpp>
 #include <phm/dynamics/json.hpp>
 #include <phm/dynamics/rotational.hpp>
+#include <phm/dynamics/msl_examples.hpp>
 
 #endif  // PHM_DYNAMICS_HPP
