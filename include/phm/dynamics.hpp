@@ -18,5 +18,6 @@
 #include <phm/dynamics/json.hpp>
 #include <phm/dynamics/rotational.hpp>
 #include <phm/dynamics/msl_examples.hpp>
+#include <phm/dynamics/preset.hpp>
 
 #endif  // PHM_DYNAMICS_HPP

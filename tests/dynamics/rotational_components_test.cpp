@@ -64,3 +64,28 @@ TEST_CASE("rotational: sine-driven inertia with Coulomb bearing friction (MSL Te
     CHECK(std::abs(w[k] - ref) <= 1e-10);
   }
 }
+
+TEST_CASE("rotational: the drivetrain preset from components reproduces simulate(Drivetrain) for M9",
+          "[dynamics][rotational]") {
+  const Drivetrain d = apply_mode(Drivetrain{}, find_mode(paper_modes(), "M9"));
+  SimulationOptions so;
+  so.duration = 6;
+  so.integrator.rel_tol = 1e-11;
+  so.integrator.abs_tol = 1e-13;
+  const Trajectory ref = simulate(d, so);
+  rot::Options o;
+  o.duration = 6 - 1e-3;  // the same grid: 6000 samples
+  o.rel_tol = 1e-11;
+  o.abs_tol = 1e-13;
+  o.max_step = 1e-3;
+  const rot::Result r = rot::simulate(rot::drivetrain_model(d), o);
+  REQUIRE(r.status == Status::ok);
+  REQUIRE(r.t.size() == ref.t.size());
+  const double alpha_range = ref.alpha.maxCoeff() - ref.alpha.minCoeff();
+  CHECK(max_abs_diff(r.column("load.a"), ref.alpha) <= 1e-6 * alpha_range);
+  CHECK(max_abs_diff(r.column("motor.w"), ref.motor_omega) <= 1e-8);
+  CHECK(max_abs_diff(r.column("load.phi"), ref.phi) <= 1e-9);
+  std::size_t switches = 0;
+  for (const auto& e : r.events) switches += e.from != FrictionMode::stuck || e.to != FrictionMode::stuck ? 1 : 0;
+  CHECK(switches >= ref.events.size());  // stuck entries and exits are separate events here
+}

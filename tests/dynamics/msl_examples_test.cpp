@@ -1,0 +1,82 @@
+// The MSL Rotational examples (rotational::msl) against independent SciPy references
+// (tests/data/dynamics/make_msl_references.py) within the csv-compare tube of MSL's regression
+// tests: |phm − reference| <= 0.002 · (range of the reference signal) at every reference time.
+// PHM_MSL_REPORT=1 prints the worst relative error per signal (the docs/msl_examples.md table).
+#include <catch2/catch.hpp>
+
+#include <phm/dynamics.hpp>
+#include <phm/io.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace rot = phm::dynamics::rotational;
+
+namespace {
+
+/// Worst |a − ref| / range(ref) over the reference times (phm samples the same instants).
+double worst_tube_error(const rot::Result& r, const rot::Options& o, const phm::io::Table& ref, const std::string& signal) {
+  const phm::Vector t = ref.column("t"), y = ref.column(signal), mine = r.column(signal);
+  const double range = std::max(y.maxCoeff() - y.minCoeff(), 1e-12);
+  double worst = 0;
+  for (phm::Index k = 0; k < t.size(); ++k) {
+    const auto i = static_cast<phm::Index>(std::llround(t[k] * o.sample_rate));
+    REQUIRE(i < mine.size());
+    REQUIRE(std::abs(r.t[i] - t[k]) < 1e-9);
+    worst = std::max(worst, std::abs(mine[i] - y[k]) / range);
+  }
+  return worst;
+}
+
+void check_example(const rot::msl::Example& e) {
+  const rot::Result r = rot::simulate(e.model, e.options);
+  REQUIRE(r.status == phm::dynamics::Status::ok);
+  const phm::io::Table ref = phm::io::read_csv(std::string(PHM_TEST_DATA_DIR) + "/dynamics/msl_" + e.name + ".csv");
+  for (const std::string& signal : ref.names()) {
+    if (signal == "t") continue;
+    const double worst = worst_tube_error(r, e.options, ref, signal);
+    if (std::getenv("PHM_MSL_REPORT") != nullptr) std::printf("%s %s %.3g\n", e.name.c_str(), signal.c_str(), worst);
+    INFO(e.name << " " << signal << ": worst error " << worst << " of the signal range");
+    CHECK(worst <= 0.002);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("MSL First and FirstGrounded within the tube of a SciPy reference", "[dynamics][msl]") {
+  check_example(rot::msl::first());
+  check_example(rot::msl::first_grounded());
+}
+TEST_CASE("MSL Friction within the tube of a SciPy reference", "[dynamics][msl]") { check_example(rot::msl::friction()); }
+TEST_CASE("MSL Backlash within the tube of a SciPy reference", "[dynamics][msl]") { check_example(rot::msl::backlash()); }
+TEST_CASE("MSL ElasticBearing within the tube of a SciPy reference", "[dynamics][msl]") {
+  check_example(rot::msl::elastic_bearing());
+}
+TEST_CASE("MSL CoupledClutches within the tube of a SciPy reference", "[dynamics][msl]") {
+  check_example(rot::msl::coupled_clutches());
+}
+TEST_CASE("MSL OneWayClutch within the tube of a SciPy reference", "[dynamics][msl]") {
+  check_example(rot::msl::one_way_clutch());
+}
+TEST_CASE("MSL SimpleGearShift within the tube of a SciPy reference", "[dynamics][msl]") {
+  check_example(rot::msl::simple_gear_shift());
+}
+TEST_CASE("MSL TestFriction within the tube of a SciPy reference", "[dynamics][msl]") {
+  check_example(rot::msl::test_friction());
+}
+
+TEST_CASE("MSL examples: the energy ledger closes", "[dynamics][msl]") {
+  for (rot::msl::Example& e : rot::msl::all_examples()) {
+    e.options.track_energy = true;
+    const rot::Result r = rot::simulate(e.model, e.options);
+    REQUIRE(r.status == phm::dynamics::Status::ok);
+    const phm::Vector residual = r.column("energy.residual"), kinetic = r.column("energy.kinetic");
+    const phm::Vector work = r.column("energy.work"), dissipated = r.column("energy.dissipated");
+    const double scale = std::max({kinetic.cwiseAbs().maxCoeff(), work.cwiseAbs().maxCoeff(), 1.0});
+    INFO(e.name << ": residual " << residual.cwiseAbs().maxCoeff() << " J of " << scale << " J");
+    CHECK(residual.cwiseAbs().maxCoeff() <= 1e-6 * scale);
+    CHECK(dissipated.minCoeff() >= -1e-6 * scale);  // passive elements never give back more than they stored
+  }
+}
