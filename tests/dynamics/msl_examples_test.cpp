@@ -80,3 +80,29 @@ TEST_CASE("MSL examples: the energy ledger closes", "[dynamics][msl]") {
     CHECK(dissipated.minCoeff() >= -1e-6 * scale);  // passive elements never give back more than they stored
   }
 }
+
+TEST_CASE("MSL SimpleGearShift: after the shift engine and load turn together along the closed form",
+          "[dynamics][msl]") {
+  // Clutch locked, brake free: ratio 1 and (J_e + J_l) ω̇ = 20 − 20 (ω/ω_n)², whose solution from
+  // (t_L, ω_L) is ω = ω_n tanh(20 (t − t_L) / ((J_e + J_l) ω_n) + atanh(ω_L / ω_n)).
+  const rot::msl::Example e = rot::msl::simple_gear_shift();
+  const rot::Result r = rot::simulate(e.model, e.options);
+  REQUIRE(r.status == phm::dynamics::Status::ok);
+  double t_lock = -1;
+  for (const auto& ev : r.events)
+    if (ev.component == "clutch" && ev.to == phm::dynamics::FrictionMode::stuck) t_lock = ev.time;
+  REQUIRE(t_lock > 2.0);
+  REQUIRE(t_lock < 2.2);
+  const phm::Vector we = r.column("engine.w"), wl = r.column("load.w");
+  const auto k0 = static_cast<phm::Index>(std::ceil(t_lock * e.options.sample_rate));
+  const double wn = 10.471975511966, j = 11.0;
+  // ω at t_lock from the first sample after it, backwards along the same closed form.
+  const double w_first = wl[k0], t_first = r.t[k0];
+  const double c0 = std::atanh(w_first / wn) - 20 * t_first / (j * wn);
+  double worst = 0;
+  for (phm::Index k = k0; k < r.t.size(); ++k) {
+    CHECK(std::abs(we[k] - wl[k]) <= 1e-9);
+    worst = std::max(worst, std::abs(wl[k] - wn * std::tanh(20 * r.t[k] / (j * wn) + c0)));
+  }
+  CHECK(worst <= 1e-7);
+}
