@@ -80,4 +80,60 @@ static void BM_regularized(benchmark::State& state) {
 }
 BENCHMARK(BM_regularized)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// Component library: a three-inertia chain with two friction elements (a bearing on the motor,
+/// a clutch between the second and third inertia), springs between, sine drive; 10 s sampled at
+/// 1 kHz. Goal: >= 1000 simulated s per wall-clock s.
+static void BM_three_inertia_chain(benchmark::State& state) {
+  namespace rot = dyn::rotational;
+  rot::Model m;
+  auto drive = m.add(rot::Torque{.name = "drive", .tau = dyn::Sine<double>{2.0, 1.5, 0.0, 0.0, 0.0}});
+  auto j1 = m.add(rot::Inertia{.name = "j1", .J = 0.01});
+  auto bearing = m.add(rot::BearingFriction{.name = "bearing", .tau_pos = {{0.0, 0.3}, {10.0, 0.4}}, .peak = 1.2});
+  auto s1 = m.add(rot::SpringDamper{.name = "s1", .c = 200, .d = 0.2});
+  auto j2 = m.add(rot::Inertia{.name = "j2", .J = 0.05});
+  auto clutch = m.add(rot::Clutch{.name = "clutch", .fn_max = 2, .f_normalized = dyn::Sine<double>{0.5, 0.5, 0.0, 0.5, 0.0}});
+  auto j3 = m.add(rot::Inertia{.name = "j3", .J = 0.1});
+  auto s3 = m.add(rot::Damper{.name = "load_damper", .d = 0.05});
+  auto fixed = m.add(rot::Fixed{.name = "housing"});
+  m.connect(drive.flange(), j1.a);
+  m.connect(j1.b, bearing.a);
+  m.connect(j1.b, s1.a);
+  m.connect(s1.b, j2.a);
+  m.connect(j2.b, clutch.a);
+  m.connect(clutch.b, j3.a);
+  m.connect(j3.b, s3.a);
+  m.connect(s3.b, fixed.flange());
+  rot::Options o;
+  o.duration = 10;
+  o.sample_rate = 1000;
+  std::size_t steps = 0, events = 0;
+  for (auto _ : state) {
+    auto r = rot::simulate(m, o);
+    steps = r.steps;
+    events = r.events.size();
+    benchmark::DoNotOptimize(r.values.data());
+  }
+  state.counters["simulated_s_per_s"] =
+      benchmark::Counter(o.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["events"] = static_cast<double>(events);
+}
+BENCHMARK(BM_three_inertia_chain)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The drivetrain preset assembled from components (generic engine), 20 s of M9, against BM_mode/9/8.
+static void BM_preset_from_components(benchmark::State& state) {
+  const dyn::Drivetrain d = dyn::apply_mode(dyn::Drivetrain{}, dyn::paper_modes()[9]);
+  const auto model = dyn::rotational::drivetrain_model(d);
+  dyn::rotational::Options o;
+  o.duration = 20;
+  o.max_step = 1e-3;
+  for (auto _ : state) {
+    auto r = dyn::rotational::simulate(model, o);
+    benchmark::DoNotOptimize(r.values.data());
+  }
+  state.counters["simulated_s_per_s"] =
+      benchmark::Counter(o.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_preset_from_components)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 BENCHMARK_MAIN();
