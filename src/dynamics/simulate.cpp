@@ -185,229 +185,270 @@ class FixedStepDense {
 
 double sign_mode(double w) noexcept { return w > 0 ? 1.0 : (w < 0 ? -1.0 : 0.0); }
 
+/// The signals of a Trajectory that have one entry per grid time.
+std::vector<Vector*> sampled_signals(Trajectory& tr, bool energy) {
+  std::vector<Vector*> v{&tr.t, &tr.phi, &tr.omega, &tr.alpha, &tr.motor_phi, &tr.motor_omega, &tr.motor_alpha,
+                         &tr.drive_torque, &tr.spring_torque, &tr.friction_torque, &tr.disturbance_torque,
+                         &tr.friction_mode};
+  if (energy) v.insert(v.end(), {&tr.work, &tr.friction_loss, &tr.damper_loss});
+  return v;
+}
+
+/// One event-driven run of the drivetrain (the algorithm of docs/dynamics.md §2): a step loop
+/// with state events of the friction mode located by TOMS 748 and input kinks hit exactly.
 template <std::size_t N, bool Fixed>
-Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
+class DrivetrainRun {
+ public:
   using State = std::array<double, N>;
-  const IntegratorOptions& io = o.integrator;
-  const Model model(p);
-
-  const auto n = static_cast<Index>(std::llround(o.duration * o.sample_rate));
-  const double t_end = static_cast<double>(n - 1) / o.sample_rate;
-  auto grid = [&](Index k) { return static_cast<double>(k) / o.sample_rate; };
-
-  Trajectory tr;
-  for (Vector* v : {&tr.t, &tr.phi, &tr.omega, &tr.alpha, &tr.motor_phi, &tr.motor_omega, &tr.motor_alpha,
-                    &tr.drive_torque, &tr.spring_torque, &tr.friction_torque, &tr.disturbance_torque,
-                    &tr.friction_mode})
-    v->resize(n);
-  if constexpr (N == 7) {
-    tr.work.resize(n);
-    tr.friction_loss.resize(n);
-    tr.damper_loss.resize(n);
+  DrivetrainRun(const Drivetrain& p, const SimulationOptions& o)
+      : p_(p), o_(o), io_(o.integrator), model_(p), stepper_(make_stepper(o.integrator)),
+        restart_step_(Fixed ? io_.fixed_step : io_.initial_step), rhs_{&model_, FrictionMode::stuck} {
+    n_ = static_cast<Index>(std::llround(o.duration * o.sample_rate));
+    t_end_ = static_cast<double>(n_ - 1) / o.sample_rate;
+    for (Vector* v : sampled_signals(tr_, N == 7)) v->resize(n_);
   }
+  Trajectory run();
 
-  State x{};
-  x[0] = o.initial.motor_phi;
-  x[1] = o.initial.motor_omega;
-  x[2] = p.rigid ? x[0] : o.initial.load_phi;
-  x[3] = p.rigid ? x[1] : o.initial.load_omega;
-
-  FrictionMode mode = FrictionMode::stuck;
-  if (!model.regularized()) {
-    if (x[1] > 0) mode = FrictionMode::forward;
-    else if (x[1] < 0) mode = FrictionMode::backward;
-    else mode = model.decide(0.0, x);
-  }
-
-  Index k = 0;
-  auto emit = [&](const State& xs, double tk) {
-    const Forces f = model.forces(tk, xs, mode);
-    tr.t[k] = tk;
-    tr.phi[k] = xs[2];
-    tr.omega[k] = xs[3];
-    tr.alpha[k] = f.load_acc;
-    tr.motor_phi[k] = xs[0];
-    tr.motor_omega[k] = xs[1];
-    tr.motor_alpha[k] = f.motor_acc;
-    tr.drive_torque[k] = f.drive;
-    tr.spring_torque[k] = f.spring;
-    tr.friction_torque[k] = f.friction;
-    tr.disturbance_torque[k] = f.disturbance;
-    tr.friction_mode[k] = model.regularized() ? sign_mode(xs[1]) : static_cast<double>(static_cast<int>(mode));
-    if constexpr (N == 7) {
-      tr.work[k] = xs[4];
-      tr.friction_loss[k] = xs[5];
-      tr.damper_loss[k] = xs[6];
-    }
-    ++k;
-  };
-
-  auto stepper = [&] {
+ private:
+  static auto make_stepper(const IntegratorOptions& io) {
     if constexpr (Fixed)
       return FixedStepDense<State>(io.fixed_step);
     else
       return odeint::make_dense_output(io.abs_tol, io.rel_tol, io.max_step, odeint::runge_kutta_dopri5<State>());
-  }();
-  // First step after a restart at an event (the fixed-step mode keeps its step).
-  const double restart_step = Fixed ? io.fixed_step : io.initial_step;
-  Rhs<N> rhs{&model, mode};
-  IntegrationStats& st = tr.stats;
-
-  double t = 0;
-  double t_next = std::min(p.next_kink(t), t_end);
-  State scratch{};
-  stepper.initialize(x, t, std::min(restart_step, std::max(t_next - t, 0.0)));
-  bool just_switched = true;
-  double last_event_time = -1;
-  std::size_t events_at_same_time = 0;
-
-  if (t_end <= 0) {  // a single sample at t = 0
-    emit(x, 0.0);
   }
-  while (k < n) {
-    const double tc = stepper.current_time();
-    if (tc + stepper.current_time_step() > t_next) {
-      scratch = stepper.current_state();
-      stepper.initialize(scratch, tc, t_next - tc);
-    }
-    try {
-      stepper.do_step(std::ref(rhs));
-    } catch (const odeint::step_adjustment_error&) {
-      st.status = Status::step_failure;
-      break;
-    }
-    if (++st.steps > io.max_steps) {
-      st.status = Status::step_limit;
-      break;
-    }
-    const double t0 = stepper.previous_time();
-    const double t1 = stepper.current_time();
-    const bool at_kink = t1 >= t_next - kink_slack * std::max(1.0, std::abs(t_next));
+  [[nodiscard]] double grid(Index k) const { return static_cast<double>(k) / o_.sample_rate; }
+  void initial_state();
+  void emit(const State& xs, double tk);
+  bool step();
+  bool locate(double t0, double t1, bool& event, double& t_stop, bool& immediate, FrictionMode& immediate_direction);
+  bool switch_at_event(double t_stop, bool immediate, FrictionMode immediate_direction);
+  bool pass_kink();
+  void set_mode(FrictionMode m) {
+    mode_ = m;
+    rhs_.mode = m;
+  }
 
-    // State event of the active friction mode?
-    bool state_event = false;
-    bool immediate = false;  // breakaway at the step start (see below)
-    FrictionMode immediate_direction = FrictionMode::forward;
-    double t_stop = t1;
-    if (!model.regularized()) {
-      const double g0 = model.event_function(t0, stepper.previous_state(), mode);
-      const double g1 = model.event_function(t1, stepper.current_state(), mode);
-      // A stuck bearing whose guard is already <= 0 at the step start (zero breakaway torque,
-      // or a time factor 0 at the start) breaks loose at once: an immediate event at t0.
-      immediate = g1 < 0 && !(g0 > 0) && (!just_switched || mode == FrictionMode::stuck);
-      if (immediate) {
-        state_event = true;
-        t_stop = t0;
-        stepper.calc_state(t1, scratch);  // direction of the breakaway: the sign of sa just after t0
-        immediate_direction = model.forces(t1, scratch, mode).holding >= 0 ? FrictionMode::forward : FrictionMode::backward;
-      } else if (g1 < 0 && g0 > 0) {
-        auto g = [&](double s) {
-          stepper.calc_state(s, scratch);
-          return model.event_function(s, scratch, mode);
-        };
-        const double tol = std::max(io.event_tol, 8 * std::numeric_limits<double>::epsilon() * std::abs(t1));
-        std::uintmax_t iterations = 200;
-        try {
-          const auto bracket = boost::math::tools::toms748_solve(
-              g, t0, t1, g0, g1, [tol](double a, double b) { return b - a <= tol; }, iterations);
-          t_stop = bracket.second;
-        } catch (const std::exception&) {  // a numerical outcome, reported as a status
-          st.status = Status::event_failure;
-          break;
-        }
-        state_event = true;
-      }
-    }
+  const Drivetrain& p_;
+  const SimulationOptions& o_;
+  const IntegratorOptions& io_;
+  const Model model_;
+  decltype(make_stepper(std::declval<const IntegratorOptions&>())) stepper_;
+  const double restart_step_;  // first step after a restart at an event (the fixed-step mode keeps its step)
+  Rhs<N> rhs_;
+  Trajectory tr_;
+  Index n_ = 0, k_ = 0;
+  double t_end_ = 0, t_ = 0, t_next_ = 0, last_event_time_ = -1;
+  State x_{}, scratch_{};
+  FrictionMode mode_ = FrictionMode::stuck;
+  bool just_switched_ = true;
+  std::size_t events_at_same_time_ = 0;
+};
 
-    // Observer: samples strictly before an event come from this step's dense output.
-    while (k < n) {
-      const double tk = grid(k);
-      if (state_event ? !(tk < t_stop) : !(tk <= t1)) break;
-      if (tk == t1) {
-        emit(stepper.current_state(), tk);
-      } else {
-        stepper.calc_state(tk, scratch);
-        emit(scratch, tk);
-      }
-    }
+template <std::size_t N, bool Fixed>
+void DrivetrainRun<N, Fixed>::initial_state() {
+  x_[0] = o_.initial.motor_phi;
+  x_[1] = o_.initial.motor_omega;
+  x_[2] = p_.rigid ? x_[0] : o_.initial.load_phi;
+  x_[3] = p_.rigid ? x_[1] : o_.initial.load_omega;
+  FrictionMode mode = FrictionMode::stuck;
+  if (!model_.regularized()) {
+    if (x_[1] > 0) mode = FrictionMode::forward;
+    else if (x_[1] < 0) mode = FrictionMode::backward;
+    else mode = model_.decide(0.0, x_);
+  }
+  set_mode(mode);
+}
 
-    if (state_event) {
-      stepper.calc_state(t_stop, x);
-      FrictionMode next;
-      if (mode == FrictionMode::stuck && immediate) {
-        next = immediate_direction;
-      } else if (mode == FrictionMode::stuck) {
-        next = model.forces(t_stop, x, mode).holding >= 0 ? FrictionMode::forward : FrictionMode::backward;
-      } else {
-        x[1] = 0;
-        if (p.rigid) x[3] = 0;
-        next = model.decide(t_stop, x);
-      }
-      tr.events.push_back({t_stop, mode, next});
+template <std::size_t N, bool Fixed>
+void DrivetrainRun<N, Fixed>::emit(const State& xs, double tk) {
+  const Forces f = model_.forces(tk, xs, mode_);
+  tr_.t[k_] = tk;
+  tr_.phi[k_] = xs[2];
+  tr_.omega[k_] = xs[3];
+  tr_.alpha[k_] = f.load_acc;
+  tr_.motor_phi[k_] = xs[0];
+  tr_.motor_omega[k_] = xs[1];
+  tr_.motor_alpha[k_] = f.motor_acc;
+  tr_.drive_torque[k_] = f.drive;
+  tr_.spring_torque[k_] = f.spring;
+  tr_.friction_torque[k_] = f.friction;
+  tr_.disturbance_torque[k_] = f.disturbance;
+  tr_.friction_mode[k_] = model_.regularized() ? sign_mode(xs[1]) : static_cast<double>(static_cast<int>(mode_));
+  if constexpr (N == 7) {
+    tr_.work[k_] = xs[4];
+    tr_.friction_loss[k_] = xs[5];
+    tr_.damper_loss[k_] = xs[6];
+  }
+  ++k_;
+}
+
+/// State event of the active friction mode in [t0, t1]? False when the root finder failed.
+template <std::size_t N, bool Fixed>
+bool DrivetrainRun<N, Fixed>::locate(double t0, double t1, bool& event, double& t_stop, bool& immediate,
+                                     FrictionMode& immediate_direction) {
+  const double g0 = model_.event_function(t0, stepper_.previous_state(), mode_);
+  const double g1 = model_.event_function(t1, stepper_.current_state(), mode_);
+  // A stuck bearing whose guard is already <= 0 at the step start (zero breakaway torque,
+  // or a time factor 0 at the start) breaks loose at once: an immediate event at t0.
+  immediate = g1 < 0 && !(g0 > 0) && (!just_switched_ || mode_ == FrictionMode::stuck);
+  if (immediate) {
+    event = true;
+    t_stop = t0;
+    stepper_.calc_state(t1, scratch_);  // direction of the breakaway: the sign of sa just after t0
+    immediate_direction = model_.forces(t1, scratch_, mode_).holding >= 0 ? FrictionMode::forward : FrictionMode::backward;
+    return true;
+  }
+  if (!(g1 < 0 && g0 > 0)) return true;
+  auto g = [&](double s) {
+    stepper_.calc_state(s, scratch_);
+    return model_.event_function(s, scratch_, mode_);
+  };
+  const double tol = std::max(io_.event_tol, 8 * std::numeric_limits<double>::epsilon() * std::abs(t1));
+  std::uintmax_t iterations = 200;
+  try {
+    const auto bracket = boost::math::tools::toms748_solve(
+        g, t0, t1, g0, g1, [tol](double a, double b) { return b - a <= tol; }, iterations);
+    t_stop = bracket.second;
+  } catch (const std::exception&) {  // a numerical outcome, reported as a status
+    tr_.stats.status = Status::event_failure;
+    return false;
+  }
+  event = true;
+  return true;
+}
+
+/// Apply the friction switch at t_stop and restart there. False when the run is over.
+template <std::size_t N, bool Fixed>
+bool DrivetrainRun<N, Fixed>::switch_at_event(double t_stop, bool immediate, FrictionMode immediate_direction) {
+  IntegrationStats& st = tr_.stats;
+  stepper_.calc_state(t_stop, x_);
+  FrictionMode next;
+  if (mode_ == FrictionMode::stuck && immediate) {
+    next = immediate_direction;
+  } else if (mode_ == FrictionMode::stuck) {
+    next = model_.forces(t_stop, x_, mode_).holding >= 0 ? FrictionMode::forward : FrictionMode::backward;
+  } else {
+    x_[1] = 0;
+    if (p_.rigid) x_[3] = 0;
+    next = model_.decide(t_stop, x_);
+  }
+  tr_.events.push_back({t_stop, mode_, next});
+  ++st.events;
+  events_at_same_time_ = (t_stop - last_event_time_ <= 1e-12) ? events_at_same_time_ + 1 : 0;
+  last_event_time_ = t_stop;
+  if (events_at_same_time_ > 100) {
+    st.status = Status::chattering;
+    t_ = t_stop;
+    return false;
+  }
+  set_mode(next);
+  t_ = t_stop;
+  just_switched_ = true;
+  if (t_next_ - t_ <= kink_slack * std::max(1.0, std::abs(t_next_))) {  // the event sits on a kink
+    if (t_next_ >= t_end_) {
+      while (k_ < n_) emit(x_, grid(k_));
+      return false;
+    }
+    ++st.time_events;
+    t_next_ = std::min(p_.next_kink(t_), t_end_);
+  }
+  stepper_.initialize(x_, t_, std::min(restart_step_, t_next_ - t_));
+  return true;
+}
+
+/// The step ended on an input kink: restart there (a jump may break the bearing loose).
+template <std::size_t N, bool Fixed>
+bool DrivetrainRun<N, Fixed>::pass_kink() {
+  IntegrationStats& st = tr_.stats;
+  if (t_next_ >= t_end_) {
+    while (k_ < n_) emit(stepper_.current_state(), grid(k_));  // only the last grid point can remain
+    t_ = t_end_;
+    return false;
+  }
+  ++st.time_events;
+  x_ = stepper_.current_state();
+  t_ = t_next_;
+  if (!model_.regularized() && mode_ == FrictionMode::stuck) {
+    const double sa = model_.forces(t_, x_, mode_).holding;
+    if (std::abs(sa) > model_.breakaway(t_)) {  // a jump of an input at the kink broke the bearing loose
+      const FrictionMode next = sa > 0 ? FrictionMode::forward : FrictionMode::backward;
+      tr_.events.push_back({t_, mode_, next});
       ++st.events;
-      events_at_same_time = (t_stop - last_event_time <= 1e-12) ? events_at_same_time + 1 : 0;
-      last_event_time = t_stop;
-      if (events_at_same_time > 100) {
-        st.status = Status::chattering;
-        t = t_stop;
-        break;
-      }
-      mode = next;
-      rhs.mode = mode;
-      t = t_stop;
-      just_switched = true;
-      if (t_next - t <= kink_slack * std::max(1.0, std::abs(t_next))) {  // the event sits on a kink
-        if (t_next >= t_end) {
-          while (k < n) emit(x, grid(k));
-          break;
-        }
-        ++st.time_events;
-        t_next = std::min(p.next_kink(t), t_end);
-      }
-      stepper.initialize(x, t, std::min(restart_step, t_next - t));
-      continue;
-    }
-    just_switched = false;
-    t = t1;
-    if (at_kink) {
-      if (t_next >= t_end) {
-        while (k < n) emit(stepper.current_state(), grid(k));  // only the last grid point can remain
-        t = t_end;
-        break;
-      }
-      ++st.time_events;
-      x = stepper.current_state();
-      t = t_next;
-      if (!model.regularized() && mode == FrictionMode::stuck) {
-        const double sa = model.forces(t, x, mode).holding;
-        if (std::abs(sa) > model.breakaway(t)) {  // a jump of an input at the kink broke the bearing loose
-          const FrictionMode next = sa > 0 ? FrictionMode::forward : FrictionMode::backward;
-          tr.events.push_back({t, mode, next});
-          ++st.events;
-          mode = next;
-          rhs.mode = mode;
-        }
-      }
-      const double dt = Fixed ? io.fixed_step : std::min(stepper.current_time_step(), io.max_step);
-      t_next = std::min(p.next_kink(t), t_end);
-      stepper.initialize(x, t, std::min(dt, std::max(t_next - t, 0.0)));
-      just_switched = true;
+      set_mode(next);
     }
   }
-  st.end_time = std::max(t, k > 0 ? tr.t[k - 1] : 0.0);
-  if (k < n) {  // truncated run: keep what was sampled
-    for (Vector* v : {&tr.t, &tr.phi, &tr.omega, &tr.alpha, &tr.motor_phi, &tr.motor_omega, &tr.motor_alpha,
-                      &tr.drive_torque, &tr.spring_torque, &tr.friction_torque, &tr.disturbance_torque,
-                      &tr.friction_mode})
-      v->conservativeResize(k);
-    if constexpr (N == 7) {
-      tr.work.conservativeResize(k);
-      tr.friction_loss.conservativeResize(k);
-      tr.damper_loss.conservativeResize(k);
+  const double dt = Fixed ? io_.fixed_step : std::min(stepper_.current_time_step(), io_.max_step);
+  t_next_ = std::min(p_.next_kink(t_), t_end_);
+  stepper_.initialize(x_, t_, std::min(dt, std::max(t_next_ - t_, 0.0)));
+  just_switched_ = true;
+  return true;
+}
+
+/// One step: integrate, locate, sample, switch or pass a kink. False when the run is over.
+template <std::size_t N, bool Fixed>
+bool DrivetrainRun<N, Fixed>::step() {
+  IntegrationStats& st = tr_.stats;
+  const double tc = stepper_.current_time();
+  if (tc + stepper_.current_time_step() > t_next_) {
+    scratch_ = stepper_.current_state();
+    stepper_.initialize(scratch_, tc, t_next_ - tc);
+  }
+  try {
+    stepper_.do_step(std::ref(rhs_));
+  } catch (const odeint::step_adjustment_error&) {
+    st.status = Status::step_failure;
+    return false;
+  }
+  if (++st.steps > io_.max_steps) {
+    st.status = Status::step_limit;
+    return false;
+  }
+  const double t0 = stepper_.previous_time();
+  const double t1 = stepper_.current_time();
+  const bool at_kink = t1 >= t_next_ - kink_slack * std::max(1.0, std::abs(t_next_));
+  double t_stop = t1;
+  bool immediate = false;  // breakaway at the step start
+  FrictionMode immediate_direction = FrictionMode::forward;
+  bool state_event = false;
+  if (!model_.regularized() && !locate(t0, t1, state_event, t_stop, immediate, immediate_direction)) return false;
+  // Observer: samples strictly before an event come from this step's dense output.
+  while (k_ < n_) {
+    const double tk = grid(k_);
+    if (state_event ? !(tk < t_stop) : !(tk <= t1)) break;
+    if (tk == t1) {
+      emit(stepper_.current_state(), tk);
+    } else {
+      stepper_.calc_state(tk, scratch_);
+      emit(scratch_, tk);
     }
   }
-  st.rhs_evaluations = model.rhs_calls;
-  return tr;
+  if (state_event) return switch_at_event(t_stop, immediate, immediate_direction);
+  just_switched_ = false;
+  t_ = t1;
+  return at_kink ? pass_kink() : true;
+}
+
+template <std::size_t N, bool Fixed>
+Trajectory DrivetrainRun<N, Fixed>::run() {
+  initial_state();
+  t_ = 0;
+  t_next_ = std::min(p_.next_kink(t_), t_end_);
+  stepper_.initialize(x_, t_, std::min(restart_step_, std::max(t_next_ - t_, 0.0)));
+  if (t_end_ <= 0) emit(x_, 0.0);  // a single sample at t = 0
+  while (k_ < n_ && step()) {
+  }
+  IntegrationStats& st = tr_.stats;
+  st.end_time = std::max(t_, k_ > 0 ? tr_.t[k_ - 1] : 0.0);
+  if (k_ < n_)  // truncated run: keep what was sampled
+    for (Vector* v : sampled_signals(tr_, N == 7)) v->conservativeResize(k_);
+  st.rhs_evaluations = model_.rhs_calls;
+  return std::move(tr_);
+}
+
+template <std::size_t N, bool Fixed>
+Trajectory run(const Drivetrain& p, const SimulationOptions& o) {
+  DrivetrainRun<N, Fixed> r(p, o);
+  return r.run();
 }
 
 }  // namespace
