@@ -78,7 +78,7 @@ TEST_CASE("simulate: sine-driven inertia with Coulomb friction (MSL TestFriction
   // Event location: TOMS 748 bracket 1e-13 s on a 1e-12-accurate dense output.
   CHECK(tr.events[0].time == Approx(t0).margin(1e-12));
   // Direct reversal (no sticking: the holding torque exceeds 1 at w = 0), at the analytic root
-  // t1 of (10/2π)(cos 2πt0 − cos 2πt1) = t1 − t0 (notes/modelica.md: 0.830284774489).
+  // t1 of (10/2π)(cos 2πt0 − cos 2πt1) = t1 − t0 (root by bisection: 0.830284774489).
   CHECK(tr.events[1].from == FrictionMode::forward);
   CHECK(tr.events[1].to == FrictionMode::backward);
   CHECK(tr.events[1].time == Approx(0.830284774489).margin(1e-11));
@@ -107,7 +107,7 @@ TEST_CASE("simulate: sine-driven inertia with Coulomb friction (MSL TestFriction
     max_err = std::max({max_err, std::abs(tr.omega[k] - w), std::abs(tr.phi[k] - phi)});
   }
   CHECK(max_err < 1e-10);  // rtol 1e-12 over ~1000 steps
-  CHECK(tr.phi[1100] == Approx(1.078281469695).margin(1e-11));   // prototype/analytic value (notes)
+  CHECK(tr.phi[1100] == Approx(1.078281469695).margin(1e-11));   // analytic value
   CHECK(tr.omega[1100] == Approx(-0.248646256466).margin(1e-11));
 }
 

@@ -83,7 +83,7 @@ TEST_CASE("simulate: stuck phases hold the motor exactly and respect the breakaw
       CHECK(tr.motor_omega[k] * tr.friction_mode[k] >= 0.0);
     }
   }
-  CHECK(stuck > 100);  // notes: ~10 % of the time stuck
+  CHECK(stuck > 100);  // about 10 % of the time stuck
   // Events alternate consistently: each switch starts in the mode the previous one ended in.
   for (std::size_t i = 1; i < tr.events.size(); ++i) CHECK(tr.events[i].from == tr.events[i - 1].to);
   // The torsional mode (40.6 Hz) is resolved: 4 kinks per 0.4 s period were hit exactly.
@@ -137,7 +137,7 @@ TEST_CASE("simulate: the regularized friction law approaches the stick-slip solu
     const double scale = std::sqrt(exact.alpha.squaredNorm() / static_cast<double>(tr.t.size()));
     INFO("eps " << eps << ": relative RMS error " << rms / scale);
     CHECK(rms < previous);
-    CHECK(rms / scale < 3 * eps);  // first order in eps (notes §5.3); measured 1.4–1.7 × eps
+    CHECK(rms / scale < 3 * eps);  // first order in eps ; measured 1.4–1.7 × eps
     previous = rms;
   }
 }

@@ -48,7 +48,7 @@ TEST_CASE("run_scenario: transient dropped, seeded noise of the configured sigma
   const double mean = noise.mean();
   const double sd = std::sqrt((noise.array() - mean).square().mean());
   CHECK(std::abs(mean) < 4.0 / std::sqrt(19000.0));  // 4 standard errors
-  CHECK(sd == Approx(1.0).epsilon(0.03));            // σ = 1 rad/s² (SPEC), ~4 standard errors of sd
+  CHECK(sd == Approx(1.0).epsilon(0.03));            // σ = 1 rad/s² (reference scenario), ~4 standard errors of sd
   // Same seed, same noise; another seed, other noise; noise 0 = exact model output.
   const auto again = run_scenario(Drivetrain{}, modes, o);
   CHECK(again[0].alpha == r[0].alpha);

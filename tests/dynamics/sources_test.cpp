@@ -13,7 +13,7 @@ TEST_CASE("Trapezoid: paper drive has its exact values at and between the corner
   const auto tr = paper_trapezoid<double>();
   // Exact arithmetic cases (powers of two and exactly representable sums) are compared
   // exactly; the others to 1e-15 (one rounding in τ = t − count·period).
-  CHECK(tr(0.0) == -0.125);                          // SPEC: at t = 0 the torque is −0.125 N·m
+  CHECK(tr(0.0) == -0.125);                          // paper §3.2: at t = 0 the torque is −0.125 N·m
   CHECK(tr(0.025) == Approx(0.0).margin(1e-15));     // mid-ramp zero crossing
   CHECK(tr(0.05) == Approx(0.125).margin(1e-15));    // top reached at the end of the rise
   CHECK(tr(0.1) == 0.125);

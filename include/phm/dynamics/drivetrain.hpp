@@ -1,9 +1,9 @@
-// The physical model of phm::dynamics (paper §3.1, Fig. 2b; SPEC "Reference scenario"):
+// The physical model of phm::dynamics (paper §3.1, Fig. 2b; the reference scenario of docs/dynamics.md §3):
 //
 //   torque source τ_drive(t) → motor inertia Jm ─ bearing friction (to the housing)
 //                             → spring–damper (c, d) → load inertia JL ← disturbance τ_d(t)
 //
-// with Modelica Standard Library semantics (notes/modelica.md). A rigid variant (one inertia
+// with Modelica Standard Library semantics (docs/dynamics.md §1). A rigid variant (one inertia
 // Jm + JL with the friction, the drive and the disturbance on it; no spring) is selected by
 // `Drivetrain::rigid`, so that simple cases with closed-form answers can be simulated.
 // All quantities SI: angles [rad], speeds [rad/s], torques [N·m], inertias [kg·m²], time [s].
@@ -55,7 +55,7 @@ enum class FrictionMode : int { backward = -1, stuck = 0, forward = 1 };
  * lets the bearing degrade during one run (run-to-failure trajectories).
  */
 struct BearingFriction {
-  TimeTable tau_pos = {{0.0, 0.03}};        ///< rows (w [rad/s], τ [N·m]); first w = 0; SPEC M0: [[0, 0.03]]
+  TimeTable tau_pos = {{0.0, 0.03}};        ///< rows (w [rad/s], τ [N·m]); first w = 0; M0: [[0, 0.03]] (docs/dynamics.md §3)
   double peak = 1;                          ///< breakaway factor, >= 1 (MSL default 1)
   FrictionLaw law = FrictionLaw::stick_slip;
   double regularization_speed = 1e-4;       ///< ω_ε [rad/s] of the regularized law only
@@ -87,7 +87,7 @@ enum class DriveKind { trapezoid, sine, constant, custom };
  */
 struct Drive {
   DriveKind kind = DriveKind::trapezoid;
-  Trapezoid<double> trapezoid = paper_trapezoid<double>();  ///< SPEC/paper §3.2 values
+  Trapezoid<double> trapezoid = paper_trapezoid<double>();  ///< paper §3.2 values
   Sine<double> sine{};
   double constant = 0;                          ///< [N·m]
   std::function<double(double)> custom;        ///< t -> torque [N·m], kind == custom
@@ -139,7 +139,7 @@ enum class DisturbanceKind {
 
 /**
  * @brief Eccentric (shaft misalignment) disturbance torque on the load:
- * τ_d(t) = A(t)·sin(2π·f_d·t + phase), f_d and phase from the Drivetrain (SPEC: 10 Hz, 0).
+ * τ_d(t) = A(t)·sin(2π·f_d·t + phase), f_d and phase from the Drivetrain (10 Hz, 0: our choice, the paper is silent).
  * With f_d·t0 an integer (10 Hz, 3 s) this equals MSL ExpSine, whose phase is referred to t0.
  */
 struct Disturbance {
@@ -172,18 +172,18 @@ struct Disturbance {
 
 // ---- Drivetrain ------------------------------------------------------------------------
 
-/// Parameters of the whole model; the defaults are SPEC's reference scenario with mode M0.
+/// Parameters of the whole model; the defaults are the reference scenario (docs/dynamics.md §3) with mode M0.
 struct Drivetrain {
   double motor_inertia = 8e-4;      ///< Jm [kg·m²] (paper)
   double load_inertia = 2e-2;       ///< JL [kg·m²] (paper)
-  double stiffness = 50;            ///< c [N·m/rad] (SPEC choice; paper silent)
-  double damping = 0.02;            ///< d [N·m·s/rad] (SPEC choice; paper silent)
+  double stiffness = 50;            ///< c [N·m/rad] (our choice, paper silent; docs/dynamics.md §3)
+  double damping = 0.02;            ///< d [N·m·s/rad] (our choice, paper silent; docs/dynamics.md §3)
   double spring_offset = 0;         ///< unstretched angle φ_rel0 [rad] (MSL default 0)
   bool rigid = false;               ///< true: one inertia Jm + JL, no spring–damper
   BearingFriction friction{};
   Drive drive{};
   Disturbance disturbance{};
-  double disturbance_frequency = 10;  ///< f_d [Hz] (SPEC choice; paper silent)
+  double disturbance_frequency = 10;  ///< f_d [Hz] (our choice, paper silent; docs/dynamics.md §3)
   double disturbance_phase = 0;       ///< [rad]
 
   /// τ_d(t, x) [N·m].

@@ -1,4 +1,4 @@
-// Scenario generation (paper §3.3 "Dataset construction"; SPEC reference scenario): every
+// Scenario generation (paper §3.3 "Dataset construction"; the reference scenario of docs/dynamics.md §3): every
 // mode of a table is simulated for `duration` seconds at `sample_rate`, the start-up
 // transient is dropped, and seeded measurement noise is added to α. Modes run in parallel
 // threads; each mode's random streams come from derive_seed(seed, mode_index), so the
@@ -17,12 +17,12 @@
 
 namespace phm::dynamics {
 
-/// Options of a scenario run; defaults are SPEC's reference scenario.
+/// Options of a scenario run; defaults are the reference scenario (docs/dynamics.md §3).
 struct ScenarioOptions {
   double duration = 20;               ///< simulated time per mode [s]
   double sample_rate = 1000;          ///< fs [Hz]
   double transient = 1;               ///< start-up time dropped from the records [s]
-  double alpha_noise = 1.0;           ///< σ of the white Gaussian noise on α [rad/s²] (SPEC choice); 0 = exact
+  double alpha_noise = 1.0;           ///< σ of the white Gaussian noise on α [rad/s²] (our choice; docs/dynamics.md §3); 0 = exact
   double friction_jitter = 0;         ///< relative σ of a per-drive-period factor on τb (0 = off)
   std::uint64_t seed = default_seed;  ///< 42
   unsigned threads = 0;               ///< worker threads; 0 = hardware concurrency

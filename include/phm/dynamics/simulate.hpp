@@ -1,4 +1,4 @@
-// Event-driven integration of the drivetrain with Boost.Odeint (notes/modelica.md §5.2).
+// Event-driven integration of the drivetrain with Boost.Odeint (docs/dynamics.md §2).
 //
 // Between events the friction mode is frozen and the smooth ODE is integrated with the
 // Dormand–Prince 5(4) stepper with dense output (odeint runge_kutta_dopri5 through
@@ -80,8 +80,8 @@ struct Trajectory {
 
 /// Time grid of a run: samples t_k = k / sample_rate for k = 0 .. round(duration·sample_rate) − 1.
 struct SimulationOptions {
-  double duration = 20;       ///< simulated time [s] (SPEC)
-  double sample_rate = 1000;  ///< observer rate fs [Hz] (SPEC)
+  double duration = 20;       ///< simulated time [s] (reference scenario)
+  double sample_rate = 1000;  ///< observer rate fs [Hz] (reference scenario)
   IntegratorOptions integrator{};
   DrivetrainState initial{};  ///< initial state (MSL defaults: all 0)
 };

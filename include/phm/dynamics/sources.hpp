@@ -38,7 +38,7 @@ struct Constant {
 };
 
 /**
- * @brief MSL `Blocks.Sources.Trapezoid` (notes/modelica.md §3).
+ * @brief MSL `Blocks.Sources.Trapezoid` .
  *
  * y = offset for t < start_time, and after `nperiod` periods when nperiod > 0 (nperiod < 0:
  * infinitely many, 0: none). Otherwise, with τ = time since the start of the current period:
