@@ -68,3 +68,46 @@ TEST_CASE("simulate: a friction time factor 0 at t = 0 (a brake not yet applied)
           1e-10);
   }
 }
+
+TEST_CASE("rotational: zero breakaway torque at rest and a brake with normal force 0 at t = 0 break loose at once",
+          "[dynamics][regression][rotational]") {
+  namespace rot = phm::dynamics::rotational;
+  rot::Options o;
+  o.duration = 2;
+  o.rel_tol = 1e-12;
+  o.abs_tol = 1e-14;
+  {
+    rot::Model m;  // bearing with tau_pos = {{0, 0}}: frictionless, ω = (1 − cos 2πt)/2π
+    auto src = m.add(rot::Torque{.name = "torque", .tau = Sine<double>{1.0, 1.0, 0.0, 0.0, 0.0}});
+    auto j = m.add(rot::Inertia{.name = "j", .J = 1});
+    auto b = m.add(rot::BearingFriction{.name = "bearing", .tau_pos = {{0.0, 0.0}}});
+    m.connect(src.flange(), j.a);
+    m.connect(j.b, b.a);
+    rot::Result r;
+    REQUIRE_NOTHROW(r = rot::simulate(m, o));
+    REQUIRE(r.status == Status::ok);
+    const phm::Vector w = r.column("j.w");
+    for (phm::Index k = 0; k < r.t.size(); ++k)
+      CHECK(std::abs(w[k] - (1 - std::cos(2 * std::numbers::pi * r.t[k])) / (2 * std::numbers::pi)) <= 1e-10);
+  }
+  {
+    rot::Model m;  // brake with f_normalized = t: τ = 0.5·t while sliding, ω = 10(1 − cos 2πt)/2π − t²/4
+    auto src = m.add(rot::Torque{.name = "torque", .tau = Sine<double>{10.0, 1.0, 0.0, 0.0, 0.0}});
+    auto j = m.add(rot::Inertia{.name = "j", .J = 1});
+    auto b = m.add(rot::Brake{.name = "brake", .fn_max = 1, .f_normalized = Ramp<double>{1.0, 1.0, 0.0, 0.0}});
+    m.connect(src.flange(), j.a);
+    m.connect(j.b, b.a);
+    rot::Options shorter = o;
+    shorter.duration = 0.45;
+    rot::Result r;
+    REQUIRE_NOTHROW(r = rot::simulate(m, shorter));
+    REQUIRE(r.status == Status::ok);
+    REQUIRE(!r.events.empty());
+    CHECK(r.events.front().time == 0.0);
+    const phm::Vector w = r.column("j.w");
+    for (phm::Index k = 0; k < r.t.size(); ++k) {
+      const double t = r.t[k];
+      CHECK(std::abs(w[k] - (10 * (1 - std::cos(2 * std::numbers::pi * t)) / (2 * std::numbers::pi) - t * t / 4)) <= 1e-9);
+    }
+  }
+}
