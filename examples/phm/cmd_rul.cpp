@@ -204,15 +204,12 @@ void run_fit(const FitArgs& a) {
       fleet, options, [&progress](std::string_view s, std::size_t d, std::size_t t) { progress(s, d, t); });
   json input = input_json(a.input);
   if (input["kind"] == "table") input["columns"] = fleet.feature_names;
-  // The leave-one-unit-out report is informational (predict does not use it): its per-model scores go
-  // to "loo_summary", its rows to --loo. It is left out of the estimator document because the
-  // phm.rul writer stores an infinite lower bound of that report as null, which its reader refuses.
-  json est = estimator.to_json();
+  // The estimator document keeps the whole leave-one-unit-out report (its rows also go to --loo);
+  // "loo_summary" repeats the per-model scores so a reader need not walk the per-row arrays.
+  const json est = estimator.to_json();
   json summary = json::array();
   for (const auto& m : estimator.selection_report().models)
     summary.push_back({{"model", m.model}, {"score", m.score}, {"coverage", m.coverage}, {"criterion", m.criterion}});
-  if (est.contains("selection")) est["selection"]["models"] = json::array();
-  (void)prog::RulEstimator::from_json(est);  // never write a model that predict cannot read
   const json doc = {{"format", "phm.rul.cli"}, {"version", 1}, {"input", input}, {"estimator", est},
                     {"loo_summary", summary}};
   if (!a.loo_out.empty() && !estimator.selection_report().models.empty()) write_loo(a.loo_out, estimator.selection_report());

@@ -70,13 +70,20 @@ AnyModel model_from_json(ModelKind kind, const json& j) {
   ::phm::detail::raise<invalid_argument>(where, ": model.kind 'automatic' is not a fitted model");
 }
 
+json numbers_to_json(const std::vector<double>& v) {
+  return vector_to_json(Eigen::Map<const Vector>(v.data(), static_cast<Index>(v.size())));
+}
+
+// Every number column goes through vector_to_json: a bound that does not cross (+inf) must become the
+// string "inf", not JSON null (nlohmann writes a non-finite double as null, which the reader refuses).
 json report_to_json(const LooReport& r) {
   auto models = json::array();
   for (const auto& m : r.models)
-    models.push_back({{"model", m.model}, {"score", m.score}, {"coverage", m.coverage}, {"criterion", m.criterion},
-                      {"unit", m.units}, {"cut_time", m.cut_time}, {"true_rul", m.true_rul},
-                      {"predicted_rul", m.predicted_rul}, {"lower", m.lower},
-                      {"upper", vector_to_json(Eigen::Map<const Vector>(m.upper.data(), static_cast<Index>(m.upper.size())))}});
+    models.push_back({{"model", m.model}, {"score", number_to_json(m.score)}, {"coverage", m.coverage},
+                      {"criterion", number_to_json(m.criterion)}, {"unit", m.units},
+                      {"cut_time", numbers_to_json(m.cut_time)}, {"true_rul", numbers_to_json(m.true_rul)},
+                      {"predicted_rul", numbers_to_json(m.predicted_rul)}, {"lower", numbers_to_json(m.lower)},
+                      {"upper", numbers_to_json(m.upper)}});
   return {{"chosen", r.chosen}, {"models", models}};
 }
 

@@ -43,7 +43,16 @@ WeibullFit fit_weibull(const Eigen::Ref<const Vector>& lifetimes, const std::vec
     }
   PHM_CHECK(failures >= 2, where, "need >= 2 failures, got ", failures);
   g.mean_log_failures /= static_cast<double>(failures);
-  PHM_CHECK(g.log_t.maxCoeff() - g.log_t.minCoeff() > 1e-12, where, "all lifetimes are equal: the shape is unbounded");
+  if (g.log_t.maxCoeff() - g.log_t.minCoeff() <= 1e-12) {
+    // All lifetimes equal: the likelihood grows without bound as k → ∞, and Weibull(k, λ) tends to the
+    // point mass at λ = t. Return that limit (a numerical outcome, not bad input).
+    WeibullFit point;
+    point.shape = infinity;
+    point.scale = t_max;
+    point.converged = true;
+    point.point_mass = true;
+    return point;
+  }
   // Newton on x = ln k with a bracket [lo, hi] kept from the sign of g (g increases with k).
   WeibullFit fit;
   double lo = -20, hi = 20, x = 0;
@@ -77,6 +86,7 @@ WeibullModel WeibullModel::fit(const std::vector<DegradationTrack>& tracks, cons
 
 double WeibullModel::rul_quantile(double q) const {
   const double k = fit_.shape, lambda = fit_.scale;
+  if (std::isinf(k)) return std::max(0.0, lambda - age_);  // point mass at λ
   return lambda * std::pow(std::pow(age_ / lambda, k) - std::log1p(-q), 1.0 / k) - age_;
 }
 
@@ -95,9 +105,13 @@ RulDistribution WeibullModel::predict(const PredictSettings& settings) const {
   constexpr int grid = 2000;
   for (int i = 0; i < grid; ++i) sum += rul_quantile((i + 0.5) / grid);
   d.mean = sum / grid;
-  const double s_age = std::pow(age_ / fit_.scale, fit_.shape);
-  d.probability_beyond_horizon =
-      std::isfinite(beyond) ? std::exp(-std::pow(settings.horizon / fit_.scale, fit_.shape) + s_age) : 0.0;
+  if (std::isinf(fit_.shape)) {
+    d.probability_beyond_horizon = settings.horizon < fit_.scale ? 1.0 : 0.0;
+  } else {
+    const double s_age = std::pow(age_ / fit_.scale, fit_.shape);
+    d.probability_beyond_horizon =
+        std::isfinite(beyond) ? std::exp(-std::pow(settings.horizon / fit_.scale, fit_.shape) + s_age) : 0.0;
+  }
   if (std::isinf(d.median)) {
     d.status = RulStatus::beyond_horizon;
     d.median = std::max(0.0, beyond);
@@ -106,7 +120,7 @@ RulDistribution WeibullModel::predict(const PredictSettings& settings) const {
 }
 
 nlohmann::json WeibullModel::to_json() const {
-  return {{"model", name()}, {"shape", fit_.shape}, {"scale", fit_.scale}, {"age", age_}};
+  return {{"model", name()}, {"shape", detail::number_to_json(fit_.shape)}, {"scale", fit_.scale}, {"age", age_}};
 }
 
 WeibullModel WeibullModel::from_json(const nlohmann::json& j) {
@@ -116,6 +130,7 @@ WeibullModel WeibullModel::from_json(const nlohmann::json& j) {
   f.scale = detail::read_number(j, "scale", where);
   PHM_CHECK(f.shape > 0 && f.scale > 0, where, "shape and scale must be positive");
   f.converged = true;
+  f.point_mass = std::isinf(f.shape);
   WeibullModel m(f);
   m.age_ = detail::read_number(j, "age", where);
   return m;

@@ -202,3 +202,19 @@ TEST_CASE("RulEstimator: bad input names the unit, row or key", "[prognostics][e
   doc["version"] = 2;
   CHECK_THROWS_WITH(pr::RulEstimator::from_json(doc), Contains("unsupported version 2"));
 }
+
+TEST_CASE("RulEstimator: an infinite bound in the selection report survives the JSON round trip",
+          "[prognostics][estimator]") {
+  auto doc = fitted().to_json();
+  auto& first = doc.at("selection").at("models").at(0);
+  first.at("lower").at(0) = "inf";  // a lower quantile that does not cross within the horizon
+  first.at("upper").at(1) = "inf";
+  const auto est = pr::RulEstimator::from_json(doc);
+  CHECK(std::isinf(est.selection_report().models.front().lower.front()));
+  const auto written = est.to_json();  // the writer must not turn +inf into null
+  CHECK(written.at("selection").at("models").at(0).at("lower").at(0) == "inf");
+  CHECK(written.at("selection").at("models").at(0).at("upper").at(1) == "inf");
+  const auto again = pr::RulEstimator::from_json(nlohmann::json::parse(written.dump()));
+  CHECK(again.to_json().dump() == written.dump());
+  CHECK(std::isinf(again.selection_report().models.front().lower.front()));
+}

@@ -226,3 +226,32 @@ TEST_CASE("systematic resampling gives the expected counts", "[prognostics][mode
   for (const auto i : pr::systematic_resample(w, 0.05)) ++counts[static_cast<std::size_t>(i)];
   CHECK(counts == std::vector<int>{1, 6, 3, 0, 0, 0, 0, 0, 0, 0});
 }
+
+TEST_CASE("Weibull: equal lifetimes give the point-mass limit, not an exception", "[prognostics][models][weibull]") {
+  const auto f = pr::fit_weibull((phm::Vector(3) << 100, 100, 100).finished());
+  CHECK(f.point_mass);
+  CHECK(f.converged);
+  CHECK(std::isinf(f.shape));
+  CHECK(f.scale == 100.0);
+  pr::WeibullModel m(f);
+  m.update(30.0, 0.0);
+  pr::PredictSettings p;
+  p.horizon = 1000;
+  auto d = m.predict(p);
+  CHECK(d.status == pr::RulStatus::ok);
+  CHECK(d.median == 70.0);
+  CHECK(d.lower == 70.0);
+  CHECK(d.upper == 70.0);
+  CHECK(std::abs(d.mean - 70.0) <= 1e-12);
+  CHECK(d.probability_beyond_horizon == 0.0);
+  m.update(130.0, 0.0);  // past the common life: failure is due now
+  CHECK(m.predict(p).median == 0.0);
+  // The JSON document keeps the point mass ("shape": "inf") and predicts identically.
+  const auto doc = m.to_json();
+  CHECK(doc.at("shape") == "inf");
+  const auto back = pr::WeibullModel::from_json(nlohmann::json::parse(doc.dump()));
+  CHECK(back.predict(p).median == 0.0);
+  // A fleet whose units all lived 100 time units: the Weibull model fitted on their tracks is the point mass.
+  std::vector<pr::DegradationTrack> tracks(3, pr::DegradationTrack{phm::Vector::LinSpaced(20, 5, 100), phm::Vector::Zero(20)});
+  CHECK(pr::WeibullModel::fit(tracks).rul_quantile(0.9) == 100.0);
+}

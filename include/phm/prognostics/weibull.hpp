@@ -11,6 +11,9 @@ struct WeibullFit {
   double shape = 1, scale = 1;
   Index iterations = 0;
   bool converged = false;
+  /// All lifetimes were equal (t): the MLE shape is unbounded, and the fit is its limit, the point mass
+  /// at t (shape = +inf, scale = t). The conditional RUL at age a is then max(0, t − a) at every quantile.
+  bool point_mass = false;
 };
 
 /**
@@ -19,6 +22,7 @@ struct WeibullFit {
  *        a monotone equation in k solved by safeguarded Newton iteration on ln k.
  *        Equals scipy.stats.weibull_min.fit(t, floc=0) without censoring.
  * @param censored per lifetime, true when the unit had not failed at that age (may be empty = none).
+ *        All lifetimes equal → WeibullFit::point_mass (shape +inf, scale = that lifetime), not an error.
  * @throws phm::invalid_argument on non-positive/non-finite lifetimes or fewer than 2 failures.
  */
 [[nodiscard]] WeibullFit fit_weibull(const Eigen::Ref<const Vector>& lifetimes, const std::vector<bool>& censored = {});
