@@ -56,6 +56,7 @@ struct FitArgs {
   long smooth_window = 9;
   double ewma_alpha = 0.2;
   double level = 0.9;
+  double point_quantile = 0.5;
   long samples = 2000;
   std::uint64_t seed = phm::default_seed;
   std::string loo_out;
@@ -166,6 +167,7 @@ prog::RulEstimatorOptions estimator_options(const FitArgs& a) {
   o.model = prog::model_kind_from_string(a.model);
   o.threshold = threshold_options(a);
   o.level = a.level;
+  o.point_quantile = a.point_quantile;
   o.samples = a.samples;
   o.seed = a.seed;
   o.threads = a.input.threads;
@@ -304,6 +306,9 @@ void setup_fit(CLI::App* cmd) {
   fit->add_option("--smooth-window", f->smooth_window, "moving-median window [rows]")->capture_default_str();
   fit->add_option("--ewma-alpha", f->ewma_alpha, "EWMA weight of the newest row")->capture_default_str();
   fit->add_option("--level", f->level, "default interval probability")->capture_default_str();
+  fit->add_option("--point-quantile", f->point_quantile, "the reported RUL is this quantile of the RUL distribution "
+                                                         "(0.5 = median; lower when late predictions cost more)")
+      ->capture_default_str();
   fit->add_option("--samples", f->samples, "Monte-Carlo samples / particles")->capture_default_str();
   fit->add_option("--seed", f->seed, "random seed")->capture_default_str();
   fit->add_option("--loo", f->loo_out, "write the leave-one-unit-out predictions of the model selection (CSV)");

@@ -29,7 +29,11 @@ RulDistribution summarize_rul_samples(std::vector<double> samples, double age, c
   d.mean = finite > 0 ? finite_sum / static_cast<double>(finite) : infinity;
   d.lower = quantile_with_infinity(samples, (1 - settings.level) / 2);
   d.upper = quantile_with_infinity(samples, (1 + settings.level) / 2);
+  PHM_CHECK(settings.point_quantile > 0 && settings.point_quantile < 1, where, "point_quantile must be in (0, 1), got ",
+            settings.point_quantile);
   d.median = quantile_with_infinity(samples, 0.5);
+  d.point = quantile_with_infinity(samples, settings.point_quantile);
+  if (std::isinf(d.point)) d.point = std::isfinite(settings.horizon) ? std::max(0.0, settings.horizon - age) : infinity;
   if (std::isinf(d.median)) {
     d.status = RulStatus::beyond_horizon;
     d.median = std::isfinite(settings.horizon) ? std::max(0.0, settings.horizon - age) : infinity;

@@ -114,7 +114,12 @@ json state_to_json(const RulEstimatorState& s) {
   return {{"format", "phm.rul"},
           {"version", 1},
           {"feature_names", s.feature_names},
-          {"options", {{"level", o.level}, {"samples", o.samples}, {"seed", o.seed}, {"horizon_factor", o.horizon_factor}}},
+          {"options",
+           {{"level", o.level},
+            {"samples", o.samples},
+            {"seed", o.seed},
+            {"horizon_factor", o.horizon_factor},
+            {"point_quantile", o.point_quantile}}},
           {"indicator", indicator_to_json(s.indicator)},
           {"threshold", {{"value", s.threshold}, {"samples", s.threshold_samples}, {"learned", o.threshold.learned}}},
           {"horizon", s.horizon},
@@ -135,6 +140,10 @@ RulEstimatorState state_from_json(const json& doc) {
   PHM_CHECK(s.options.samples >= 10, where, "options.samples must be >= 10");
   s.options.seed = member(o, "seed", where).get<std::uint64_t>();
   s.options.horizon_factor = read_number(o, "horizon_factor", where);
+  // Absent in documents written before the option existed: those reported the median.
+  s.options.point_quantile = o.contains("point_quantile") ? read_number(o, "point_quantile", where) : 0.5;
+  PHM_CHECK(s.options.point_quantile > 0 && s.options.point_quantile < 1, where,
+            "options.point_quantile must be in (0, 1), got ", s.options.point_quantile);
   s.indicator = indicator_from_json(member(doc, "indicator", where), s.feature_names);
   s.options.indicator = s.indicator.kind;
   s.options.smoothing = s.indicator.smoothing;

@@ -37,6 +37,7 @@ RulDistribution predict_model(const Model& model, const RulEstimatorState& s, do
   p.horizon = s.horizon;
   p.samples = s.options.samples;
   p.seed = derive_seed(s.options.seed, static_cast<std::uint64_t>(rows));
+  p.point_quantile = s.options.point_quantile;
   return model.predict(p);
 }
 
@@ -45,7 +46,7 @@ RulPrediction make_prediction(const UnitHistory& unit, Index row, const RulDistr
   RulPrediction p;
   p.unit = unit.name;
   p.time = unit.time[row];
-  p.rul = d.median;
+  p.rul = d.point;
   p.lower = d.lower;
   p.upper = d.upper;
   p.status = d.status;

@@ -99,7 +99,11 @@ RulDistribution WeibullModel::predict(const PredictSettings& settings) const {
   const auto capped = [&](double r) { return r > beyond ? infinity : r; };
   d.lower = capped(rul_quantile((1 - settings.level) / 2));
   d.upper = capped(rul_quantile((1 + settings.level) / 2));
+  PHM_CHECK(settings.point_quantile > 0 && settings.point_quantile < 1, "phm::prognostics::WeibullModel::predict",
+            "point_quantile must be in (0, 1), got ", settings.point_quantile);
   d.median = capped(rul_quantile(0.5));
+  d.point = capped(rul_quantile(settings.point_quantile));
+  if (std::isinf(d.point)) d.point = std::max(0.0, beyond);
   // Mean of the conditional law by the midpoint rule on 2000 quantiles (deterministic).
   double sum = 0;
   constexpr int grid = 2000;

@@ -218,3 +218,32 @@ TEST_CASE("RulEstimator: an infinite bound in the selection report survives the 
   CHECK(again.to_json().dump() == written.dump());
   CHECK(std::isinf(again.selection_report().models.front().lower.front()));
 }
+
+TEST_CASE("RulEstimator: point_quantile moves the point RUL, not the interval; stored in the JSON",
+          "[prognostics][estimator]") {
+  auto o = small_options();
+  o.model = pr::ModelKind::exponential;
+  const auto median = pr::RulEstimator::fit(training_fleet(), o);
+  o.point_quantile = 0.25;
+  const auto low = pr::RulEstimator::fit(training_fleet(), o);
+  const auto unit = synthetic::exponential_unit("probe", 1.0 / 380.0, 5.0, 0.05, 4242);
+  const auto a = median.predict_all_times(unit, 0.9), b = low.predict_all_times(unit, 0.9);
+  REQUIRE(a.size() == b.size());
+  int lower_point = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].lower == b[i].lower);
+    CHECK(a[i].upper == b[i].upper);
+    CHECK(b[i].rul <= a[i].rul);
+    CHECK(b[i].rul >= b[i].lower);
+    lower_point += b[i].rul < a[i].rul;
+  }
+  CHECK(lower_point > static_cast<int>(a.size()) / 2);
+  const auto doc = low.to_json();
+  CHECK(doc.at("options").at("point_quantile") == 0.25);
+  CHECK(same(pr::RulEstimator::from_json(nlohmann::json::parse(doc.dump())).predict_all_times(unit, 0.9), b));
+  auto old = doc;  // a document written before the option existed reports the median
+  old.at("options").erase("point_quantile");
+  CHECK(same(pr::RulEstimator::from_json(old).predict_all_times(unit, 0.9), a));
+  o.point_quantile = 0;
+  CHECK_THROWS_WITH(pr::RulEstimator::fit(training_fleet(), o), Contains("point_quantile"));
+}

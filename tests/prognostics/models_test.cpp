@@ -255,3 +255,30 @@ TEST_CASE("Weibull: equal lifetimes give the point-mass limit, not an exception"
   std::vector<pr::DegradationTrack> tracks(3, pr::DegradationTrack{phm::Vector::LinSpaced(20, 5, 100), phm::Vector::Zero(20)});
   CHECK(pr::WeibullModel::fit(tracks).rul_quantile(0.9) == 100.0);
 }
+
+TEST_CASE("point_quantile: the summary reports the requested quantile of the RUL distribution", "[prognostics][models]") {
+  std::vector<double> samples(1000);
+  for (std::size_t i = 0; i < samples.size(); ++i) samples[i] = static_cast<double>(999 - i);  // 0..999, unsorted
+  pr::PredictSettings p;
+  p.horizon = 5000;
+  p.point_quantile = 0.2;
+  auto d = pr::summarize_rul_samples(samples, 100, p);
+  CHECK(std::abs(d.point - 199.8) <= 1e-12);  // linear interpolation at position 0.2 · 999
+  CHECK(std::abs(d.median - 499.5) <= 1e-12);
+  p.point_quantile = 0.5;
+  CHECK(pr::summarize_rul_samples(samples, 100, p).point == pr::summarize_rul_samples(samples, 100, p).median);
+  // a point quantile that does not cross within the horizon reports horizon − age, like the median
+  std::vector<double> never(1000, pr::infinity);
+  never[0] = 10;
+  p.point_quantile = 0.3;
+  CHECK(pr::summarize_rul_samples(never, 100, p).point == 4900.0);
+  p.point_quantile = 1.0;
+  CHECK_THROWS_AS(pr::summarize_rul_samples(samples, 100, p), phm::invalid_argument);
+  // Weibull: the closed-form conditional quantile
+  pr::WeibullModel m(pr::WeibullFit{2.0, 100.0, 0, true});
+  m.update(60.0, 0.0);
+  p.point_quantile = 0.25;
+  p.horizon = 1e6;
+  CHECK(m.predict(p).point == m.rul_quantile(0.25));
+  CHECK(m.predict(p).point < m.predict(p).median);
+}

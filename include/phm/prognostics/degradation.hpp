@@ -34,10 +34,14 @@ struct PredictSettings {
   double horizon = infinity;  ///< largest age the model predicts to; crossings later count as "never"
   Index samples = 2000;       ///< Monte-Carlo samples (models that sample)
   std::uint64_t seed = default_seed;
+  /// RulDistribution::point is this quantile of the RUL distribution (0.5 = the median). Below 0.5 when
+  /// a late prediction costs more than an early one (docs/prognostics.md §Point estimate).
+  double point_quantile = 0.5;
 };
 
 /// Summary of RUL samples (+inf: no crossing before the horizon) at `age`: quantiles by linear
-/// interpolation; status beyond_horizon when the median is +inf (then median = horizon − age).
+/// interpolation; status beyond_horizon when the median is +inf (then median = horizon − age). `point` is
+/// the settings.point_quantile quantile (horizon − age when that quantile does not cross).
 [[nodiscard]] RulDistribution summarize_rul_samples(std::vector<double> samples, double age,
                                                     const PredictSettings& settings);
 

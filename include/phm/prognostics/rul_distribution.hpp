@@ -28,6 +28,7 @@ enum class RulStatus {
 /// A RUL distribution in the input's time unit, summarised.
 struct RulDistribution {
   double median = 0;  ///< point prediction (the 50 % quantile; the horizon when beyond_horizon)
+  double point = 0;   ///< the PredictSettings::point_quantile quantile (= median by default); horizon − age if it does not cross
   double mean = 0;    ///< mean over the finite part (samples that cross within the horizon)
   double lower = 0;   ///< (1 − level)/2 quantile
   double upper = 0;   ///< (1 + level)/2 quantile; +inf when that quantile does not cross within the horizon

@@ -32,7 +32,7 @@ namespace phm::prognostics {
 struct RulPrediction {
   std::string unit;
   double time = 0;       ///< the age the prediction is made at (the last row used)
-  double rul = 0;        ///< point prediction = median of the RUL distribution [time unit]
+  double rul = 0;        ///< point prediction = the options' point_quantile of the RUL distribution (median by default) [time unit]
   double lower = 0;      ///< lower bound of the `level` interval
   double upper = 0;      ///< upper bound (+inf when it does not cross within the horizon)
   RulStatus status = RulStatus::ok;
@@ -99,6 +99,11 @@ struct RulEstimatorOptions {
   std::vector<ModelKind> candidates{};
   ThresholdOptions threshold{};
   double level = 0.9;           ///< default interval probability
+  /// The reported point RUL is this quantile of the predictive RUL distribution. 0.5 (the median) minimises
+  /// the expected absolute error; under an asymmetric score such as the PHM 2012 accuracy, where a late
+  /// prediction costs 4× more per percent than an early one, the expected score is maximised by a lower
+  /// quantile (docs/prognostics.md §Point estimate). The interval does not depend on it.
+  double point_quantile = 0.5;
   /// Life fractions at which each held-out unit is cut in the leave-one-unit-out evaluation.
   std::vector<double> loo_cut_fractions{0.3, 0.5, 0.7, 0.9};
   double horizon_factor = 2.0;  ///< horizon = factor × the longest training life
