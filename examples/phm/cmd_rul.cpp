@@ -57,6 +57,7 @@ struct FitArgs {
   double ewma_alpha = 0.2;
   double level = 0.9;
   double point_quantile = 0.5;
+  double onset_z = 0;
   long samples = 2000;
   std::uint64_t seed = phm::default_seed;
   std::string loo_out;
@@ -168,6 +169,7 @@ prog::RulEstimatorOptions estimator_options(const FitArgs& a) {
   o.threshold = threshold_options(a);
   o.level = a.level;
   o.point_quantile = a.point_quantile;
+  o.onset_z = a.onset_z;
   o.samples = a.samples;
   o.seed = a.seed;
   o.threads = a.input.threads;
@@ -308,6 +310,9 @@ void setup_fit(CLI::App* cmd) {
   fit->add_option("--level", f->level, "default interval probability")->capture_default_str();
   fit->add_option("--point-quantile", f->point_quantile, "the reported RUL is this quantile of the RUL distribution "
                                                          "(0.5 = median; lower when late predictions cost more)")
+      ->capture_default_str();
+  fit->add_option("--onset-z", f->onset_z, "lifetime model until the smoothed indicator's robust z on its own "
+                                           "baseline exceeds this, then --model (0 = off)")
       ->capture_default_str();
   fit->add_option("--samples", f->samples, "Monte-Carlo samples / particles")->capture_default_str();
   fit->add_option("--seed", f->seed, "random seed")->capture_default_str();

@@ -119,7 +119,8 @@ json state_to_json(const RulEstimatorState& s) {
             {"samples", o.samples},
             {"seed", o.seed},
             {"horizon_factor", o.horizon_factor},
-            {"point_quantile", o.point_quantile}}},
+            {"point_quantile", o.point_quantile},
+            {"onset_z", o.onset_z}}},
           {"indicator", indicator_to_json(s.indicator)},
           {"threshold", {{"value", s.threshold}, {"samples", s.threshold_samples}, {"learned", o.threshold.learned}}},
           {"horizon", s.horizon},
@@ -144,6 +145,9 @@ RulEstimatorState state_from_json(const json& doc) {
   s.options.point_quantile = o.contains("point_quantile") ? read_number(o, "point_quantile", where) : 0.5;
   PHM_CHECK(s.options.point_quantile > 0 && s.options.point_quantile < 1, where,
             "options.point_quantile must be in (0, 1), got ", s.options.point_quantile);
+  s.options.onset_z = o.contains("onset_z") ? read_number(o, "onset_z", where) : 0.0;  // absent: no onset switch
+  PHM_CHECK(s.options.onset_z >= 0 && std::isfinite(s.options.onset_z), where, "options.onset_z must be >= 0, got ",
+            s.options.onset_z);
   s.indicator = indicator_from_json(member(doc, "indicator", where), s.feature_names);
   s.options.indicator = s.indicator.kind;
   s.options.smoothing = s.indicator.smoothing;

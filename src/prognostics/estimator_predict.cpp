@@ -58,6 +58,26 @@ RulPrediction make_prediction(const UnitHistory& unit, Index row, const RulDistr
   return p;
 }
 
+/// Robust z of the smoothed indicator against the unit's own baseline rows [0, rows): the healthy band.
+struct HealthyBand {
+  double location = 0, scale = 1;
+  [[nodiscard]] double z(double value) const { return (value - location) / scale; }
+};
+
+HealthyBand healthy_band(const Vector& smoothed, Index rows) {
+  const auto robust = RobustScale::fit(smoothed.head(rows));  // median, 1.4826·MAD (std, then 1, if zero)
+  return {robust.location[0], robust.scale[0]};
+}
+
+RulPrediction lifetime_prediction(const RulEstimatorState& s, const UnitHistory& unit, Index row, double level,
+                                  double indicator, RulStatus status) {
+  WeibullModel life = s.lifetime;
+  life.update(unit.time[row], 0.0);
+  auto d = predict_model(life, s, level, row + 1);
+  if (status != RulStatus::ok || d.status == RulStatus::ok) d.status = status;
+  return make_prediction(unit, row, d, s, indicator, WeibullModel::name());
+}
+
 }  // namespace
 
 std::vector<RulPrediction> predict_rows(const RulEstimatorState& s, const UnitHistory& unit,
@@ -67,21 +87,27 @@ std::vector<RulPrediction> predict_rows(const RulEstimatorState& s, const UnitHi
   unit.validate(static_cast<Index>(s.feature_names.size()), where);
   const Index ready = s.indicator.baseline_rows - 1;  // first row with a complete baseline
   const Vector hi = unit.rows() > ready ? s.indicator.evaluate(unit) : Vector();
+  const bool switching = s.options.onset_z > 0;
+  const HealthyBand band = switching && unit.rows() > ready ? healthy_band(hi, ready + 1) : HealthyBand{};
   std::vector<RulPrediction> out;
   std::visit(
       [&](auto model) {  // a copy: the fitted prior, updated with this unit's rows
         model.reset();
         Index fed = 0;
+        bool degrading = !switching;  // latched: once the indicator has left the healthy band it stays switched
         for (const Index row : rows) {
           if (row < ready) {
-            WeibullModel life = s.lifetime;
-            life.update(unit.time[row], 0.0);
-            auto d = predict_model(life, s, level, row + 1);
-            d.status = RulStatus::insufficient_data;
-            out.push_back(make_prediction(unit, row, d, s, std::nan(""), WeibullModel::name()));
+            out.push_back(lifetime_prediction(s, unit, row, level, std::nan(""), RulStatus::insufficient_data));
             continue;
           }
-          for (; fed <= row; ++fed) model.update(unit.time[fed], hi[fed]);
+          for (; fed <= row; ++fed) {
+            model.update(unit.time[fed], hi[fed]);
+            if (!degrading && fed > ready && band.z(hi[fed]) > s.options.onset_z) degrading = true;
+          }
+          if (!degrading) {  // still healthy: the indicator carries no information yet, the age does
+            out.push_back(lifetime_prediction(s, unit, row, level, hi[row], RulStatus::ok));
+            continue;
+          }
           // Failed only when past every threshold sample: in between, the models give RUL 0 to the
           // samples already crossed, so the distribution says how likely failure already is.
           if (hi[row] >= *std::max_element(s.threshold_samples.begin(), s.threshold_samples.end())) {

@@ -2,6 +2,7 @@
 #include "estimator_state.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace phm::prognostics {
 
@@ -26,6 +27,7 @@ void check_options(const Fleet& training, const RulEstimatorOptions& o) {
     PHM_CHECK(u.complete, where, "unit '", u.name, "' did not run to failure (complete = false); training needs run-to-failure units");
   PHM_CHECK(o.level > 0 && o.level < 1, where, "level must be in (0, 1), got ", o.level);
   PHM_CHECK(o.samples >= 10, where, "samples must be >= 10, got ", o.samples);
+  PHM_CHECK(o.onset_z >= 0 && std::isfinite(o.onset_z), where, "onset_z must be >= 0 (0 = off), got ", o.onset_z);
   PHM_CHECK(o.point_quantile > 0 && o.point_quantile < 1, where, "point_quantile must be in (0, 1), got ", o.point_quantile);
   for (const double f : o.loo_cut_fractions)
     PHM_CHECK(f > 0 && f < 1, where, "loo_cut_fractions must lie in (0, 1), got ", f);

@@ -247,3 +247,50 @@ TEST_CASE("RulEstimator: point_quantile moves the point RUL, not the interval; s
   o.point_quantile = 0;
   CHECK_THROWS_WITH(pr::RulEstimator::fit(training_fleet(), o), Contains("point_quantile"));
 }
+
+TEST_CASE("RulEstimator: onset switch — lifetime model while healthy, degradation model after a known onset",
+          "[prognostics][estimator]") {
+  const auto fleet = synthetic::onset_fleet(8, 0.05, 31);
+  auto o = small_options();
+  o.model = pr::ModelKind::exponential;
+  o.onset_z = 8;
+  const auto hybrid = pr::RulEstimator::fit(fleet, o);
+  auto life_only = o;
+  life_only.model = pr::ModelKind::weibull;
+  life_only.onset_z = 0;
+  const auto weibull = pr::RulEstimator::fit(fleet, life_only);
+  const double onset = 320.0;  // not one of the training onsets
+  const auto unit = synthetic::onset_unit("probe", onset, 100.0, 5.0, 0.05, 777);
+  const auto p = hybrid.predict_all_times(unit, 0.9);
+  const auto w = weibull.predict_all_times(unit, 0.9);
+  std::size_t first_switch = p.size();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p[i].status != pr::RulStatus::insufficient_data && p[i].model != "weibull") {
+      first_switch = i;
+      break;
+    }
+  REQUIRE(first_switch < p.size());
+  // The switch comes after the true onset and within 80 time units (h reaches ~1 by then; noise 0.05).
+  CHECK(p[first_switch].time > onset);
+  CHECK(p[first_switch].time <= onset + 80);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (i < first_switch) {  // healthy: exactly the lifetime model's conditional survival at this age
+      CHECK(p[i].model == "weibull");
+      CHECK(p[i].rul == w[i].rul);
+      CHECK(p[i].upper == w[i].upper);
+    } else {  // latched: never back to the lifetime model
+      CHECK(p[i].model == "exponential");
+    }
+  }
+  // Stored in the document; reloading predicts identically; an older document (no key) has no switch.
+  const auto doc = hybrid.to_json();
+  CHECK(doc.at("options").at("onset_z") == 8.0);
+  CHECK(same(pr::RulEstimator::from_json(nlohmann::json::parse(doc.dump())).predict_all_times(unit, 0.9), p));
+  auto old = doc;
+  old.at("options").erase("onset_z");
+  const auto plain = pr::RulEstimator::from_json(old).predict_all_times(unit, 0.9);
+  CHECK(plain.back().model == "exponential");
+  CHECK(plain[first_switch / 2].model == "exponential");
+  o.onset_z = -1;
+  CHECK_THROWS_WITH(pr::RulEstimator::fit(fleet, o), Contains("onset_z"));
+}

@@ -39,6 +39,36 @@ inline phm::prognostics::Fleet exponential_fleet(int units, double noise, std::u
   return fleet;
 }
 
+/// A unit that stays healthy (flat features + noise) until `onset`, then degrades as
+/// h(t) = exp((t − onset)/tau) − 1 until h = 4 (failure at onset + tau·ln 5). Features as exponential_unit.
+inline phm::prognostics::UnitHistory onset_unit(const std::string& name, double onset, double tau, double dt,
+                                                double noise, std::uint64_t seed) {
+  const double life = onset + tau * std::log(5.0);
+  const auto n = static_cast<phm::Index>(std::floor(life / dt));
+  phm::prognostics::UnitHistory u{name, phm::Vector(n), phm::Matrix(n, 3), true};
+  phm::Rng rng(seed);
+  for (phm::Index i = 0; i < n; ++i) {
+    const double t = dt * static_cast<double>(i + 1);
+    const double h = t > onset ? std::exp((t - onset) / tau) - 1.0 : 0.0;
+    u.time[i] = t;
+    u.features(i, 0) = 1.0 + h + noise * phm::standard_normal(rng);
+    u.features(i, 1) = 10.0 - 2.0 * h + noise * phm::standard_normal(rng);
+    u.features(i, 2) = noise * phm::standard_normal(rng);
+  }
+  return u;
+}
+
+/// `units` units with onsets spread over 200 … 500 and a degradation phase of 100·ln 5 ≈ 161 time units.
+inline phm::prognostics::Fleet onset_fleet(int units, double noise, std::uint64_t seed, int first = 0) {
+  phm::prognostics::Fleet fleet{{"f_up", "f_down", "f_noise"}, {}};
+  for (int k = first; k < first + units; ++k) {
+    const double onset = 200.0 + 300.0 * static_cast<double>((k * 7) % 11) / 10.0;
+    fleet.units.push_back(onset_unit("unit" + std::to_string(100 + k), onset, 100.0, 5.0, noise,
+                                     phm::derive_seed(seed, static_cast<std::uint64_t>(k))));
+  }
+  return fleet;
+}
+
 }  // namespace synthetic
 
 #endif  // PHM_TESTS_PROGNOSTICS_SYNTHETIC_HPP

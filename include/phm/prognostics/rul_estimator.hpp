@@ -104,6 +104,13 @@ struct RulEstimatorOptions {
   /// prediction costs 4× more per percent than an early one, the expected score is maximised by a lower
   /// quantile (docs/prognostics.md §Point estimate). The interval does not depend on it.
   double point_quantile = 0.5;
+  /// Degradation onset switch (a hybrid of the lifetime and the degradation model). > 0: the unit's smoothed
+  /// indicator is standardised on its own baseline rows, z = (HI − median_b)/(1.4826·MAD_b); until the first
+  /// row with z > onset_z the unit counts as healthy and is predicted by the lifetime model (Weibull
+  /// conditional survival of the training lives at its age); from that row on, by `model`. 0 = off. A trend
+  /// fitted on a flat indicator extrapolates nowhere useful, and while the indicator carries no information
+  /// the age is the best predictor (docs/prognostics.md §Onset).
+  double onset_z = 0;
   /// Life fractions at which each held-out unit is cut in the leave-one-unit-out evaluation.
   std::vector<double> loo_cut_fractions{0.3, 0.5, 0.7, 0.9};
   double horizon_factor = 2.0;  ///< horizon = factor × the longest training life
