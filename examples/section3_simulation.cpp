@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   const std::filesystem::path out = argc > 1 ? argv[1] : "section3_output";
   std::filesystem::create_directories(out);
 
-  // Reference scenario (SPEC): 20 s per mode at 1 kHz, first second dropped, α noise σ = 1.
+  // Reference scenario (docs/reference_scenario.md): 20 s per mode at 1 kHz, first second dropped, α noise σ = 1.
   const dyn::Drivetrain drivetrain;
   const auto table = dyn::paper_modes();
   const std::vector<dyn::Mode> modes = {dyn::find_mode(table, "M0"), dyn::find_mode(table, "M9")};

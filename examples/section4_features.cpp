@@ -13,7 +13,7 @@
 // transient must already be dropped (phm simulate does), or pass --skip-seconds S (fs from the
 // `t` column, else 1 kHz). Without phm::dynamics in the build, --csv is required.
 //
-// Protocol (our choice; the paper does not state one): windows of 100 samples, hop 100 (SPEC);
+// Protocol (our choice; the paper does not state one): windows of 100 samples, hop 100 (docs/reference_scenario.md);
 // healthy = M0–M2; within each healthy mode the first 70 % of windows (in time) fit the
 // standardizer, the PCA and the Mahalanobis model, the last 30 % are held out for false alarms.
 //
@@ -22,12 +22,10 @@
 // (PNG only if gnuplot is installed).
 #include "common/gnuplot.hpp"
 
+#include <phm/core/label_runs.hpp>
+#include <phm/dynamics.hpp>
 #include <phm/features.hpp>
 #include <phm/io.hpp>
-#if __has_include(<phm/dynamics.hpp>)
-#include <phm/dynamics.hpp>
-#define PHM_SECTION4_HAS_DYNAMICS 1
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -49,7 +47,12 @@ struct ModeSignal {
   Vector alpha;  ///< [rad/s²], transient dropped
 };
 
-bool is_healthy(const std::string& name) { return name == "M0" || name == "M1" || name == "M2"; }
+/// Healthy as the paper's mode table says (Mode::healthy: M0–M2); other labels are degraded.
+bool is_healthy(const std::string& name) {
+  static const auto modes = phm::dynamics::paper_modes();
+  const auto it = std::find_if(modes.begin(), modes.end(), [&](const auto& m) { return m.name == name; });
+  return it != modes.end() && it->healthy;
+}
 
 std::vector<ModeSignal> load_csv(const std::filesystem::path& path, double skip_seconds) {
   const phm::io::Table table = phm::io::read_csv(path);
@@ -62,28 +65,22 @@ std::vector<ModeSignal> load_csv(const std::filesystem::path& path, double skip_
   }
   const auto skip = static_cast<Index>(std::llround(skip_seconds * fs));
   std::vector<ModeSignal> out;
-  Index begin = 0;
-  for (Index i = 1; i <= alpha.size(); ++i) {
-    if (i < alpha.size() && mode[static_cast<std::size_t>(i)] == mode[static_cast<std::size_t>(begin)]) continue;
-    const Index n = i - begin - skip;
-    if (n <= 0) throw phm::invalid_argument("section4_features: mode " + mode[static_cast<std::size_t>(begin)] +
-                                            " is shorter than --skip-seconds");
-    out.push_back({mode[static_cast<std::size_t>(begin)], alpha.segment(begin + skip, n)});
-    begin = i;
+  for (const auto& run : phm::label_runs(mode)) {
+    const Index n = run.size() - skip;
+    if (n <= 0) throw phm::invalid_argument("section4_features: mode " + run.label + " is shorter than --skip-seconds");
+    out.push_back({run.label, alpha.segment(run.begin + skip, n)});
   }
   return out;
 }
 
-#ifdef PHM_SECTION4_HAS_DYNAMICS
 std::vector<ModeSignal> simulate() {
   namespace dyn = phm::dynamics;
-  // SPEC reference scenario: 20 s per mode at 1 kHz, first 1 s dropped, α noise σ = 1 rad/s², seed 42.
+  // the reference scenario (docs/reference_scenario.md): 20 s per mode at 1 kHz, first 1 s dropped, α noise σ = 1 rad/s², seed 42.
   const auto records = dyn::run_scenario(dyn::Drivetrain{}, dyn::paper_modes(), dyn::ScenarioOptions{});
   std::vector<ModeSignal> out;
   for (const auto& r : records) out.push_back({r.name, r.alpha});
   return out;
 }
-#endif
 
 std::vector<double> col(const Matrix& m, Index c) { return {m.col(c).data(), m.col(c).data() + m.rows()}; }
 
@@ -116,16 +113,10 @@ int run(int argc, char** argv) {
   if (!csv.empty()) {
     modes = load_csv(csv, skip_seconds);
   } else {
-#ifdef PHM_SECTION4_HAS_DYNAMICS
     modes = simulate();
-#else
-    std::fprintf(stderr, "section4_features: this build has no phm::dynamics; pass --csv sim.csv "
-                         "(from `phm simulate`)\n");
-    return 2;
-#endif
   }
 
-  // 1. Features of every window of every mode (paper's eight, SPEC windows 100/100).
+  // 1. Features of every window of every mode (paper's eight, reference scenario windows 100/100).
   std::vector<std::string> labels;
   std::vector<double> starts;
   std::vector<Index> fit_rows, held_rows, healthy_rows;
@@ -149,7 +140,7 @@ int run(int argc, char** argv) {
   if (fit_rows.size() < 20 || held_rows.empty())
     throw phm::invalid_argument("section4_features: the input needs healthy modes M0, M1, M2 with enough windows");
 
-  // 2. Standardize with the healthy fitting windows (SPEC), PCA and Mahalanobis on the same set.
+  // 2. Standardize with the healthy fitting windows (docs/reference_scenario.md), PCA and Mahalanobis on the same set.
   const ft::Standardizer scaler = ft::Standardizer::fit(rows_of(x, fit_rows));
   const Matrix z = scaler.transform(x);
   const Matrix z_fit = rows_of(z, fit_rows);
@@ -163,7 +154,7 @@ int run(int argc, char** argv) {
   const double far = ft::false_alarm_rate(md, z_held, level);
   const auto sep = ft::mode_separation(md, z, labels, z_held, level);
 
-  // How many clusters BIC finds in the healthy set (SPEC GMM settings) and how separated they are.
+  // How many clusters BIC finds in the healthy set (reference scenario GMM settings) and how separated they are.
   const ft::HealthyClusters clusters = ft::healthy_clusters(z_fit);
   const Vector centre_d2 = ft::component_centre_d2(md, clusters.mixture);
 

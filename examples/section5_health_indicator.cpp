@@ -2,12 +2,13 @@
 // (Eqs. 5–6) on the reference scenario, next to the Mahalanobis baseline (Figs. 6 and 7).
 //
 //   build/examples/section5_health_indicator [output_dir]
-//       simulates M0–M9 (phm::dynamics, SPEC's reference scenario) and extracts the paper's
+//       simulates M0–M9 (phm::dynamics, the reference scenario (docs/reference_scenario.md)) and extracts the paper's
 //       eight features from α (phm::features, windows of 100 samples, hop 100)
 //   build/examples/section5_health_indicator --features features.csv [--label-column mode] [output_dir]
 //       uses a features CSV instead (e.g. from `phm features --label-column mode`): labels
-//       "M0".."M9" (or integers 0..9), feature columns = every numeric column except
-//       window_start / t / time; M0–M2 are the healthy training modes.
+//       "M0".."M9" (or integers 0..9), every run of equal labels one mode, feature columns =
+//       every numeric column except window_start / t / time; the modes the paper's table marks
+//       healthy (Mode::healthy: M0–M2) are the training modes.
 //
 // Writes <dir>/section5_windows.csv (per window: mode, HI, Normalized-RUL of both indicators),
 // <dir>/section5_modes.csv, <dir>/section5_gmm_nll.json, <dir>/section5_fig6.png and
@@ -15,11 +16,13 @@
 // table and the HI quality metrics of GMM-NLL and Mahalanobis side by side.
 #include "common/gnuplot.hpp"
 
+#include <phm/core/label_runs.hpp>
 #include <phm/dynamics.hpp>
 #include <phm/features.hpp>
 #include <phm/health.hpp>
 #include <phm/io.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -35,29 +38,30 @@ struct Data {
   std::vector<int> healthy;
 };
 
-int parse_mode(const std::string& s) {
-  std::size_t pos = (!s.empty() && (s[0] == 'M' || s[0] == 'm')) ? 1 : 0;
-  try {
-    std::size_t used = 0;
-    const int k = std::stoi(s.substr(pos), &used);
-    if (pos + used == s.size() && k >= 0) return k;
-  } catch (const std::exception&) {
-  }
-  throw phm::invalid_argument("section5_health_indicator: mode label '" + s + "' is not M<k> or an integer k >= 0");
+/// Healthy as the paper's mode table says (Mode::healthy: M0–M2); an integer label k means Mk.
+bool is_healthy(const std::string& label) {
+  static const auto modes = phm::dynamics::paper_modes();
+  const bool integer = !label.empty() && label.find_first_not_of("0123456789") == std::string::npos;
+  const std::string name = integer ? "M" + label : label;
+  const auto it = std::find_if(modes.begin(), modes.end(), [&](const auto& m) { return m.name == name; });
+  return it != modes.end() && it->healthy;
 }
 
+/// Every run of equal labels is one mode, in file order (phm::label_runs).
 Data from_csv(const std::string& path, const std::string& label_column) {
   const phm::io::Table t = phm::io::read_csv(path);
   Data d;
   const auto names = t.numeric_names({label_column, "window_start", "t", "time"});
   d.X = t.matrix(names);
-  int max_mode = 0;
-  for (const auto& s : t.text(label_column)) {
-    d.modes.push_back(parse_mode(s));
-    max_mode = std::max(max_mode, d.modes.back());
+  const auto runs = phm::label_runs(t.text(label_column));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    d.modes.insert(d.modes.end(), static_cast<std::size_t>(runs[k].size()), static_cast<int>(k));
+    d.mode_names.push_back(runs[k].name());
+    if (is_healthy(runs[k].label)) d.healthy.push_back(static_cast<int>(k));
   }
-  for (int k = 0; k <= max_mode; ++k) d.mode_names.push_back("M" + std::to_string(k));
-  d.healthy = {0, 1, 2};
+  if (d.healthy.empty())
+    throw phm::invalid_argument("section5_health_indicator: no label of column '" + label_column +
+                                "' names a healthy mode of the paper's table (M0-M2)");
   return d;
 }
 
@@ -112,7 +116,7 @@ int main(int argc, char** argv) try {
       healthy_rows.push_back(static_cast<Index>(i));
   const Matrix Xh = data.X(healthy_rows, Eigen::all);
 
-  // SPEC defaults: standardise on healthy windows; full GMM, K by BIC over 1..8, 5 restarts,
+  // reference scenario defaults: standardise on healthy windows; full GMM, K by BIC over 1..8, 5 restarts,
   // reg_covar 1e-6, seed 42; Mahalanobis: one Gaussian on the same standardised windows.
   const health::GmmNllIndicator gmm = health::GmmNllIndicator::fit(Xh);
   const health::MahalanobisIndicator maha = health::MahalanobisIndicator::fit(Xh);

@@ -2,7 +2,7 @@
 //
 //   build/examples/section6_cwt_lstm [output_dir] [--double] [--seed N] [--write-sequences]
 //
-// The inputs come from phm::pipeline (run without its LSTM stage) on SPEC's reference scenario:
+// The inputs come from phm::pipeline (run without its LSTM stage) on the reference scenario (docs/reference_scenario.md):
 // phm::dynamics (modes M0–M9, 20 s at 1 kHz, transient 1 s dropped, α noise σ = 1, seed 42),
 // phm::features (8 time-domain features per 100-sample window), phm::health (GMM-NLL health
 // indicator, K by BIC, fitted on M0–M2; Normalized-RUL per window, Eq. 5–6) and phm::cwt
@@ -57,7 +57,7 @@ struct Mode {
 // §3–§5 and the CWT frames come from phm::pipeline (the same code as `phm reproduce`); this
 // example does §6 by hand with the phm::lstm API.
 std::vector<Mode> sections_3_to_5(double& cwt_seconds) {
-  auto config = phm::pipeline::paper_config();  // SPEC reference scenario
+  auto config = phm::pipeline::paper_config();  // the reference scenario (docs/reference_scenario.md)
   config.run_lstm = false;
   std::fprintf(stderr, "[pipeline] simulate M0-M9, features, GMM-NLL, CWT frames ...\n");
   const auto results = phm::pipeline::run(config);
@@ -68,8 +68,8 @@ std::vector<Mode> sections_3_to_5(double& cwt_seconds) {
     m.name = r.name;
     m.t_first = r.t.size() > 0 ? r.t[0] : 0.0;
     m.frames = r.frames;                           // windows x scales
-    m.rul = r.rul_gmm.head(r.frames.rows());       // per-window Eq. 5
-    m.mode_rul = r.mode_rul_gmm;                   // Eq. 5 of the mode median
+    m.rul = r.indicators[phm::pipeline::Results::primary].rul.head(r.frames.rows());  // per-window Eq. 5
+    m.mode_rul = r.indicators[phm::pipeline::Results::primary].mode_rul;  // Eq. 5 of the mode median
     modes.push_back(std::move(m));
   }
   return modes;
@@ -84,7 +84,7 @@ struct Outcome {
 template <class Scalar>
 Outcome fit_and_predict(const lstm::SequenceSet& all, const lstm::Split& split, std::uint64_t seed) {
   lstm::Model<Scalar> model({.input_size = all.feature_count(), .hidden_size = 32, .num_layers = 1}, seed);
-  lstm::TrainOptions options;  // SPEC defaults: batch 32, <= 60 epochs, Adam 1e-3, clip 1.0, patience 10
+  lstm::TrainOptions options;  // reference scenario defaults: batch 32, <= 60 epochs, Adam 1e-3, clip 1.0, patience 10
   options.seed = seed;
   options.on_epoch = [](const lstm::EpochReport& e) {
     std::fprintf(stderr, "\r[lstm] epoch %2zu  train %.5f  validation %.5f%s", e.epoch, e.train_loss,
@@ -162,7 +162,7 @@ int run(const std::filesystem::path& out, bool use_double, std::uint64_t seed, b
   const double mae = phm::prognostics::mae(test_pred, test_true);
 
   // Tables and the Fig. 8 panels.
-  const double window_seconds = 0.1;  // 100 samples at 1 kHz (SPEC)
+  const double window_seconds = 0.1;  // 100 samples at 1 kHz (docs/reference_scenario.md)
   phm::io::Table table;
   std::vector<std::string> mode_col, split_col;
   Vector start(all.size()), target(all.size());

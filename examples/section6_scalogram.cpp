@@ -5,7 +5,7 @@
 //   build/examples/section6_scalogram [output_dir]                 (default: section6_output)
 //   build/examples/section6_scalogram output_dir signal.csv column  (your own signal; fs 1 kHz)
 //
-// SPEC configuration: CWT over each mode's whole kept signal (19 s at 1 kHz), analytic Morlet
+// reference scenario configuration: CWT over each mode's whole kept signal (19 s at 1 kHz), analytic Morlet
 // ω0 = 6, L1 normalization (a tone of amplitude A has |W| = A), 8 voices per octave from 2 to
 // 400 Hz; frames = mean of log(1 + |W|) over 100-sample windows (multi-rate path).
 // Writes <dir>/section6_frames_<name>.csv (one row per window, one column per frequency) and
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     namespace dyn = phm::dynamics;
     const dyn::Drivetrain drivetrain;
     const auto modes = dyn::paper_modes();
-    const dyn::ScenarioOptions options;  // SPEC reference scenario, seed 42
+    const dyn::ScenarioOptions options;  // the reference scenario (docs/reference_scenario.md), seed 42
     // Mode indices 0 and 9 so that the noise streams equal those of the full ten-mode scenario.
     for (const auto& [name, index, title] : {std::tuple{"M0", std::size_t{0}, "healthy (Mode 0)"},
                                               std::tuple{"M9", std::size_t{9}, "severe (Mode 9)"}}) {
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     }
   }
 
-  phm::cwt::CwtOptions options;  // SPEC defaults: Morlet 6, L1, reflect padding, fs = 1 kHz
+  phm::cwt::CwtOptions options;  // reference scenario defaults: Morlet 6, L1, reflect padding, fs = 1 kHz
   options.sampling_rate = fs;
   std::vector<phm::plot::Panel> panels;
   for (const auto& s : signals) {

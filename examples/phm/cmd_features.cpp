@@ -73,20 +73,8 @@ void run(const FeaturesArgs& a) {
   // offset (including --skip-seconds) applies from the start of every run.
   std::vector<std::string> labels;
   if (!a.label_column.empty()) labels = table.text(a.label_column);
-  struct Run {
-    Index begin, end;
-  };
-  std::vector<Run> runs;
-  if (labels.empty()) {
-    runs.push_back({0, signal.size()});
-  } else {
-    Index begin = 0;
-    for (Index i = 1; i <= signal.size(); ++i)
-      if (i == signal.size() || labels[static_cast<std::size_t>(i)] != labels[static_cast<std::size_t>(begin)]) {
-        runs.push_back({begin, i});
-        begin = i;
-      }
-  }
+  std::vector<LabelRun> runs = label_runs(labels);
+  if (labels.empty()) runs.push_back({"", 0, signal.size(), 1});
 
   std::vector<std::string> out_labels;
   std::vector<double> starts;
@@ -94,7 +82,7 @@ void run(const FeaturesArgs& a) {
   Matrix values(0, set.size());
   const Vector time = has_time ? table.column(a.time_column) : Vector();
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    const Run run = runs[r];
+    const LabelRun& run = runs[r];
     features::FeatureMatrix fm;
     try {
       fm = features::extract(signal.segment(run.begin, run.end - run.begin), options, set);
@@ -135,7 +123,7 @@ void setup_features(CLI::App& app) {
   cmd->add_option("--hop", args->hop, "hop between window starts [samples]")->capture_default_str();
   cmd->add_option("--offset", args->offset, "first sample of the first window [samples]")->capture_default_str();
   cmd->add_option("--skip-seconds", args->skip_seconds,
-                  "drop this start-up transient [s] before windowing (SPEC's paper preset: 1)")
+                  "drop this start-up transient [s] before windowing (reference scenario: 1)")
       ->capture_default_str();
   cmd->add_option("--time-column", args->time_column,
                   "time column [s]: gives the sampling rate and is passed through if present")

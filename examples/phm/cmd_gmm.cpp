@@ -6,8 +6,8 @@
 //   phm gmm score --model model.json --in features.csv --out nll.csv      (one column "nll")
 #include "command.hpp"
 
-#include <phm/features/standardizer.hpp>
 #include <phm/gmm.hpp>
+#include <phm/health.hpp>
 #include <phm/io.hpp>
 
 #include <algorithm>
@@ -89,11 +89,6 @@ void run_fit(const FitArgs& a) {
     X = Matrix(X(rows, Eigen::all));
   }
   if (a.restarts < 1) throw invalid_argument("phm gmm fit: --restarts must be >= 1, got " + std::to_string(a.restarts));
-  std::optional<features::Standardizer> scaler;
-  if (a.standardize) {
-    scaler = features::Standardizer::fit(X);
-    X = scaler->transform(X);
-  }
   gmm::FitOptions fo;
   fo.n_components = a.components;
   fo.covariance_type = gmm::parse_covariance_type(a.covariance.front());
@@ -107,45 +102,50 @@ void run_fit(const FitArgs& a) {
   fo.threads = a.threads;
   fo.on_collapse = a.reseed ? gmm::CollapsePolicy::reseed : gmm::CollapsePolicy::stop;
 
-  nlohmann::json doc;
-  gmm::FitResult result;
+  // The model is a phm::health GMM-NLL indicator: the same file `phm reproduce` writes and
+  // phm::health::indicator_from_json reads (docs/file_formats.md).
+  health::GmmNllOptions options;
+  options.standardize = a.standardize;
+  options.select.fit = fo;
+  options.select.covariance_types.clear();
+  for (const auto& c : a.covariance) options.select.covariance_types.push_back(gmm::parse_covariance_type(c));
+  std::size_t total = 1;
+  const std::size_t done = 0;  // candidates report no count of their own; the bar shows the stage
   if (!a.select_bic.empty()) {
-    gmm::SelectOptions so;
-    std::tie(so.k_min, so.k_max) = parse_range(a.select_bic);
-    so.covariance_types.clear();
-    for (const auto& c : a.covariance) so.covariance_types.push_back(gmm::parse_covariance_type(c));
-    so.fit = fo;
-    const auto total = static_cast<std::size_t>(std::max<Index>(0, so.k_max - so.k_min + 1)) * so.covariance_types.size();
-    std::size_t done = 0;
-    so.fit.progress = [&](std::string_view, std::size_t it, std::size_t) {
+    options.n_components = 0;
+    std::tie(options.select.k_min, options.select.k_max) = parse_range(a.select_bic);
+    total = static_cast<std::size_t>(std::max<Index>(0, options.select.k_max - options.select.k_min + 1)) *
+            options.select.covariance_types.size();
+    options.select.fit.progress = [&](std::string_view, std::size_t it, std::size_t) {
       if (it == 1) progress("gmm select", done, total);
     };
-    gmm::SelectionResult sel = gmm::select(X, so);
-    done = total;
-    progress("gmm select", done, total);
+  } else {
+    options.n_components = a.components;
+    options.select.fit.progress = [&](std::string_view, std::size_t it, std::size_t n) { progress("gmm em", it, n); };
+  }
+  const auto indicator = health::GmmNllIndicator::fit(X, options);
+  if (!a.select_bic.empty()) progress("gmm select", total, total);
+  const gmm::FitResult& result = *indicator.fit_result();
+  nlohmann::json doc = indicator.to_json();
+  if (const auto& sel = indicator.selection()) {
     nlohmann::json curve = nlohmann::json::array();
-    for (const auto& c : sel.candidates)
+    for (const auto& c : sel->candidates)
       curve.push_back({{"n_components", c.n_components}, {"covariance_type", std::string(gmm::to_string(c.covariance_type))},
                        {"ok", c.ok}, {"bic", c.ok ? nlohmann::json(c.bic) : nlohmann::json(nullptr)},
                        {"aic", c.ok ? nlohmann::json(c.aic) : nlohmann::json(nullptr)},
                        {"converged", c.ok && c.status == gmm::FitStatus::converged}, {"error", c.error}});
-    doc = sel.best_fit.model.to_json();
     doc["selection"] = {{"criterion", "bic"}, {"candidates", curve}};
-    result = std::move(sel.best_fit);
-  } else {
-    fo.progress = [&](std::string_view, std::size_t it, std::size_t total) { progress("gmm em", it, total); };
-    result = gmm::fit(X, fo);
-    doc = result.model.to_json();
   }
+  // BIC/AIC of the mixture on the data it was fitted to (standardised when --standardize).
+  const Matrix Z = indicator.standardizer() ? indicator.standardizer()->transform(X) : X;
   doc["columns"] = names;
-  doc["standardizer"] = scaler ? scaler->to_json() : nlohmann::json(nullptr);
   doc["converged_"] = result.converged();
   doc["n_iter_"] = result.n_iter;
   doc["lower_bound_"] = result.lower_bound;
   doc["status"] = std::string(gmm::to_string(result.status));
   doc["n_samples"] = X.rows();
-  doc["bic"] = result.model.bic(X);
-  doc["aic"] = result.model.aic(X);
+  doc["bic"] = result.model.bic(Z);
+  doc["aic"] = result.model.aic(Z);
   io::write_json(a.out, doc);
   if (!a.quiet)
     std::fprintf(stderr, "[gmm fit] K = %ld, %s, %s after %ld iterations, mean log-likelihood %.6g, BIC %.6g\n",
@@ -161,22 +161,19 @@ void run_score(const ScoreArgs& a) {
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const nlohmann::json doc = io::read_json(a.model);
-  const gmm::GaussianMixture model = gmm::GaussianMixture::from_json(doc);
+  const auto indicator = health::GmmNllIndicator::from_json(doc);  // also older phm.gmm files
   const io::Table table = io::read_csv(a.in);
   std::vector<std::string> names;
   if (doc.contains("columns")) {
     names = doc["columns"].get<std::vector<std::string>>();
   } else {
     names = table.numeric_names({"window_start", "t", "time"});
-    if (static_cast<Index>(names.size()) != model.n_features())
+    if (static_cast<Index>(names.size()) != indicator.n_features())
       throw invalid_argument("phm gmm score: the model has no \"columns\" and the input has " +
                              std::to_string(names.size()) + " numeric columns for " +
-                             std::to_string(model.n_features()) + " features");
+                             std::to_string(indicator.n_features()) + " features");
   }
-  Matrix X = table.matrix(names);
-  if (doc.contains("standardizer") && !doc["standardizer"].is_null())
-    X = features::Standardizer::from_json(doc["standardizer"]).transform(X);
-  const Vector nll = -model.score_samples(X, a.threads);
+  const Vector nll = indicator.evaluate(table.matrix(names), a.threads);
   io::Table out;
   out.add_column("nll", nll);
   io::write_csv(a.out, out);
@@ -198,7 +195,7 @@ void setup_gmm(CLI::App& app) {
   fit->add_option("--label-column", f->label_column, "label column (e.g. mode); never a feature");
   fit->add_option("--healthy", f->healthy, "fit only on rows with these labels, e.g. M0,M1,M2")->delimiter(',');
   fit->add_option("--components", f->components, "number of components K")->capture_default_str();
-  fit->add_option("--select-bic", f->select_bic, "choose K by BIC over a range, e.g. 1..8 (SPEC)");
+  fit->add_option("--select-bic", f->select_bic, "choose K by BIC over a range, e.g. 1..8 (docs/reference_scenario.md)");
   fit->add_option("--covariance", f->covariance, "full, tied, diag or spherical (a list with --select-bic)")
       ->delimiter(',')
       ->capture_default_str();

@@ -1,12 +1,7 @@
 // `phm lstm train` and `phm lstm predict`: the CWT–LSTM regressor on sequence CSV files.
 //
-// Sequence CSV (docs/lstm.md): one row per frame, frames of a sequence on consecutive rows.
-//   sequence  id of the sequence (number or text); a new id starts a new sequence
-//   target    the sequence's target, repeated on each of its rows (train: required)
-//   group     optional integer (e.g. the mode): the validation split is taken per group
-//   split     optional text train|validation|test: if present it decides the split
-//   step      optional frame index, ignored
-//   every other numeric column is a feature, in file order.
+// Sequence CSV (docs/lstm.md): the format phm::lstm::read_sequence_csv reads
+// (include/phm/lstm/sequence_csv.hpp).
 #include "command.hpp"
 
 #include <phm/features/standardizer.hpp>
@@ -28,52 +23,7 @@ namespace {
 namespace lstm = phm::lstm;
 using phm::Index;
 
-struct SequenceCsv {
-  lstm::SequenceSet set;
-  std::vector<std::string> ids;       // per sequence
-  std::vector<std::string> splits;    // per sequence ("" without a split column)
-  std::vector<std::string> features;  // feature column names
-  bool has_target = false;
-  bool has_group = false;
-};
-
-SequenceCsv read_sequences(const std::string& path, bool need_target) {
-  const auto table = phm::io::read_csv(path);
-  const std::string where = "phm lstm: " + path;
-  PHM_CHECK(table.has("sequence"), where.c_str(), "missing column \"sequence\" (see `phm lstm --help`)");
-  SequenceCsv out;
-  out.has_target = table.has("target");
-  out.has_group = table.has("group");
-  PHM_CHECK(out.has_target || !need_target, where.c_str(), "missing column \"target\"");
-  out.features = table.numeric_names({"sequence", "target", "group", "split", "step"});
-  PHM_CHECK(!out.features.empty(), where.c_str(), "no numeric feature columns");
-  const auto ids = table.text("sequence");
-  const phm::Matrix frames = table.matrix(out.features);
-  const phm::Vector target = out.has_target ? table.column("target") : phm::Vector::Zero(static_cast<Index>(table.rows()));
-  const phm::Vector group = out.has_group ? table.column("group") : phm::Vector::Zero(static_cast<Index>(table.rows()));
-  const auto split = table.has("split") ? table.text("split") : std::vector<std::string>(table.rows());
-  out.set = lstm::SequenceSet(static_cast<Index>(out.features.size()));
-  std::size_t first = 0;
-  while (first < table.rows()) {
-    std::size_t last = first + 1;
-    while (last < table.rows() && ids[last] == ids[first]) ++last;
-    const auto f = static_cast<Index>(first);
-    const auto n = static_cast<Index>(last - first);
-    for (std::size_t r = first; r < last; ++r) {
-      PHM_CHECK(target[static_cast<Index>(r)] == target[f], where.c_str(), "sequence \"", ids[first],
-                "\" has different targets on its rows (row ", r + 2, ")");
-      PHM_CHECK(split[r] == split[first], where.c_str(), "sequence \"", ids[first], "\" has different splits (row ",
-                r + 2, ")");
-    }
-    const double g = group[f];
-    PHM_CHECK(g == std::floor(g) && std::abs(g) < 1e9, where.c_str(), "group must be an integer, got ", g);
-    out.set.add(frames.middleRows(f, n), target[f], static_cast<int>(g));
-    out.ids.push_back(ids[first]);
-    out.splits.push_back(split[first]);
-    first = last;
-  }
-  return out;
-}
+using SequenceCsv = lstm::SequenceTable;  // the sequence CSV format, read by phm::lstm
 
 struct TrainArgs {
   std::string in, config, out, history, init;
@@ -123,7 +73,7 @@ SequenceCsv sequences_from_config(const std::string& path, const phm::cli::Progr
   for (Index j = 0; j < res.frequencies.size(); ++j) out.features.push_back("f" + std::to_string(j));
   for (std::size_t k = 0; k < res.modes.size(); ++k) {
     const auto& m = res.modes[k];
-    out.set.append(lstm::make_sequences(m.frames, m.rul_gmm.head(m.frames.rows()), config.prognostics.sequences,
+    out.set.append(lstm::make_sequences(m.frames, m.indicators[phm::pipeline::Results::primary].rul.head(m.frames.rows()), config.prognostics.sequences,
                                         static_cast<int>(k)));
   }
   const auto split = lstm::chronological_split(out.set, config.prognostics.split);
@@ -139,7 +89,7 @@ void run_train(const TrainArgs& a) {
   phm::cli::Progress progress(a.quiet);
   phm::cli::Stopwatch clock;
   PHM_CHECK(a.in.empty() != a.config.empty(), "phm lstm train", "give exactly one of --in and --config");
-  const auto data = a.in.empty() ? sequences_from_config(a.config, progress) : read_sequences(a.in, true);
+  const auto data = a.in.empty() ? sequences_from_config(a.config, progress) : lstm::read_sequence_csv(a.in, true);
   const std::string source = a.in.empty() ? a.config : a.in;
   std::vector<Index> train_idx, val_idx, test_idx;
   if (!data.splits.empty() && !data.splits.front().empty()) {
@@ -245,7 +195,7 @@ void run_predict(const std::string& weights, const std::string& in, const std::s
   phm::cli::Stopwatch clock;
   const auto doc = phm::io::read_json(weights);
   const auto model = lstm::model_from_json<double>(doc);
-  auto data = read_sequences(in, false);
+  auto data = lstm::read_sequence_csv(in, false);
   PHM_CHECK(data.set.feature_count() == model.config().input_size, "phm lstm predict", in, " has ",
             data.set.feature_count(), " features but the model expects ", model.config().input_size);
   if (doc.contains("features")) {

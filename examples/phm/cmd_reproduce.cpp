@@ -1,6 +1,6 @@
 // `phm reproduce`: the whole paper, from physics to prognostics, into one report folder.
 //
-//   phm reproduce                                         # SPEC reference scenario -> out/paper
+//   phm reproduce                                         # the reference scenario (docs/reference_scenario.md) -> out/paper
 //   phm reproduce --config examples/configs/paper.json --out out/paper
 //   phm reproduce --signal my.csv --column accel --label-column phase --healthy ok,new --fs 2000 --out out/mine
 //   phm reproduce --print-config > my.json                # every parameter, to edit
@@ -93,7 +93,7 @@ void setup(CLI::App& app) {
   auto args = std::make_shared<ReproduceArgs>();
   auto* cmd = app.add_subcommand("reproduce",
                                  "Run the paper end to end (simulation, features, GMM-NLL, CWT-LSTM) and write a report");
-  cmd->add_option("--config", args->config, "pipeline configuration JSON (format phm.pipeline); default: SPEC reference")
+  cmd->add_option("--config", args->config, "pipeline configuration JSON (format phm.pipeline); default: the reference scenario (docs/reference_scenario.md)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "report folder (replaced when complete)")->capture_default_str();
   cmd->add_option("--signal", args->signal, "use this recorded signal CSV instead of the simulator")->check(CLI::ExistingFile);

@@ -30,37 +30,6 @@ std::string percent(double v) { return fixed(100.0 * v, 1) + " %"; }
 
 std::vector<double> to_std(const Eigen::Ref<const Vector>& v) { return {v.data(), v.data() + v.size()}; }
 
-/// Spearman rank correlation of y against 0, 1, 2, ... (ties get average ranks).
-double spearman_with_index(const std::vector<double>& y) {
-  const std::size_t n = y.size();
-  if (n < 2) return 0.0;
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return y[a] < y[b]; });
-  std::vector<double> rank(n);
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i;
-    while (j + 1 < n && y[order[j + 1]] == y[order[i]]) ++j;
-    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = 0.5 * static_cast<double>(i + j);
-    i = j + 1;
-  }
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mx += static_cast<double>(i);
-    my += rank[i];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = static_cast<double>(i) - mx, dy = rank[i] - my;
-    sxy += dx * dy;
-    sxx += dx * dx;
-    syy += dy * dy;
-  }
-  return syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
-}
-
 /// The most severe mode: the last one of the table (M9 in the paper).
 const ModeResult& severe_mode(const Results& r) { return r.modes.back(); }
 
@@ -114,53 +83,31 @@ struct Writer {
   }
 };
 
+/// The primary indicator's columns cite the paper's equations; the others name the indicator.
+std::vector<std::string> mode_header(const Results& r) {
+  std::vector<std::string> h{"mode", "healthy", "windows"};
+  for (std::size_t i = 0; i < r.indicators.size(); ++i) {
+    const bool primary = i == Results::primary;
+    h.push_back(primary ? "median HI (Eq. 4)" : "median HI (" + r.indicators[i].label + ")");
+    h.push_back(primary ? "Normalized-RUL (Eq. 5)" : "Normalized-RUL (" + r.indicators[i].label + ")");
+  }
+  h.push_back("D^2 above threshold");
+  return h;
+}
+
 std::vector<std::vector<std::string>> mode_rows(const Results& r) {
   std::vector<std::vector<std::string>> rows;
-  for (const auto& m : r.modes)
-    rows.push_back({m.name, m.healthy ? "yes" : "no", std::to_string(m.hi_gmm.size()), fixed(m.median_hi_gmm, 3),
-                    fixed(m.mode_rul_gmm, 3), fixed(m.median_hi_mahalanobis, 3), fixed(m.mode_rul_mahalanobis, 3),
-                    percent(m.mahalanobis_exceedance)});
+  for (const auto& m : r.modes) {
+    std::vector<std::string> row{m.name, m.healthy ? "yes" : "no", std::to_string(m.features.rows())};
+    for (const auto& track : m.indicators) {
+      row.push_back(fixed(track.median_hi, 3));
+      row.push_back(fixed(track.mode_rul, 3));
+    }
+    row.push_back(percent(m.mahalanobis_exceedance));
+    rows.push_back(std::move(row));
+  }
   return rows;
 }
-
-io::Table mode_table_csv(const Results& r) {
-  io::Table t;
-  std::vector<std::string> names, healthy;
-  const auto n = static_cast<Index>(r.modes.size());
-  Vector windows(n), hi(n), rul(n), d2(n), rul_m(n), exceed(n), pred(n), pred_test(n), target(n);
-  for (Index k = 0; k < n; ++k) {
-    const auto& m = r.modes[static_cast<std::size_t>(k)];
-    names.push_back(m.name);
-    healthy.push_back(m.healthy ? "true" : "false");
-    windows[k] = static_cast<double>(m.hi_gmm.size());
-    hi[k] = m.median_hi_gmm;
-    rul[k] = m.mode_rul_gmm;
-    d2[k] = m.median_hi_mahalanobis;
-    rul_m[k] = m.mode_rul_mahalanobis;
-    exceed[k] = m.mahalanobis_exceedance;
-    pred[k] = r.lstm_trained ? m.median_prediction : std::nan("");
-    pred_test[k] = r.lstm_trained ? m.median_test_prediction : std::nan("");
-    target[k] = m.sequence_target.size() ? health::median(m.sequence_target) : std::nan("");
-  }
-  t.add_column("mode", names);
-  t.add_column("healthy", healthy);
-  t.add_column("windows", windows);
-  t.add_column("median_hi_gmm", hi);
-  t.add_column("normalized_rul_gmm", rul);
-  t.add_column("median_d2", d2);
-  t.add_column("normalized_rul_mahalanobis", rul_m);
-  t.add_column("mahalanobis_exceedance", exceed);
-  t.add_column("median_target", target);
-  t.add_column("median_prediction", pred);
-  t.add_column("median_test_prediction", pred_test);
-  return t;
-}
-
-/// Sampling rate of the signals [Hz] and the time between window starts [s].
-double sample_rate(const Results& r) {
-  return r.config.input ? r.config.input->sample_rate : r.config.simulation.scenario.sample_rate;
-}
-double window_hop_seconds(const Results& r) { return static_cast<double>(r.config.features.windows.hop) / sample_rate(r); }
 
 /// gnuplot xtics naming mode k at x = k.
 std::string mode_tics(const Results& r) {
@@ -219,8 +166,9 @@ std::vector<plot::Panel> fig5(const Results& r) {
 }
 
 std::vector<plot::Panel> fig6(const Results& r) {
+  const auto& fit = r.indicators[Results::primary];
   double lo = INFINITY;
-  for (const auto& m : r.modes) lo = std::min(lo, m.hi_gmm.minCoeff());
+  for (const auto& m : r.modes) lo = std::min(lo, m.indicators[Results::primary].hi.minCoeff());
   plot::Figure f;
   f.title = "GMM-NLL health indicator per window (shifted: HI - min HI + 1, log scale)";
   f.xlabel = "mode";
@@ -230,18 +178,19 @@ std::vector<plot::Panel> fig6(const Results& r) {
   for (std::size_t k = 0; k < r.modes.size(); ++k) {
     const auto& m = r.modes[k];
     std::vector<double> x, y;
-    for (Index i = 0; i < m.hi_gmm.size(); ++i) {
+    const auto& track = m.indicators[Results::primary];
+    for (Index i = 0; i < track.hi.size(); ++i) {
       x.push_back(static_cast<double>(k) + 0.3 * (static_cast<double>(i % 21) / 20.0 - 0.5));  // deterministic jitter
-      y.push_back(m.hi_gmm[i] - lo + 1);
+      y.push_back(track.hi[i] - lo + 1);
     }
     f.series.push_back({m.name, x, y, "points pt 7 ps 0.3"});
     mx.push_back(static_cast<double>(k));
-    my.push_back(m.median_hi_gmm - lo + 1);
+    my.push_back(track.median_hi - lo + 1);
   }
   f.series.push_back({"median (Eq. 4)", mx, my, "linespoints lw 2 pt 5 lc rgb 'black'"});
   const double n = static_cast<double>(r.modes.size());
-  f.series.push_back({"HI_H", {-0.5, n - 0.5}, {r.reference_gmm.hi_h - lo + 1, r.reference_gmm.hi_h - lo + 1}, "lines dt 2 lc rgb 'blue'"});
-  f.series.push_back({"HI_F = HI_H + k sigma_H", {-0.5, n - 0.5}, {r.reference_gmm.hi_f - lo + 1, r.reference_gmm.hi_f - lo + 1}, "lines dt 2 lc rgb 'red'"});
+  f.series.push_back({"HI_H", {-0.5, n - 0.5}, {fit.reference.hi_h - lo + 1, fit.reference.hi_h - lo + 1}, "lines dt 2 lc rgb 'blue'"});
+  f.series.push_back({"HI_F = HI_H + k sigma_H", {-0.5, n - 0.5}, {fit.reference.hi_f - lo + 1, fit.reference.hi_f - lo + 1}, "lines dt 2 lc rgb 'red'"});
   f.extra = mode_tics(r);
   return {f};
 }
@@ -251,16 +200,18 @@ std::vector<plot::Panel> fig7(const Results& r) {
   f.title = "Normalized-RUL per mode (Eq. 5 of the mode median)";
   f.xlabel = "mode";
   f.ylabel = "Normalized-RUL";
-  std::vector<double> x1, y1, x2, y2;
-  for (std::size_t k = 0; k < r.modes.size(); ++k) {
-    x1.push_back(static_cast<double>(k) - 0.18);
-    y1.push_back(r.modes[k].mode_rul_gmm);
-    x2.push_back(static_cast<double>(k) + 0.18);
-    y2.push_back(r.modes[k].mode_rul_mahalanobis);
+  static const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"};
+  const auto bars = static_cast<double>(r.indicators.size());
+  const double width = 0.7 / bars;
+  for (std::size_t i = 0; i < r.indicators.size(); ++i) {
+    std::vector<double> x, y;
+    for (std::size_t k = 0; k < r.modes.size(); ++k) {
+      x.push_back(static_cast<double>(k) + (static_cast<double>(i) - (bars - 1) / 2) * width);
+      y.push_back(r.modes[k].indicators[i].mode_rul);
+    }
+    f.series.push_back({r.indicators[i].label, x, y, std::string("boxes lc rgb '") + colors[i % 4] + "'"});
   }
-  f.series.push_back({"GMM-NLL", x1, y1, "boxes lc rgb '#1f77b4'"});
-  f.series.push_back({"Mahalanobis D^2", x2, y2, "boxes lc rgb '#ff7f0e'"});
-  f.extra = mode_tics(r) + "\nset boxwidth 0.35\nset yrange [0:1.05]";
+  f.extra = mode_tics(r) + "\nset boxwidth " + fixed(width, 3) + "\nset yrange [0:1.05]";
   return {f};
 }
 
@@ -271,7 +222,7 @@ std::vector<plot::Panel> fig8(const Results& r) {
   f.ylabel = "Normalized-RUL";
   std::vector<double> xt, yt, xp, yp, xs, ys;
   double offset = 0;
-  const double dt_window = window_hop_seconds(r);
+  const double dt_window = pipeline::window_hop_seconds(r);
   std::string tics = "set xtics (";
   for (std::size_t k = 0; k < r.modes.size(); ++k) {
     const auto& m = r.modes[k];
@@ -330,7 +281,7 @@ std::vector<plot::Panel> fig_bic(const Results& r) {
 std::vector<plot::Panel> fig_frames(const Results& r) {
   std::vector<plot::Panel> panels;
   const ModeResult* chosen[2] = {&r.modes.front(), &severe_mode(r)};
-  const double dt = window_hop_seconds(r);
+  const double dt = pipeline::window_hop_seconds(r);
   for (const ModeResult* m : chosen) {
     plot::Heatmap h;
     h.title = "CWT frames, mean of log(1 + |W|) per window, " + m->name;
@@ -347,221 +298,24 @@ std::vector<plot::Panel> fig_frames(const Results& r) {
 
 }  // namespace
 
-std::vector<ClaimCheck> check_claims(const Results& r) {
-  std::vector<ClaimCheck> out;
-  // 1. HI increases with degradation.
-  {
-    double healthy_max = -INFINITY;
-    std::vector<double> medians;
-    for (const auto& m : r.modes) {
-      medians.push_back(m.median_hi_gmm);
-      if (m.healthy) healthy_max = std::max(healthy_max, m.median_hi_gmm);
-    }
-    int above = 0, degraded = 0;
-    for (const auto& m : r.modes)
-      if (!m.healthy) {
-        ++degraded;
-        above += m.median_hi_gmm > healthy_max ? 1 : 0;
-      }
-    const double rho = spearman_with_index(medians);
-    ClaimCheck c;
-    c.claim = "The GMM-NLL health indicator increases with degradation across the modes (Fig. 6).";
-    c.measured = std::to_string(above) + " of " + std::to_string(degraded) +
-                 " degraded modes have a median HI above every healthy mode's; Spearman rank correlation of the mode "
-                 "medians with the mode order = " +
-                 fixed(rho, 3) + "; mode-median monotonicity = " + fixed(r.quality_gmm.median_monotonicity, 3) + ".";
-    c.reproduced = degraded > 0 && above == degraded && rho > 0.7;
-    if (!c.reproduced)
-      c.reason = "the ordering is not strict: the table's modes are not ordered by one severity parameter (M5 has a "
-                 "smaller bearing torque than M4, for example), and modes whose parameters differ little from the "
-                 "healthy ones are not separated by the noise level of the reference scenario.";
-    else if (r.quality_gmm.median_monotonicity < 1)
-      c.reason = "the trend is not strictly monotone from mode to mode: the modes are ordered by the paper's table, "
-                 "not by a single severity parameter.";
-    out.push_back(c);
-  }
-  // 2. Mahalanobis is unreliable under multi-modality.
-  {
-    const auto& best = r.selection.candidates[r.selection.best];
-    const double nominal = 1 - r.config.features.mahalanobis_level;
-    ClaimCheck c;
-    c.claim = "Healthy data are multi-modal under trapezoidal operation, so a single-Gaussian Mahalanobis indicator is "
-              "unreliable (Fig. 4-5).";
-    c.measured = "BIC prefers K = " + std::to_string(best.n_components) +
-                 " components for the healthy windows; the " + fixed(100 * r.config.features.mahalanobis_level, 0) +
-                 " % chi-square threshold flags " + percent(r.mahalanobis_false_alarm) +
-                 " of held-out healthy windows (nominal " + percent(nominal) + ", in-sample " +
-                 percent(r.mahalanobis_false_alarm_in_sample) + "); worst-mode AUC against healthy: GMM-NLL " +
-                 fixed(r.quality_gmm.min_auc, 3) + ", Mahalanobis " + fixed(r.quality_mahalanobis.min_auc, 3) +
-                 "; mode-median monotonicity: GMM-NLL " + fixed(r.quality_gmm.median_monotonicity, 3) +
-                 ", Mahalanobis " + fixed(r.quality_mahalanobis.median_monotonicity, 3) + ".";
-    const bool multimodal = best.n_components >= 2;
-    const bool fa_off = r.mahalanobis_false_alarm >= 2 * nominal;
-    const bool worse = r.quality_mahalanobis.min_auc < r.quality_gmm.min_auc ||
-                       r.quality_mahalanobis.median_monotonicity < r.quality_gmm.median_monotonicity;
-    c.reproduced = multimodal && (fa_off || worse);
-    if (!multimodal) c.reason = "BIC finds a single cluster in the healthy windows of this run.";
-    else if (!c.reproduced)
-      c.reason = "the healthy set is multi-modal, but on these data the Mahalanobis indicator is not measurably worse.";
-    else if (!fa_off)
-      c.reason = "the false-alarm rate stays near nominal; the unreliability shows in the separation/ordering metrics.";
-    out.push_back(c);
-  }
-  // 3. The most severe mode's predicted life is near 40 % of nominal.
-  {
-    const auto& m = severe_mode(r);
-    ClaimCheck c;
-    c.claim = "Under the most severe condition the predicted remaining life drops to about 40 % of nominal (Sec. 6).";
-    if (!r.lstm_trained) {
-      c.measured = "the LSTM stage was disabled in this configuration.";
-      c.reason = "not run";
-    } else {
-      const double target = health::median(m.sequence_target);
-      c.measured = "median predicted Normalized-RUL of " + m.name + " = " + fixed(m.median_prediction, 3) +
-                   " (test part " + fixed(m.median_test_prediction, 3) + "); its §5 mode-level value is " +
-                   fixed(m.mode_rul_gmm, 3) + " and its median sequence target " + fixed(target, 3) + ".";
-      c.reproduced = std::abs(m.median_prediction - 0.4) <= 0.1;
-      if (!c.reproduced)
-        c.reason = "the LSTM follows its target, the per-window Normalized-RUL of §5; with the reference scenario's "
-                   "noise level and the 7-sigma failure reference that target is " +
-                   fixed(target, 3) + " for " + m.name +
-                   ", so the prediction lands there rather than at the paper's 0.4 (the paper does not publish the "
-                   "noise, spring-damper and disturbance-frequency values that fix this level).";
-    }
-    out.push_back(c);
-  }
-  return out;
-}
-
 std::vector<std::string> write_report(const Results& r, const fs::path& out_dir) {
   fs::create_directories(out_dir);
   Writer w{out_dir, {}, {}, {}};
-  const double fs_hz = sample_rate(r);
-  const double dt_window = window_hop_seconds(r);
+  const double fs_hz = pipeline::sample_rate(r);
 
   // ---- artifacts ---------------------------------------------------------------------------
   w.json("config.json", pipeline::config_to_json(r.config));
-  {
-    io::Table s;
-    std::vector<std::string> mode;
-    Index n = 0;
-    for (const auto& m : r.modes) n += m.alpha.size();
-    Vector t(n), a(n);
-    Index at = 0;
-    for (const auto& m : r.modes) {
-      mode.insert(mode.end(), static_cast<std::size_t>(m.alpha.size()), m.name);
-      t.segment(at, m.t.size()) = m.t;
-      a.segment(at, m.alpha.size()) = m.alpha;
-      at += m.alpha.size();
-    }
-    s.add_column("mode", mode);
-    s.add_column("t", t);
-    s.add_column("alpha", a);
-    w.csv("signals.csv", s);
-  }
-  {
-    io::Table f;
-    std::vector<std::string> mode;
-    Index n = 0;
-    for (const auto& m : r.modes) n += m.features.rows();
-    const auto d = static_cast<Index>(r.feature_names.size());
-    Matrix values(n, d);
-    Vector start(n), hi(n), d2(n), rul(n), rul_m(n);
-    Index at = 0;
-    for (const auto& m : r.modes) {
-      const Index k = m.features.rows();
-      mode.insert(mode.end(), static_cast<std::size_t>(k), m.name);
-      values.middleRows(at, k) = m.features.values;
-      for (Index i = 0; i < k; ++i) start[at + i] = m.t[m.features.starts[static_cast<std::size_t>(i)]];
-      hi.segment(at, k) = m.hi_gmm;
-      d2.segment(at, k) = m.hi_mahalanobis;
-      rul.segment(at, k) = m.rul_gmm;
-      rul_m.segment(at, k) = m.rul_mahalanobis;
-      at += k;
-    }
-    f.add_column("mode", mode);
-    f.add_column("t_start", start);
-    f.add_columns(r.feature_names, values);
-    f.add_column("hi_gmm", hi);
-    f.add_column("hi_mahalanobis", d2);
-    f.add_column("rul_gmm", rul);
-    f.add_column("rul_mahalanobis", rul_m);
-    w.csv("features.csv", f);
-  }
-  w.csv("mode_table.csv", mode_table_csv(r));
-  {
-    io::Table b;
-    std::vector<std::string> type;
-    const auto n = static_cast<Index>(r.selection.candidates.size());
-    Vector k(n), bic(n), aic(n), lb(n);
-    for (Index i = 0; i < n; ++i) {
-      const auto& c = r.selection.candidates[static_cast<std::size_t>(i)];
-      type.emplace_back(gmm::to_string(c.covariance_type));
-      k[i] = static_cast<double>(c.n_components);
-      bic[i] = c.ok ? c.bic : std::nan("");
-      aic[i] = c.ok ? c.aic : std::nan("");
-      lb[i] = c.ok ? c.lower_bound : std::nan("");
-    }
-    b.add_column("covariance_type", type);
-    b.add_column("components", k);
-    b.add_column("bic", bic);
-    b.add_column("aic", aic);
-    b.add_column("mean_log_likelihood", lb);
-    w.csv("bic.csv", b);
-  }
-  w.json("gmm_indicator.json", r.gmm_indicator);
-  w.json("mahalanobis_indicator.json", r.mahalanobis_indicator);
+  w.csv("signals.csv", pipeline::signals_table(r));
+  w.csv("features.csv", pipeline::features_table(r));
+  w.csv("mode_table.csv", pipeline::mode_table(r));
+  w.csv("bic.csv", pipeline::bic_table(r));
+  for (const auto& file : pipeline::model_files(r)) w.json(file.name, file.document);
   if (r.lstm_trained) {
-    w.json("lstm_weights.json", r.lstm_weights);
-    io::Table p;
-    std::vector<std::string> mode, split;
-    Index n = 0;
-    for (const auto& m : r.modes) n += m.sequence_target.size();
-    Vector t0(n), target(n), pred(n);
-    Index at = 0;
-    static const char* names[] = {"train", "validation", "test"};
-    for (const auto& m : r.modes) {
-      for (Index i = 0; i < m.sequence_target.size(); ++i, ++at) {
-        mode.push_back(m.name);
-        split.emplace_back(names[m.sequence_split[static_cast<std::size_t>(i)]]);
-        t0[at] = m.t[0] + m.sequence_start[i] * dt_window;
-        target[at] = m.sequence_target[i];
-        pred[at] = m.sequence_prediction[i];
-      }
-    }
-    p.add_column("mode", mode);
-    p.add_column("t_start", t0);
-    p.add_column("split", split);
-    p.add_column("target", target);
-    p.add_column("prediction", pred);
-    w.csv("predictions.csv", p);
-    io::Table h;
-    const auto e = static_cast<Index>(r.history.size());
-    Vector ep(e), tr(e), va(e), gn(e);
-    for (Index i = 0; i < e; ++i) {
-      const auto& rep = r.history[static_cast<std::size_t>(i)];
-      ep[i] = static_cast<double>(rep.epoch);
-      tr[i] = rep.train_loss;
-      va[i] = rep.validation_loss;
-      gn[i] = rep.gradient_norm;
-    }
-    h.add_column("epoch", ep);
-    h.add_column("train_loss", tr);
-    h.add_column("validation_loss", va);
-    h.add_column("gradient_norm", gn);
-    w.csv("training_history.csv", h);
+    w.csv("predictions.csv", pipeline::predictions_table(r));
+    w.csv("training_history.csv", pipeline::history_table(r));
   }
+  w.json("timings.json", pipeline::timings_json(r));
   const auto& best = r.selection.candidates[r.selection.best];
-  w.json("timings.json", {{"simulate", r.times.simulate},
-                          {"features", r.times.features},
-                          {"gmm_health", r.times.gmm_health},
-                          {"cwt", r.times.cwt},
-                          {"lstm", r.times.lstm},
-                          {"total", r.times.total},
-                          {"gmm_components", best.n_components},
-                          {"lstm_epochs", r.history.size()},
-                          {"test_rmse", r.test_rmse},
-                          {"test_mae", r.test_mae}});
 
   // ---- report ------------------------------------------------------------------------------
   Markdown md;
@@ -575,7 +329,7 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
   md.line();
   {
     std::vector<std::vector<std::string>> rows;
-    for (const auto& c : check_claims(r))
+    for (const auto& c : pipeline::check_claims(r))
       rows.push_back({c.claim, c.measured, c.reproduced ? "**reproduced**" : "**not reproduced**", c.reason});
     md.table({"paper", "measured here", "verdict", "reason / caveat"}, rows);
   }
@@ -659,14 +413,16 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
   }
   md.line(w.figure("fig_bic.png", fig_bic(r), "BIC curve of the healthy-set GMM", 320));
   md.line();
-  md.line("References (Eq. 6): GMM-NLL HI_H = " + fixed(r.reference_gmm.hi_h, 4) + ", sigma_H = " +
-          fixed(r.reference_gmm.sigma_h, 4) + ", HI_F = HI_H + " + fixed(r.reference_gmm.k, 1) + " sigma_H = " +
-          fixed(r.reference_gmm.hi_f, 4) + "; Mahalanobis HI_H = " + fixed(r.reference_mahalanobis.hi_h, 4) +
-          ", HI_F = " + fixed(r.reference_mahalanobis.hi_f, 4) + ".");
+  {
+    std::string refs;
+    for (const auto& fit : r.indicators)
+      refs += (refs.empty() ? "" : "; ") + fit.label + " HI_H = " + fixed(fit.reference.hi_h, 4) + ", sigma_H = " +
+              fixed(fit.reference.sigma_h, 4) + ", HI_F = HI_H + " + fixed(fit.reference.k, 1) +
+              " sigma_H = " + fixed(fit.reference.hi_f, 4);
+    md.line("References (Eq. 6): " + refs + ".");
+  }
   md.line();
-  md.table({"mode", "healthy", "windows", "median HI (Eq. 4)", "Normalized-RUL (Eq. 5)", "median D^2",
-            "Normalized-RUL (Mahalanobis)", "D^2 above threshold"},
-           mode_rows(r));
+  md.table(mode_header(r), mode_rows(r));
   md.line(w.figure("fig6_hi.png", fig6(r), "Fig. 6 — GMM-NLL health indicator per window and mode"));
   md.line();
   md.line(w.figure("fig7_rul.png", fig7(r), "Fig. 7 — Normalized-RUL per mode", 360));
@@ -675,18 +431,20 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
           "against the healthy windows):");
   md.line();
   {
-    auto row = [](const std::string& name, const health::QualityMetrics& q) {
-      return std::vector<std::string>{name,
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& fit : r.indicators) {
+      const auto& q = fit.quality;
+      rows.push_back({fit.label,
                                       fixed(q.monotonicity, 3),
                                       fixed(q.trendability, 3),
                                       fixed(q.prognosability, 3),
                                       fixed(q.median_monotonicity, 3),
                                       fixed(q.mean_auc, 3),
-                                      fixed(q.min_auc, 3)};
-    };
+                                      fixed(q.min_auc, 3)});
+    }
     md.table({"indicator", "monotonicity", "trendability", "prognosability", "mode-median monotonicity", "mean AUC",
               "min AUC"},
-             {row("GMM-NLL", r.quality_gmm), row("Mahalanobis D^2", r.quality_mahalanobis)});
+             rows);
   }
 
   md.line("## §6 CWT-LSTM Normalized-RUL regression");
@@ -714,7 +472,7 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
     md.line();
     std::vector<std::vector<std::string>> rows;
     for (const auto& m : r.modes)
-      rows.push_back({m.name, fixed(m.mode_rul_gmm, 3), fixed(health::median(m.sequence_target), 3),
+      rows.push_back({m.name, fixed(m.indicators[Results::primary].mode_rul, 3), fixed(health::median(m.sequence_target), 3),
                       fixed(m.median_prediction, 3), fixed(m.median_test_prediction, 3)});
     md.table({"mode", "§5 Normalized-RUL (mode median)", "median sequence target", "median prediction (all)",
               "median prediction (test)"},

@@ -11,17 +11,6 @@
 
 namespace phm::cli {
 
-/// One of the paper's claims set against what this run measured.
-struct ClaimCheck {
-  std::string claim;     ///< the paper's words, paraphrased
-  std::string measured;  ///< what this run found, with numbers
-  bool reproduced = false;
-  std::string reason;    ///< why not (or the caveat), when useful
-};
-
-/// The paper's three qualitative claims, checked on `results`.
-[[nodiscard]] std::vector<ClaimCheck> check_claims(const pipeline::Results& results);
-
 /// Write everything into `out_dir` (created if needed). Figures are skipped, and the report
 /// says so, when gnuplot is missing. Returns the files written (relative to out_dir).
 std::vector<std::string> write_report(const pipeline::Results& results, const std::filesystem::path& out_dir);

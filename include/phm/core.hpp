@@ -3,7 +3,9 @@
 #define PHM_CORE_HPP
 
 #include <phm/core/error.hpp>
+#include <phm/core/label_runs.hpp>
 #include <phm/core/random.hpp>
+#include <phm/core/statistics.hpp>
 #include <phm/core/types.hpp>
 #include <phm/core/version.hpp>
 

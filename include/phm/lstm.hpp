@@ -11,6 +11,7 @@
 
 #include <phm/lstm/adam.hpp>
 #include <phm/lstm/model.hpp>
+#include <phm/lstm/sequence_csv.hpp>
 #include <phm/lstm/sequence_set.hpp>
 #include <phm/lstm/state_dict.hpp>
 #include <phm/lstm/trainer.hpp>

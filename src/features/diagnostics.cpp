@@ -42,33 +42,6 @@ double false_alarm_rate(const MahalanobisModel& model, const Eigen::Ref<const Ma
   return exceedance_rate(model.squared_distance(healthy), model.threshold(level));
 }
 
-double rank_auc(const Eigen::Ref<const Vector>& positives, const Eigen::Ref<const Vector>& negatives) {
-  constexpr const char* where = "phm::features::rank_auc";
-  PHM_CHECK(positives.size() > 0 && negatives.size() > 0, where, "both sets must be non-empty, got ",
-            positives.size(), " positives and ", negatives.size(), " negatives");
-  check_no_nan(positives, where, "positives");
-  check_no_nan(negatives, where, "negatives");
-  // Sort all values once; the sum of the (mid-)ranks of the positives gives U.
-  std::vector<std::pair<double, bool>> all;
-  all.reserve(static_cast<std::size_t>(positives.size() + negatives.size()));
-  for (const double p : positives) all.emplace_back(p, true);
-  for (const double n : negatives) all.emplace_back(n, false);
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  double rank_sum = 0.0;
-  std::size_t i = 0;
-  while (i < all.size()) {
-    std::size_t j = i;
-    while (j < all.size() && all[j].first == all[i].first) ++j;
-    const double mid_rank = 0.5 * static_cast<double>(i + 1 + j);  // ranks i+1 .. j
-    for (std::size_t k = i; k < j; ++k)
-      if (all[k].second) rank_sum += mid_rank;
-    i = j;
-  }
-  const auto np = static_cast<double>(positives.size());
-  const auto nn = static_cast<double>(negatives.size());
-  return (rank_sum - np * (np + 1.0) / 2.0) / (np * nn);
-}
-
 GaussianFitCheck gaussian_fit_check(const MahalanobisModel& model, const Eigen::Ref<const Matrix>& healthy, double level) {
   PHM_CHECK(healthy.rows() > 0, "phm::features::gaussian_fit_check", "healthy has no rows");
   const Vector d2 = model.squared_distance(healthy);

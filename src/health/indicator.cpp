@@ -68,8 +68,8 @@ GmmNllIndicator GmmNllIndicator::fit(const Eigen::Ref<const Matrix>& X_healthy, 
   return out;
 }
 
-Vector GmmNllIndicator::evaluate(const Eigen::Ref<const Matrix>& X) const {
-  return -model_.score_samples(prepare(X, "phm::health::GmmNllIndicator::evaluate"));
+Vector GmmNllIndicator::evaluate(const Eigen::Ref<const Matrix>& X, unsigned threads) const {
+  return -model_.score_samples(prepare(X, "phm::health::GmmNllIndicator::evaluate"), threads);
 }
 
 nlohmann::json GmmNllIndicator::to_json() const {
@@ -79,6 +79,9 @@ nlohmann::json GmmNllIndicator::to_json() const {
 
 GmmNllIndicator GmmNllIndicator::from_json(const nlohmann::json& doc) {
   constexpr const char* where = "phm::health::GmmNllIndicator::from_json";
+  PHM_CHECK(doc.is_object(), where, "expected a JSON object");
+  if (!doc.contains("format") || doc["format"] == "phm.gmm")  // a bare mixture (older `phm gmm fit`, scikit-learn)
+    return GmmNllIndicator(gmm::GaussianMixture::from_json(doc), scaler_from(doc));
   (void)io::check_format(doc, "phm.health.gmm_nll", 1, where);
   PHM_CHECK(doc.contains("gmm"), where, "missing \"gmm\"");
   return GmmNllIndicator(gmm::GaussianMixture::from_json(doc["gmm"]), scaler_from(doc));
@@ -161,11 +164,11 @@ std::unique_ptr<HealthIndicator> indicator_from_json(const nlohmann::json& doc) 
   PHM_CHECK(doc.is_object() && doc.contains("format") && doc["format"].is_string(), where,
             "expected an object with a \"format\" string");
   const std::string format = doc["format"].get<std::string>();
-  if (format == "phm.health.gmm_nll") return std::make_unique<GmmNllIndicator>(GmmNllIndicator::from_json(doc));
+  if (format == "phm.health.gmm_nll" || format == "phm.gmm") return std::make_unique<GmmNllIndicator>(GmmNllIndicator::from_json(doc));
   if (format == "phm.health.mahalanobis")
     return std::make_unique<MahalanobisIndicator>(MahalanobisIndicator::from_json(doc));
   phm::detail::raise<invalid_argument>(where, ": unknown format \"", format,
-                                       "\" (expected phm.health.gmm_nll or phm.health.mahalanobis)");
+                                       "\" (expected phm.health.gmm_nll, phm.gmm or phm.health.mahalanobis)");
 }
 
 }  // namespace phm::health

@@ -68,32 +68,6 @@ double prognosability(const std::vector<Vector>& sequences) {
   return std::exp(-sd / mr);
 }
 
-double auc(const Eigen::Ref<const Vector>& negatives, const Eigen::Ref<const Vector>& positives) {
-  constexpr const char* where = "phm::health::auc";
-  PHM_CHECK(negatives.size() > 0 && positives.size() > 0, where, "both groups must be non-empty (got ",
-            negatives.size(), " and ", positives.size(), ")");
-  check_all_finite(negatives, where, "negatives");
-  check_all_finite(positives, where, "positives");
-  // Mann–Whitney U from mid-ranks of the pooled sample: O((n + m) log(n + m)), ties count ½.
-  const Index n = negatives.size(), m = positives.size();
-  std::vector<std::pair<double, bool>> all;
-  all.reserve(static_cast<std::size_t>(n + m));
-  for (Index i = 0; i < n; ++i) all.emplace_back(negatives[i], false);
-  for (Index i = 0; i < m; ++i) all.emplace_back(positives[i], true);
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  double rank_sum = 0.0;
-  for (std::size_t i = 0; i < all.size();) {
-    std::size_t j = i;
-    while (j < all.size() && all[j].first == all[i].first) ++j;
-    const double mid = 0.5 * static_cast<double>(i + 1 + j);  // ranks i+1 .. j
-    for (std::size_t t = i; t < j; ++t)
-      if (all[t].second) rank_sum += mid;
-    i = j;
-  }
-  const double u = rank_sum - 0.5 * static_cast<double>(m) * static_cast<double>(m + 1);
-  return u / (static_cast<double>(n) * static_cast<double>(m));
-}
-
 QualityMetrics quality_metrics(const Eigen::Ref<const Vector>& hi, const std::vector<int>& modes,
                                const std::vector<int>& order, const std::vector<int>& healthy_modes) {
   constexpr const char* where = "phm::health::quality_metrics";
@@ -124,7 +98,7 @@ QualityMetrics quality_metrics(const Eigen::Ref<const Vector>& hi, const std::ve
   int count = 0;
   for (int m : order) {
     if (std::find(healthy_modes.begin(), healthy_modes.end(), m) != healthy_modes.end()) continue;
-    const double a = auc(healthy, select_modes(hi, modes, {m}));
+    const double a = rank_auc(select_modes(hi, modes, {m}), healthy);
     sum += a;
     mn = std::min(mn, a);
     ++count;

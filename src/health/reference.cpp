@@ -98,7 +98,7 @@ std::vector<ModeSummary> mode_table(const Eigen::Ref<const Vector>& hi, const st
     s.normalized_rul = reference.normalized_rul(med);
     s.median_window_rul = median(reference.normalized_rul(v));
     s.beyond_failure = static_cast<double>((v.array() >= reference.hi_f).count()) / static_cast<double>(v.size());
-    s.auc = auc(healthy, v);
+    s.auc = rank_auc(v, healthy);
     out.push_back(s);
   }
   return out;

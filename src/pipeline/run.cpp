@@ -1,6 +1,6 @@
 // phm::pipeline::run — the stages of the paper, in order (docs/reproduce.md).
 #include <phm/io.hpp>
-#include <phm/pipeline.hpp>
+#include <phm/pipeline/run.hpp>
 #include <phm/prognostics.hpp>
 
 #include <algorithm>
@@ -50,23 +50,15 @@ void load_input(const SignalInput& in, std::vector<ModeResult>& modes) {
     PHM_CHECK(std::find(labels.begin(), labels.end(), h) != labels.end(), "input.healthy_labels",
               "label '", h, "' does not occur in column '", in.label_column, "' of '", in.csv, "'");
   const auto skip = static_cast<Index>(std::llround(in.skip_seconds * in.sample_rate));
-  std::map<std::string, int> seen;
-  Index begin = 0;
-  const auto n = signal.size();
-  for (Index i = 1; i <= n; ++i) {
-    if (i < n && labels[static_cast<std::size_t>(i)] == labels[static_cast<std::size_t>(begin)]) continue;
-    const std::string& label = labels[static_cast<std::size_t>(begin)];
-    const int occurrence = ++seen[label];
-    const Index first = begin + skip;
-    if (first < i) {
-      ModeResult m;
-      m.name = occurrence == 1 ? label : label + " (" + std::to_string(occurrence) + ")";
-      m.healthy = healthy.count(label) > 0;
-      m.alpha = signal.segment(first, i - first);
-      m.t = Vector::LinSpaced(i - first, static_cast<double>(first), static_cast<double>(i - 1)) / in.sample_rate;
-      modes.push_back(std::move(m));
-    }
-    begin = i;
+  for (const auto& run : label_runs(labels)) {
+    const Index first = run.begin + skip;
+    if (first >= run.end) continue;
+    ModeResult m;
+    m.name = run.name();
+    m.healthy = healthy.count(run.label) > 0;
+    m.alpha = signal.segment(first, run.end - first);
+    m.t = Vector::LinSpaced(run.end - first, static_cast<double>(first), static_cast<double>(run.end - 1)) / in.sample_rate;
+    modes.push_back(std::move(m));
   }
 }
 
@@ -155,11 +147,36 @@ void features_stage(const Config& config, double fs, Results& res) {
     m.pca_scores = res.pca.transform(z_modes[k]).leftCols(pcs);
     // The baseline of §4 as a health indicator: peak_to_peak = max − min makes the paper's eight
     // features exactly collinear, so the Gaussian is the regularised one of features/mahalanobis.hpp.
-    m.hi_mahalanobis = res.mahalanobis.squared_distance(z_modes[k]);
-    m.mahalanobis_exceedance = features::exceedance_rate(m.hi_mahalanobis, res.mahalanobis_threshold);
+    m.mahalanobis_exceedance =
+        features::exceedance_rate(res.mahalanobis.squared_distance(z_modes[k]), res.mahalanobis_threshold);
   }
   const Matrix healthy_scores = stack(res.modes, true, pcs, [](const ModeResult& m) -> const Matrix& { return m.pca_scores; });
   res.pca_gaussian = features::MahalanobisModel::fit(healthy_scores);
+}
+
+/// Indicator `i` on every mode: HI per window, reference from the healthy windows (Eq. 6),
+/// Normalized-RUL per window and of the mode median (Eqs. 4-5), quality metrics across the modes.
+void score_indicator(const Config& config, Results& res, std::size_t i) {
+  auto& fit = res.indicators[i];
+  for (auto& m : res.modes) {
+    m.indicators.resize(i + 1);
+    m.indicators[i].hi = fit.model->evaluate(m.features.values);
+  }
+  const auto hi_of = [i](const ModeResult& m) -> const Vector& { return m.indicators[i].hi; };
+  fit.reference = health::HealthReference::from_healthy(concat(res.modes, true, hi_of), config.health.k_sigma);
+  std::vector<int> labels, order, healthy_modes;
+  for (std::size_t k = 0; k < res.modes.size(); ++k) {
+    auto& m = res.modes[k];
+    auto& track = m.indicators[i];
+    track.rul = fit.reference.normalized_rul(track.hi);
+    track.median_hi = health::median(track.hi);
+    track.mode_rul = fit.reference.normalized_rul(track.median_hi);
+    labels.insert(labels.end(), static_cast<std::size_t>(track.hi.size()), static_cast<int>(k));
+    order.push_back(static_cast<int>(k));
+    if (m.healthy) healthy_modes.push_back(static_cast<int>(k));
+  }
+  if (res.modes.size() >= 2 && healthy_modes.size() < res.modes.size())
+    fit.quality = health::quality_metrics(concat(res.modes, false, hi_of), labels, order, healthy_modes);
 }
 
 /// §5: GMM-NLL (K by BIC) and Mahalanobis indicators, references (Eq. 6), Normalized-RUL (Eq. 5).
@@ -171,38 +188,15 @@ void health_stage(const Config& config, Results& res) {
   gopt.n_components = 0;
   gopt.select = config.health.gmm;
   gopt.select.fit.threads = config.threads;
-  const auto gmm_hi = health::GmmNllIndicator::fit(healthy, gopt);
-  res.selection = *gmm_hi.selection();
-  res.gmm = gmm_hi.model();
-  res.gmm_indicator = gmm_hi.to_json();
-  res.mahalanobis_indicator = {{"format", "phm.pipeline.mahalanobis"}, {"version", 1},
-                               {"standardizer", res.scaler.to_json()}, {"model", res.mahalanobis.to_json()}};
-  for (auto& m : res.modes) {
-    m.hi_gmm = gmm_hi.evaluate(m.features.values);
-  }
-  const Vector hh_gmm = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_gmm; });
-  const Vector hh_maha = concat(res.modes, true, [](const ModeResult& m) -> const Vector& { return m.hi_mahalanobis; });
-  res.reference_gmm = health::HealthReference::from_healthy(hh_gmm, config.health.k_sigma);
-  res.reference_mahalanobis = health::HealthReference::from_healthy(hh_maha, config.health.k_sigma);
-  std::vector<int> labels, order, healthy_modes;
-  for (std::size_t k = 0; k < res.modes.size(); ++k) {
-    auto& m = res.modes[k];
-    m.rul_gmm = res.reference_gmm.normalized_rul(m.hi_gmm);
-    m.rul_mahalanobis = res.reference_mahalanobis.normalized_rul(m.hi_mahalanobis);
-    m.median_hi_gmm = health::median(m.hi_gmm);
-    m.median_hi_mahalanobis = health::median(m.hi_mahalanobis);
-    m.mode_rul_gmm = res.reference_gmm.normalized_rul(m.median_hi_gmm);
-    m.mode_rul_mahalanobis = res.reference_mahalanobis.normalized_rul(m.median_hi_mahalanobis);
-    labels.insert(labels.end(), static_cast<std::size_t>(m.hi_gmm.size()), static_cast<int>(k));
-    order.push_back(static_cast<int>(k));
-    if (m.healthy) healthy_modes.push_back(static_cast<int>(k));
-  }
-  const Vector all_gmm = concat(res.modes, false, [](const ModeResult& m) -> const Vector& { return m.hi_gmm; });
-  const Vector all_maha = concat(res.modes, false, [](const ModeResult& m) -> const Vector& { return m.hi_mahalanobis; });
-  if (res.modes.size() >= 2 && healthy_modes.size() < res.modes.size()) {
-    res.quality_gmm = health::quality_metrics(all_gmm, labels, order, healthy_modes);
-    res.quality_mahalanobis = health::quality_metrics(all_maha, labels, order, healthy_modes);
-  }
+  auto gmm_hi = std::make_shared<const health::GmmNllIndicator>(health::GmmNllIndicator::fit(healthy, gopt));
+  res.selection = *gmm_hi->selection();
+  res.gmm = gmm_hi->model();
+  // The §4 Gaussian (fitted on the same standardised healthy windows) as an indicator: the same
+  // mean, covariance and scaler, so that its D² are exactly those of features_stage.
+  auto maha_hi = std::make_shared<const health::MahalanobisIndicator>(res.mahalanobis.mean(),
+                                                                      res.mahalanobis.covariance(), res.scaler);
+  res.indicators = {{gmm_hi, "gmm", "GMM-NLL", {}, {}}, {maha_hi, "mahalanobis", "Mahalanobis D^2", {}, {}}};
+  for (std::size_t i = 0; i < res.indicators.size(); ++i) score_indicator(config, res, i);
 }
 
 /// §6 input side: per-window CWT frames over each mode's whole kept signal.
@@ -244,7 +238,6 @@ void train_and_predict(const Config& config, Results& res, const lstm::SequenceS
   res.training = lstm::train(model, all.subset(split.train), all.subset(split.validation), train_options);
   res.history = res.training.history;
   report(progress, "lstm", res.history.size(), res.history.size());  // stage finished (early stopping ends before max)
-  res.lstm_weights = lstm::to_json(model);
   const Vector predicted = model.predict(all);
   const auto test = all.subset(split.test);
   const Vector test_pred = model.predict(test);
@@ -269,6 +262,7 @@ void train_and_predict(const Config& config, Results& res, const lstm::SequenceS
                             : health::median(Eigen::Map<const Vector>(test_values.data(), static_cast<Index>(test_values.size())));
     first += count;
   }
+  res.lstm = std::move(model);
   res.lstm_trained = true;
 }
 
@@ -278,7 +272,7 @@ void lstm_stage(const Config& config, Results& res, const ProgressCallback& prog
   lstm::SequenceSet all(res.modes.front().frames.cols());
   for (std::size_t k = 0; k < res.modes.size(); ++k) {
     auto& m = res.modes[k];
-    const Vector targets = m.rul_gmm.head(m.frames.rows());
+    const Vector targets = m.indicators[Results::primary].rul.head(m.frames.rows());
     const auto seqs = lstm::make_sequences(m.frames, targets, p.sequences, static_cast<int>(k));
     m.sequence_target = seqs.targets();
     m.sequence_start = Vector::LinSpaced(seqs.size(), 0.0, static_cast<double>((seqs.size() - 1) * p.sequences.stride));
@@ -296,6 +290,12 @@ void lstm_stage(const Config& config, Results& res, const ProgressCallback& prog
 }
 
 }  // namespace
+
+std::size_t Results::indicator_index(std::string_view name) const {
+  for (std::size_t i = 0; i < indicators.size(); ++i)
+    if (indicators[i].tag == name || (indicators[i].model && indicators[i].model->name() == name)) return i;
+  phm::detail::raise<invalid_argument>("phm::pipeline::Results::indicator_index", ": no indicator named '", name, "'");
+}
 
 Results run(const Config& config, const ProgressCallback& progress) {
   const auto start = Clock::now();

@@ -66,6 +66,24 @@ TEST_CASE("GmmNllIndicator: with one component it is the affine map ½D² + ½lo
   CHECK((back->evaluate(Xt).array() == g.evaluate(Xt).array()).all());
 }
 
+TEST_CASE("GmmNllIndicator: reads the older bare phm.gmm file with a top-level standardizer", "[health][unit]") {
+  const Matrix X = matrix(ref()["X"]), Xt = matrix(ref()["Xtest"]);
+  GmmNllOptions o;
+  o.n_components = 2;
+  const GmmNllIndicator g = GmmNllIndicator::fit(X, o);
+  // The layout `phm gmm fit` wrote before the two model files became one.
+  nlohmann::json old = g.model().to_json();
+  old["standardizer"] = g.standardizer()->to_json();
+  old["columns"] = {"a", "b", "c"};
+  REQUIRE(old["format"] == "phm.gmm");
+  const auto back = indicator_from_json(nlohmann::json::parse(old.dump()));
+  CHECK(std::string(back->name()) == "gmm_nll");
+  CHECK((back->evaluate(Xt) - g.evaluate(Xt)).cwiseAbs().maxCoeff() <= 1e-12 * (1 + g.evaluate(Xt).cwiseAbs().maxCoeff()));
+  old.erase("standardizer");  // without a scaler the mixture scores the raw rows
+  const Vector raw = GmmNllIndicator::from_json(old).evaluate(Xt);
+  CHECK((raw + g.model().score_samples(Xt)).cwiseAbs().maxCoeff() <= 1e-12 * (1 + raw.cwiseAbs().maxCoeff()));
+}
+
 TEST_CASE("GmmNllIndicator: BIC selection over K and a bimodal healthy set beats Mahalanobis", "[health][property]") {
   // Healthy data in two clusters; a "degraded" point sits between them, where Mahalanobis is
   // blind (near the overall mean) and the mixture density is low.
@@ -129,7 +147,7 @@ TEST_CASE("Quality metrics: monotonicity, trendability, prognosability equal num
   CHECK(monotonicity(seqs) == Approx(ref()["monotonicity"].get<double>()).epsilon(1e-14));
   CHECK(trendability(seqs) == Approx(ref()["trendability"].get<double>()).epsilon(1e-12));
   CHECK(prognosability(seqs) == Approx(ref()["prognosability"].get<double>()).epsilon(1e-12));
-  CHECK(auc(vec(ref()["auc_negatives"]), vec(ref()["auc_positives"])) ==
+  CHECK(phm::rank_auc(vec(ref()["auc_positives"]), vec(ref()["auc_negatives"])) ==
         Approx(ref()["auc"].get<double>()).epsilon(1e-14));
 }
 
@@ -145,11 +163,11 @@ TEST_CASE("Quality metrics: hand cases and edge cases", "[health][unit]") {
   CHECK(trendability({up}) == 1.0);
   CHECK(prognosability({up, up}) == 1.0);  // identical failure values
   CHECK(prognosability({Vector::Constant(3, 1.0), Vector::Constant(3, 2.0)}) == 0.0);
-  CHECK(auc(up, up.array() + 10.0) == 1.0);
-  CHECK(auc(up, up) == 0.5);
+  CHECK(phm::rank_auc((up.array() + 10.0).matrix(), up) == 1.0);
+  CHECK(phm::rank_auc(up, up) == 0.5);
   CHECK_THROWS_AS(trendability({up, alt.head(3)}), phm::invalid_argument);
   CHECK_THROWS_AS(monotonicity({Vector::Ones(1)}), phm::invalid_argument);
-  CHECK_THROWS_AS(auc(Vector(0), up), phm::invalid_argument);
+  CHECK_THROWS_AS(phm::rank_auc(up, Vector(0)), phm::invalid_argument);
 }
 
 TEST_CASE("quality_metrics: window trajectories along the severity order", "[health][unit]") {

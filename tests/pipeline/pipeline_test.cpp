@@ -20,6 +20,11 @@ const phm::pipeline::Results& small_results() {
   return results;
 }
 
+/// The GMM-NLL track of a mode (the primary indicator, whose Normalized-RUL the LSTM learns).
+const phm::pipeline::IndicatorTrack& gmm(const phm::pipeline::ModeResult& m) {
+  return m.indicators[phm::pipeline::Results::primary];
+}
+
 }  // namespace
 
 TEST_CASE("run: every stage runs on the reduced scenario and keeps the paper's invariants", "[pipeline][integration]") {
@@ -29,27 +34,28 @@ TEST_CASE("run: every stage runs on the reduced scenario and keeps the paper's i
   for (const auto& m : r.modes) {
     // 5 s kept at 1 kHz in windows of 100 samples.
     REQUIRE(m.features.rows() == 50);
-    REQUIRE(m.hi_gmm.size() == 50);
+    REQUIRE(gmm(m).hi.size() == 50);
     REQUIRE(m.frames.rows() == 50);
     REQUIRE(m.frames.cols() == r.frequencies.size());
-    REQUIRE(m.rul_gmm.minCoeff() >= 0.0);
-    REQUIRE(m.rul_gmm.maxCoeff() <= 1.0);
-    REQUIRE(m.mode_rul_gmm >= 0.0);
-    REQUIRE(m.mode_rul_gmm <= 1.0);
+    REQUIRE(gmm(m).rul.minCoeff() >= 0.0);
+    REQUIRE(gmm(m).rul.maxCoeff() <= 1.0);
+    REQUIRE(gmm(m).mode_rul >= 0.0);
+    REQUIRE(gmm(m).mode_rul <= 1.0);
     REQUIRE(m.sequence_prediction.size() == m.sequence_target.size());
     REQUIRE(m.sequence_prediction.minCoeff() >= 0.0);  // sigmoid output
     REQUIRE(m.sequence_prediction.maxCoeff() <= 1.0);
-    if (m.healthy) healthy_max = std::max(healthy_max, m.median_hi_gmm);
+    if (m.healthy) healthy_max = std::max(healthy_max, gmm(m).median_hi);
   }
   // The severe modes (exponentially growing disturbance on a worn bearing) score above every
   // healthy mode, and the most severe one is the least healthy (Fig. 6-7 of the paper).
-  REQUIRE(r.modes[4].median_hi_gmm > healthy_max);
-  REQUIRE(r.modes[5].median_hi_gmm > healthy_max);
-  REQUIRE(r.modes[5].mode_rul_gmm <= r.modes[3].mode_rul_gmm);
+  REQUIRE(gmm(r.modes[4]).median_hi > healthy_max);
+  REQUIRE(gmm(r.modes[5]).median_hi > healthy_max);
+  REQUIRE(gmm(r.modes[5]).mode_rul <= gmm(r.modes[3]).mode_rul);
   // Eq. (6): HI_F = HI_H + 7 sigma_H.
-  REQUIRE(r.reference_gmm.hi_f == Approx(r.reference_gmm.hi_h + 7 * r.reference_gmm.sigma_h).epsilon(1e-12));
+  const auto& reference = r.indicator("gmm").reference;
+  REQUIRE(reference.hi_f == Approx(reference.hi_h + 7 * reference.sigma_h).epsilon(1e-12));
   // Healthy windows sit at Normalized-RUL ~ 1 by construction: their median is HI_H.
-  REQUIRE(r.modes[0].mode_rul_gmm > 0.9);
+  REQUIRE(gmm(r.modes[0]).mode_rul > 0.9);
   REQUIRE(r.lstm_trained);
   REQUIRE(r.test_sequences > 0);
   REQUIRE(r.test_rmse >= r.test_mae);  // RMSE >= MAE always
@@ -65,7 +71,7 @@ TEST_CASE("run: same configuration, same numbers, whatever the thread count", "[
   const auto a = phm::pipeline::run(one), b = phm::pipeline::run(two);
   for (std::size_t k = 0; k < a.modes.size(); ++k) {
     REQUIRE(a.modes[k].alpha == b.modes[k].alpha);
-    REQUIRE(a.modes[k].hi_gmm == b.modes[k].hi_gmm);
+    REQUIRE(gmm(a.modes[k]).hi == gmm(b.modes[k]).hi);
     REQUIRE(a.modes[k].frames == b.modes[k].frames);
   }
 }
@@ -120,11 +126,44 @@ TEST_CASE("run: a user's recorded signal with labelled segments replaces the sim
   REQUIRE(u.modes[0].healthy);
   REQUIRE_FALSE(u.modes[1].healthy);
   REQUIRE(u.modes[0].alpha.size() == 10000 - 500);  // skip_seconds dropped at the segment start
-  REQUIRE(u.modes[1].median_hi_gmm > u.modes[0].median_hi_gmm);
+  REQUIRE(gmm(u.modes[1]).median_hi > gmm(u.modes[0]).median_hi);
 
   config.input->healthy_labels = {"new"};
   REQUIRE_THROWS_WITH(phm::pipeline::run(config), Catch::Contains("label 'new' does not occur"));
   config.input->column = "alpha";
   REQUIRE_THROWS_WITH(phm::pipeline::run(config), Catch::Contains("no column named 'alpha'"));
   std::filesystem::remove(path);
+}
+
+TEST_CASE("model files: every file the report writes reloads and scores the same numbers", "[pipeline][integration]") {
+  const auto& r = small_results();
+  const auto files = phm::pipeline::model_files(r);
+  std::vector<std::string> names;
+  for (const auto& f : files) names.push_back(f.name);
+  REQUIRE(names == std::vector<std::string>{"gmm_indicator.json", "mahalanobis_indicator.json", "lstm_weights.json"});
+  // Through text, as the report folder holds them. Tolerance: the mixture is rebuilt from its
+  // covariances (Cholesky factors recomputed), which may move the last bits of −log p.
+  for (std::size_t i = 0; i < r.indicators.size(); ++i) {
+    const auto doc = nlohmann::json::parse(files[i].document.dump(2));
+    REQUIRE(doc["columns"].get<std::vector<std::string>>() == r.feature_names);
+    const auto reloaded = phm::health::indicator_from_json(doc);
+    REQUIRE(reloaded->name() == r.indicators[i].model->name());
+    for (const auto& m : r.modes) {
+      const phm::Vector hi = reloaded->evaluate(m.features.values);
+      const phm::Vector& expected = m.indicators[i].hi;
+      REQUIRE(hi.size() == expected.size());
+      REQUIRE((hi - expected).cwiseAbs().maxCoeff() <= 1e-10 * (1.0 + expected.cwiseAbs().maxCoeff()));
+    }
+  }
+  // The LSTM (float, as trained): the same predictions on every mode's sequences, up to float
+  // rounding (the run predicted all modes in one batch, here each mode is its own batch).
+  const auto weights = nlohmann::json::parse(files[2].document.dump(2));
+  const auto model = phm::lstm::model_from_json<float>(weights);
+  const auto& config = small_config().prognostics;
+  for (std::size_t k = 0; k < r.modes.size(); ++k) {
+    const auto& m = r.modes[k];
+    const auto seqs = phm::lstm::make_sequences(m.frames, m.indicators[phm::pipeline::Results::primary].rul.head(m.frames.rows()),
+                                                config.sequences, static_cast<int>(k));
+    REQUIRE((model.predict(seqs) - m.sequence_prediction).cwiseAbs().maxCoeff() <= 1e-6);
+  }
 }

@@ -36,6 +36,31 @@ foreach(needle "Paper claims against this run" "Test RMSE" "Normalized-RUL (Eq. 
     message(FATAL_ERROR "report.md lacks '${needle}'")
   endif()
 endforeach()
+# The GMM-NLL model file of the report is the one `phm gmm score` reads: scoring the report's
+# features.csv gives its hi_gmm column, digit for digit.
+execute_process(COMMAND "${PHM}" gmm score --model "${OUT}/gmm_indicator.json" --in "${OUT}/features.csv"
+                        --out "${OUT}_nll.csv" --quiet RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "phm gmm score refused the report's gmm_indicator.json (${rc}): ${err}")
+endif()
+file(STRINGS "${OUT}/features.csv" feature_rows)
+file(STRINGS "${OUT}_nll.csv" nll_rows)
+list(POP_FRONT feature_rows header)
+list(POP_FRONT nll_rows)
+string(REPLACE "," ";" header "${header}")
+list(FIND header hi_gmm column)
+list(LENGTH feature_rows n_features)
+list(LENGTH nll_rows n_nll)
+if(column EQUAL -1 OR NOT n_features EQUAL n_nll)
+  message(FATAL_ERROR "features.csv has no hi_gmm column or ${n_features} rows for ${n_nll} scores")
+endif()
+foreach(row nll IN ZIP_LISTS feature_rows nll_rows)
+  string(REPLACE "," ";" row "${row}")
+  list(GET row ${column} hi)
+  if(NOT hi STREQUAL nll)
+    message(FATAL_ERROR "phm gmm score with the report's model gives ${nll}, the report's hi_gmm is ${hi}")
+  endif()
+endforeach()
 # A bad configuration: one line on stderr, non-zero exit, the previous report untouched.
 file(WRITE "${OUT}_bad.json" "{\"format\": \"phm.pipeline\", \"version\": 1, \"lstm\": {\"batch\": 0}}")
 execute_process(COMMAND "${PHM}" reproduce --config "${OUT}_bad.json" --out "${OUT}" --quiet

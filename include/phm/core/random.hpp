@@ -17,7 +17,7 @@
 
 namespace phm {
 
-/// The seed used when a caller does not choose one (SPEC: 42).
+/// The seed used when a caller does not choose one (reference scenario: 42).
 inline constexpr std::uint64_t default_seed = 42;
 
 /// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mixer.

@@ -39,11 +39,11 @@ enum class Padding {
 /// FFTW planner rigour. `measure` times candidate algorithms once at construction.
 enum class PlannerEffort { estimate, measure };
 
-/// Options of the transform; the defaults are SPEC.md's (§6 of the paper leaves them open).
+/// Options of the transform; the defaults are the reference scenario's (§6 of the paper leaves them open).
 struct CwtOptions {
-  double sampling_rate = 1000.0;             ///< f_s [Hz] (SPEC: 1 kHz)
-  Wavelet wavelet = Wavelet::morlet(6.0);    ///< SPEC: analytic Morlet, ω0 = 6
-  Normalization normalization = Normalization::l1;  ///< SPEC: L1
+  double sampling_rate = 1000.0;             ///< f_s [Hz] (reference scenario: 1 kHz)
+  Wavelet wavelet = Wavelet::morlet(6.0);    ///< reference scenario: analytic Morlet, ω0 = 6
+  Normalization normalization = Normalization::l1;  ///< reference scenario: L1
   Padding padding = Padding::reflect;        ///< our choice (MATLAB-like); zero = TC98
   /// Padding on each side, in e-folding times (Wavelet::coi_factor·s) of the largest scale;
   /// ignored for periodic. 4 makes the Morlet kernel fall to e^{-16} ≈ 1e-7 at the far end.
@@ -78,8 +78,8 @@ struct Scalogram {
 
 /// Per-window pooling of log(1 + |W|), what the CWT–LSTM consumes.
 struct FrameOptions {
-  Index window_length = 100;  ///< samples per window (SPEC: 100 = 0.1 s at 1 kHz)
-  Index hop = 100;            ///< samples between window starts (SPEC: 100)
+  Index window_length = 100;  ///< samples per window (reference scenario: 100 = 0.1 s at 1 kHz)
+  Index hop = 100;            ///< samples between window starts (reference scenario: 100)
   /// Multi-rate evaluation (see CwtOptions::multirate_oversampling); false = full resolution.
   bool multirate = true;
 };

@@ -23,13 +23,8 @@ namespace phm::features {
 [[nodiscard]] double false_alarm_rate(const MahalanobisModel& model, const Eigen::Ref<const Matrix>& healthy,
                                       double level = 0.95);
 
-/**
- * @brief Probability that a random `positive` value exceeds a random `negative` one (ties count ½):
- * the area under the ROC curve of a detector thresholding the value (Mann–Whitney U / (n_p n_n)).
- * 0.5 means no separation, 1 perfect separation. O((n_p + n_n) log(n_p + n_n)).
- * @throws phm::invalid_argument if either set is empty or contains NaN.
- */
-[[nodiscard]] double rank_auc(const Eigen::Ref<const Vector>& positives, const Eigen::Ref<const Vector>& negatives);
+/// The Mann–Whitney AUC, P(positive > negative) + ½ P(tie): the one implementation in phm/core/statistics.hpp.
+using phm::rank_auc;
 
 /// How a single-Gaussian model fits the healthy set it should describe.
 struct GaussianFitCheck {

@@ -22,9 +22,9 @@ enum class CovarianceEstimator : std::uint8_t {
 /**
  * @brief Which distribution threshold() takes the quantile of.
  *
- * With μ and the unbiased S estimated from n windows in d dimensions (notes/gmm.md §6; Tracy,
+ * With μ and the unbiased S estimated from n windows in d dimensions (docs/features.md; Tracy,
  * Young & Mason 1992):
- * - `chi_square`: χ²_d — μ, Σ known; the n → ∞ limit of both others (SPEC's choice);
+ * - `chi_square`: χ²_d — μ, Σ known; the n → ∞ limit of both others (the reference scenario's choice);
  * - `hotelling_new`: a new, independent window (Phase II), D²_S ~ d(n+1)(n−1)/(n(n−d)) F(d, n−d);
  * - `hotelling_fitted`: a window that was part of the fit (Phase I), n D²_S/(n−1)² ~ Beta(d/2, (n−d−1)/2).
  * The Hotelling forms are rescaled to the model's estimator (D²_ML = n/(n−1) D²_S) and need n > d + 1.
@@ -34,7 +34,7 @@ enum class ThresholdRule : std::uint8_t { chi_square, hotelling_new, hotelling_f
 /// Settings for MahalanobisModel::fit().
 struct MahalanobisOptions {
   /// λ added to every diagonal entry of the covariance [feature unit²] before the Cholesky
-  /// factorization, as scikit-learn's `reg_covar` (SPEC's 1e-6, chosen for standardized features).
+  /// factorization, as scikit-learn's `reg_covar` (the reference scenario's 1e-6, chosen for standardized features).
   /// If Σ + λI is still not numerically positive definite, λ is raised to
   /// max(10 λ, 1e-12 · trace(Σ)/D) and the factorization retried (up to 30 times); the value finally
   /// used is regularization() and `regularization_raised()` reports whether it changed.
@@ -92,7 +92,7 @@ class MahalanobisModel {
   /// −log N(x; μ, Σ) = ½ D² + ½ log det(2πΣ) per row: what a one-component GMM's HI (Eq. 3) gives.
   [[nodiscard]] Vector negative_log_likelihood(const Eigen::Ref<const Matrix>& X) const;
   /**
-   * @brief D² above which a window is flagged at `level` (SPEC: 0.95, χ²_D: 15.507 for D = 8).
+   * @brief D² above which a window is flagged at `level` (reference scenario: 0.95, χ²_D: 15.507 for D = 8).
    * @throws if level ∉ (0, 1), or a Hotelling rule is asked of a model without a known sample
    *         count (constructed from parameters) or with n <= D + 1.
    */

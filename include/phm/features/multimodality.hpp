@@ -1,5 +1,5 @@
 // phm::features — how many clusters the healthy set has and how far apart they are:
-// the BIC choice of phm::gmm (SPEC: full covariance, K = 1…8, 5 restarts, reg 1e-6, seed 42)
+// the BIC choice of phm::gmm (reference scenario: full covariance, K = 1…8, 5 restarts, reg 1e-6, seed 42)
 // and the separation of the chosen components (paper §4: healthy data under trapezoidal
 // operation are multi-modal).
 #ifndef PHM_FEATURES_MULTIMODALITY_HPP
@@ -28,7 +28,7 @@ struct HealthyClusters {
 };
 
 /**
- * @brief Fit Gaussian mixtures over the grid of `options` (default SPEC's: full covariance,
+ * @brief Fit Gaussian mixtures over the grid of `options` (default the reference scenario's: full covariance,
  * K = 1…8) to the healthy windows, keep the BIC-best, and measure how separated its components are.
  * @param healthy N × D healthy windows, normally standardized
  * @throws as phm::gmm::select() (invalid options, too few rows, no candidate fitted).

@@ -37,7 +37,7 @@ struct PcaOptions {
  * s_k² / Σ_all s_j² (over all min(N, D) singular values, so kept ratios may sum to less than 1).
  * Scores are transform(X) = (X − μ) Vₖ; inverse_transform(Z) = Z Vₖᵀ + μ reconstructs exactly when
  * all components are kept. No whitening. Standardize first (Standardizer) when features have
- * different units, as SPEC does before every model.
+ * different units, as the reference scenario does before every model.
  */
 class Pca {
  public:

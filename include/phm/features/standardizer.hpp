@@ -14,7 +14,7 @@ namespace phm::features {
 
 /**
  * @brief Column-wise standardization z = (x − mean) / scale, fitted on reference data
- *        (SPEC: the healthy training windows) and applied to any data.
+ *        (reference scenario: the healthy training windows) and applied to any data.
  *
  * Statistics are population ones (1/N), computed in two passes so that offset data
  * (values near 1e6 with a small spread) lose no precision — the same convention as

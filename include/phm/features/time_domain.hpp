@@ -15,12 +15,12 @@ namespace phm::features {
 /**
  * @brief Which features extract() computes, in this column order:
  *
- * 1. always, the paper's eight (§4; SPEC order and names):
+ * 1. always, the paper's eight (§4; names and order of docs/reference_scenario.md):
  *    `mean`, `rms`, `std`, `var`, `peak_to_peak`, `max`, `min`, `crest_factor`;
  * 2. if `shape_statistics`: `skewness`, `kurtosis`, `shape_factor`, `impulse_factor`, `clearance_factor`;
  * 3. if `spectral`: `spectral_centroid`, then one `band_power_<lo>_<hi>_hz` per band.
  *
- * Definitions for a window x_1..x_L (population moments, 1/L, as SPEC fixes), μ = mean,
+ * Definitions for a window x_1..x_L (population moments, 1/L, as the reference scenario fixes), μ = mean,
  * m_k = (1/L) Σ (x_i − μ)^k, peak = max |x_i|:
  * - rms = sqrt((1/L) Σ x_i²), std = sqrt(m_2), var = m_2, peak_to_peak = max − min,
  *   crest_factor = peak / rms;
@@ -41,7 +41,7 @@ namespace phm::features {
 struct FeatureSet {
   bool shape_statistics = false;  ///< add skewness, kurtosis, shape, impulse and clearance factors
   bool spectral = false;          ///< add spectral centroid and band powers
-  double sampling_rate = 1000.0;  ///< fs [Hz] for the spectral features (SPEC: 1 kHz)
+  double sampling_rate = 1000.0;  ///< fs [Hz] for the spectral features (reference scenario: 1 kHz)
   /// Band edges [Hz], increasing; band j is [edges[j], edges[j+1]). Our choice (the paper has no
   /// spectral features): octave-like bands over 0–500 Hz, separating the 2.5 Hz trapezoid harmonics,
   /// the 10 Hz eccentricity and the ≈ 40 Hz torsional mode at 1 kHz sampling.
@@ -62,7 +62,7 @@ struct FeatureSet {
   void validate(const char* where) const;
 };
 
-/// Names of the paper's eight features, in SPEC order.
+/// Names of the paper's eight features, in the reference scenario's order.
 [[nodiscard]] const std::vector<std::string>& paper_feature_names();
 
 /// Features of every window of one signal: a table with one row per window.
@@ -89,7 +89,7 @@ struct FeatureMatrix {
  * (a direct DFT done as blocked matrix products, no FFT plan).
  *
  * @param signal  samples of one channel (e.g. the load angular acceleration α [rad/s²])
- * @param options window length, hop, offset, remainder policy (SPEC: 100, 100, 0, drop)
+ * @param options window length, hop, offset, remainder policy (reference scenario: 100, 100, 0, drop)
  * @param set     which features (default: the paper's eight)
  * @throws phm::invalid_argument on an empty or non-finite signal, invalid options, a signal with no
  *         full window, or an invalid feature set.

@@ -14,7 +14,7 @@ namespace phm::features {
 
 /// What to do with the samples after the last full window.
 enum class Remainder : std::uint8_t {
-  drop,     ///< ignore them (default, SPEC): every window has exactly `length` samples
+  drop,     ///< ignore them (default, reference scenario): every window has exactly `length` samples
   keep,     ///< one extra, shorter window over the tail (features of fewer samples)
   reject,   ///< throw phm::invalid_argument if the signal does not tile exactly
 };
@@ -22,7 +22,7 @@ enum class Remainder : std::uint8_t {
 /**
  * @brief Where the windows lie on a signal of n samples.
  *
- * Window k covers samples [offset + k·hop, offset + k·hop + length). Defaults are SPEC's:
+ * Window k covers samples [offset + k·hop, offset + k·hop + length). Defaults are the reference scenario's:
  * 100 samples (0.1 s at 1 kHz), hop 100 (no overlap), aligned to the first sample.
  * A hop smaller than the length gives overlapping windows; a larger one leaves gaps.
  * All quantities are sample counts; use from_seconds() for times.

@@ -40,15 +40,15 @@ enum class FitStatus {
 };
 [[nodiscard]] std::string_view to_string(FitStatus status) noexcept;
 
-/// Settings of fit(). Defaults: SPEC.md (K chosen by the caller, 5 restarts, reg 1e-6, seed 42)
+/// Settings of fit(). Defaults: the reference scenario, docs/reference_scenario.md (K chosen by the caller, 5 restarts, reg 1e-6, seed 42)
 /// and scikit-learn 1.2 for the rest (tol 1e-3 on the mean log-likelihood, max_iter 100, kmeans).
 struct FitOptions {
   Index n_components = 1;                                ///< K >= 1, at most the number of rows
-  CovarianceType covariance_type = CovarianceType::full;  ///< SPEC: full
+  CovarianceType covariance_type = CovarianceType::full;  ///< reference scenario: full
   double tol = 1e-3;        ///< convergence when |Δ per-sample mean log-likelihood| < tol (scikit-learn)
   double reg_covar = 1e-6;  ///< absolute value added to every covariance diagonal (scikit-learn)
   Index max_iter = 100;     ///< EM iterations per restart (0 returns the initialisation)
-  Index n_init = 5;         ///< restarts (SPEC: 5); the run with the largest final lower bound wins
+  Index n_init = 5;         ///< restarts (reference scenario: 5); the run with the largest final lower bound wins
   InitMethod init = InitMethod::kmeans;
   std::uint64_t seed = default_seed;  ///< restart r uses derive_seed(seed, r)
   unsigned threads = 0;               ///< E-step threads (0: hardware); results do not depend on it
@@ -120,7 +120,7 @@ struct FitResult {
 /// Criterion minimised by select().
 enum class Criterion { bic, aic };
 
-/// Settings of select(): a grid over K and covariance types (SPEC: K = 1..8, full).
+/// Settings of select(): a grid over K and covariance types (reference scenario: K = 1..8, full).
 struct SelectOptions {
   Index k_min = 1;
   Index k_max = 8;

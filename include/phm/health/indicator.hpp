@@ -44,7 +44,7 @@ class HealthIndicator {
   std::optional<features::Standardizer> scaler_;
 };
 
-/// Settings of GmmNllIndicator::fit(). Defaults: SPEC.md (standardise, full covariances,
+/// Settings of GmmNllIndicator::fit(). Defaults: the reference scenario, docs/reference_scenario.md (standardise, full covariances,
 /// K chosen by BIC over 1..8, 5 restarts, reg_covar 1e-6, seed 42).
 struct GmmNllOptions {
   bool standardize = true;
@@ -65,9 +65,15 @@ class GmmNllIndicator final : public HealthIndicator {
   [[nodiscard]] static GmmNllIndicator fit(const Eigen::Ref<const Matrix>& X_healthy, const GmmNllOptions& options = {});
 
   [[nodiscard]] std::string_view name() const noexcept override { return "gmm_nll"; }
-  [[nodiscard]] Vector evaluate(const Eigen::Ref<const Matrix>& X) const override;
+  [[nodiscard]] Vector evaluate(const Eigen::Ref<const Matrix>& X) const override { return evaluate(X, 1); }
+  /// evaluate() on `threads` threads (0: all cores); the numbers do not depend on it.
+  [[nodiscard]] Vector evaluate(const Eigen::Ref<const Matrix>& X, unsigned threads) const;
   [[nodiscard]] Index n_features() const noexcept override { return model_.n_features(); }
+  /// {"format": "phm.health.gmm_nll", "version": 1, "standardizer": {...} or null, "gmm": {...}}:
+  /// the one GMM model file of phm, written by `phm gmm fit` and `phm reproduce`.
   [[nodiscard]] nlohmann::json to_json() const override;
+  /// Reads to_json() documents, and also a bare mixture ("phm.gmm", as `phm gmm fit` wrote before
+  /// version 0.2, or a scikit-learn dump without "format") with an optional "standardizer" key.
   [[nodiscard]] static GmmNllIndicator from_json(const nlohmann::json& doc);
 
   [[nodiscard]] const gmm::GaussianMixture& model() const noexcept { return model_; }
@@ -95,7 +101,7 @@ struct MahalanobisOptions {
 
 /**
  * @brief HI(x) = D²(z) = (z − μ)ᵀ Σ⁻¹ (z − μ) for one Gaussian fitted on the healthy windows
- *        (SPEC's Mahalanobis baseline), computed as ‖L⁻¹(z − μ)‖² with Σ = L Lᵀ.
+ *        (the reference scenario's Mahalanobis baseline), computed as ‖L⁻¹(z − μ)‖² with Σ = L Lᵀ.
  */
 class MahalanobisIndicator final : public HealthIndicator {
  public:
@@ -116,7 +122,7 @@ class MahalanobisIndicator final : public HealthIndicator {
   [[nodiscard]] const Matrix& covariance() const noexcept { return model_.covariance(); }
   /// The one-Gaussian model of §4 that computes D² and the χ² threshold.
   [[nodiscard]] const features::MahalanobisModel& model() const noexcept { return model_; }
-  /// χ²(d) quantile: the D² threshold with false-alarm rate 1 − p for known μ, Σ (SPEC: p = 0.95).
+  /// χ²(d) quantile: the D² threshold with false-alarm rate 1 − p for known μ, Σ (reference scenario: p = 0.95).
   [[nodiscard]] double chi2_threshold(double p = 0.95) const;
 
  private:

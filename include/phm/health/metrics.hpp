@@ -30,12 +30,8 @@ namespace phm::health {
  */
 [[nodiscard]] double prognosability(const std::vector<Vector>& sequences);
 
-/**
- * @brief Separability: area under the ROC curve of `positives` (degraded) against `negatives`
- *        (healthy) = P(HI_pos > HI_neg) + ½ P(HI_pos = HI_neg) (Mann–Whitney U / (n_pos·n_neg)).
- *        1: perfectly separated above healthy, 0.5: indistinguishable.
- */
-[[nodiscard]] double auc(const Eigen::Ref<const Vector>& negatives, const Eigen::Ref<const Vector>& positives);
+// Separability (area under the ROC curve of a degraded mode against the healthy windows) is
+// phm::rank_auc(positives, negatives) of phm/core/statistics.hpp, shared with phm::features.
 
 /// The metrics of one indicator, side by side in reports.
 struct QualityMetrics {

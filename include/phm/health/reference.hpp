@@ -24,7 +24,7 @@ struct HealthReference {
   double k = 7;        ///< failure distance in σ_H (paper: 7)
   double hi_f = 0;     ///< failure reference HI_F = HI_H + k·σ_H
 
-  /// References from the healthy windows' HI. `ddof` 0 (numpy's default, SPEC) or 1.
+  /// References from the healthy windows' HI. `ddof` 0 (numpy's default, reference scenario) or 1.
   /// @throws phm::invalid_argument on empty/non-finite input, k <= 0 or σ_H = 0.
   [[nodiscard]] static HealthReference from_healthy(const Eigen::Ref<const Vector>& hi_healthy, double k = 7.0,
                                                     int ddof = 0);
@@ -53,7 +53,7 @@ struct ModeSummary {
   double normalized_rul = 0;  ///< Eq. (5) applied to HI_k
   double median_window_rul = 0;  ///< median of the per-window Normalized-RUL
   double beyond_failure = 0;  ///< fraction of windows with HI >= HI_F
-  double auc = 0;             ///< separability: P(HI_mode > HI_healthy) (AUC), see auc()
+  double auc = 0;             ///< separability: P(HI_mode > HI_healthy) (AUC), see phm::rank_auc()
 };
 
 /// Per-mode table (modes ascending) of the indicator values against `reference`; the AUC of each

@@ -13,7 +13,7 @@ namespace phm::lstm {
 
 /// torch.optim.Adam defaults.
 struct AdamOptions {
-  double learning_rate = 1e-3;  ///< lr (SPEC: 1e-3)
+  double learning_rate = 1e-3;  ///< lr (reference scenario: 1e-3)
   double beta1 = 0.9;
   double beta2 = 0.999;
   double eps = 1e-8;            ///< added after the bias-corrected square root (torch form, not ε-hat)
@@ -22,7 +22,7 @@ struct AdamOptions {
 };
 
 /**
- * @brief Adam exactly as torch 1.13 `_single_tensor_adam` (notes/lstm.md §1.6):
+ * @brief Adam exactly as torch 1.13 `_single_tensor_adam` (Kingma & Ba 2015, Algorithm 1, with ε added after the bias-corrected √v as torch does):
  *   t ← t+1;  g ← g + λθ;  m ← β1 m + (1−β1) g;  v ← β2 v + (1−β2) g²;
  *   θ ← θ − (lr / (1−β1^t)) · m / (√v / √(1−β2^t) + ε)     (amsgrad: v replaced by max of all v).
  * Elementwise, so one flat vector behaves as torch's per-tensor states. Scalars (bias
@@ -98,7 +98,7 @@ class Adam {
 };
 
 /**
- * @brief torch.nn.utils.clip_grad_norm_(parameters, max_norm) with norm_type 2 (notes/lstm.md §1.7):
+ * @brief torch.nn.utils.clip_grad_norm_(parameters, max_norm) with norm_type 2 (Pascanu, Mikolov & Bengio 2013, global norm clipping):
  *        total = ‖(‖g_1‖, …, ‖g_k‖)‖ over the tensors of `info`; every gradient is multiplied by
  *        min(max_norm / (total + 1e-6), 1). Returns the pre-clip total norm.
  *

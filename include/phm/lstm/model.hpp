@@ -16,17 +16,17 @@ namespace phm::lstm {
 /// Activation of the dense output layer.
 enum class Activation {
   identity,  ///< y = w·h + b
-  sigmoid,   ///< y = σ(w·h + b), in (0, 1): SPEC default for the Normalized-RUL target
+  sigmoid,   ///< y = σ(w·h + b), in (0, 1): reference scenario default for the Normalized-RUL target
 };
 
 /// Regression loss, averaged over the batch (PyTorch reduction='mean').
 enum class Loss {
-  mse,    ///< mean (y − t)² (SPEC default; torch.nn.functional.mse_loss)
+  mse,    ///< mean (y − t)² (reference scenario default; torch.nn.functional.mse_loss)
   mae,    ///< mean |y − t| (l1_loss; gradient sign(y − t), 0 at 0)
   huber,  ///< mean of ½d² if |d| <= 1 else |d| − ½ (huber_loss / smooth_l1_loss with delta = beta = 1)
 };
 
-/// Architecture (SPEC defaults except input_size, which the data fix).
+/// Architecture (reference scenario defaults except input_size, which the data fix).
 struct ModelConfig {
   Index input_size = 0;   ///< features per frame (F)
   Index hidden_size = 32; ///< LSTM units per layer (H)
@@ -84,7 +84,7 @@ struct Workspace {
  *   c_t = f ⊙ c_{t−1} + i ⊙ g,  h_t = o ⊙ tanh(c_t);  h_{−1} = c_{−1} = 0.
  * Past a sequence's end its state is carried unchanged, so the head sees h at its last frame.
  * The input projections of all steps are one GEMM (W_ih · X), each step one GEMM (W_hh · H);
- * the backward pass (BPTT, notes/lstm.md §1.5) accumulates dW_ih, dW_hh with one GEMM each.
+ * the backward pass (BPTT, Werbos 1990; docs/lstm.md) accumulates dW_ih, dW_hh with one GEMM each.
  *
  * Parameters live in one flat vector (order = state_dict order: per layer weight_ih, weight_hh,
  * bias_ih, bias_hh; then head.weight, head.bias), which is what Adam and gradient clipping see.

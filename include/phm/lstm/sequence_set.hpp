@@ -17,7 +17,7 @@ using FramesView = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen:
  * @brief A set of N sequences for many-to-one regression.
  *
  * Sequence n has `length(n)` >= 1 frames of `feature_count()` features (lengths may differ),
- * a scalar target and an integer group label (SPEC: the degradation mode; used by
+ * a scalar target and an integer group label (reference scenario: the degradation mode; used by
  * chronological_split()). Frames are stored contiguously, one frame per row, in the order
  * the sequences were added, so a set built mode by mode keeps each mode's time order.
  * Values are double; a Model<float> converts when it assembles a batch.
@@ -62,11 +62,11 @@ class SequenceSet {
 
 /// How a sequence's target is derived from its windows' targets.
 enum class SequenceTarget {
-  median,  ///< median over the sequence's windows (SPEC default: Eq. 4 applied to the sequence)
+  median,  ///< median over the sequence's windows (reference scenario default: Eq. 4 applied to the sequence)
   last,    ///< the target of the sequence's last window
 };
 
-/// Options of make_sequences() (defaults: SPEC "CWT–LSTM").
+/// Options of make_sequences() (defaults: reference scenario "CWT–LSTM").
 struct SequenceOptions {
   Index length = 10;                          ///< frames per sequence (10 windows of 0.1 s = 1 s)
   Index stride = 1;                           ///< windows between the starts of consecutive sequences
@@ -86,7 +86,7 @@ struct SequenceOptions {
                                          const Eigen::Ref<const Vector>& window_targets,
                                          const SequenceOptions& options = {}, int group = 0);
 
-/// Fractions of chronological_split() (SPEC defaults).
+/// Fractions of chronological_split() (reference scenario defaults).
 struct SplitOptions {
   double train_fraction = 0.7;       ///< first part of every group used for fitting (train + validation)
   double validation_fraction = 0.15; ///< last part of that first part held out for early stopping
@@ -100,11 +100,11 @@ struct Split {
 };
 
 /**
- * @brief Chronological split within every group (SPEC): of a group's n sequences, in the order
+ * @brief Chronological split within every group (docs/reference_scenario.md): of a group's n sequences, in the order
  *        they appear in the set, the first n_fit = ⌊train_fraction·n⌋ are for fitting, of which the
  *        last n_val = ⌊validation_fraction·n_fit⌋ are validation, and the remaining n − n_fit are test.
  *
- * Floors are our choice (the SPEC gives only the fractions); with the reference scenario's
+ * Floors are our choice (the reference scenario gives only the fractions); with the reference scenario's
  * 181 sequences per mode this gives 108 train, 18 validation and 55 test sequences per mode.
  * Sequences overlapping the boundary share windows (stride 1): the split is in time, not a
  * leakage-free partition of windows.

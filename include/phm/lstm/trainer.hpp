@@ -32,15 +32,15 @@ enum class StopReason {
   non_finite_gradient,    ///< a gradient norm was NaN/Inf: the step was skipped and training stopped
 };
 
-/// Trainer settings (defaults: SPEC "CWT–LSTM"; patience and min_delta are ours).
+/// Trainer settings (defaults: reference scenario "CWT–LSTM"; patience and min_delta are ours).
 struct TrainOptions {
-  std::size_t max_epochs = 60;     ///< SPEC: at most 60 epochs
-  Index batch_size = 32;           ///< SPEC: 32; the last batch of an epoch may be smaller (drop_last=False)
-  AdamOptions adam{};              ///< SPEC: Adam, lr 1e-3, torch defaults otherwise
-  double clip_norm = 1.0;          ///< SPEC: clip_grad_norm_ at 1.0; <= 0 disables clipping
-  Loss loss = Loss::mse;           ///< SPEC: MSE
+  std::size_t max_epochs = 60;     ///< reference scenario: at most 60 epochs
+  Index batch_size = 32;           ///< reference scenario: 32; the last batch of an epoch may be smaller (drop_last=False)
+  AdamOptions adam{};              ///< reference scenario: Adam, lr 1e-3, torch defaults otherwise
+  double clip_norm = 1.0;          ///< reference scenario: clip_grad_norm_ at 1.0; <= 0 disables clipping
+  Loss loss = Loss::mse;           ///< reference scenario: MSE
   bool shuffle = true;             ///< reshuffle the training set every epoch
-  std::uint64_t seed = default_seed;  ///< shuffling stream (SPEC: 42); the model's initialisation has its own seed
+  std::uint64_t seed = default_seed;  ///< shuffling stream (reference scenario: 42); the model's initialisation has its own seed
   std::size_t patience = 10;       ///< our choice: epochs without improvement before stopping (0 = never stop early)
   double min_delta = 0.0;          ///< an improvement must lower the best validation loss by more than this
   bool restore_best = true;        ///< end with the weights of the best validation epoch
