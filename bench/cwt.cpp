@@ -8,7 +8,7 @@
 //                length M per scale, on preallocated arrays (what no FFT-based CWT can beat)
 //     frames_full / frames_multirate  pooled log(1+|W|) per 100-sample window
 // Sizes: 4096 x 64 (64 scales, 8 voices/octave from 2 Hz, fs = 1 kHz) and the reference
-// scenario's kept signal, 19000 x 62 (2..400 Hz, 8 voices, SPEC).
+// scenario's kept signal, 19000 x 62 (2..400 Hz, 8 voices, reference scenario).
 #include <benchmark/benchmark.h>
 #include <fftw3.h>
 

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
-"""Does phm reach the loss PyTorch reaches? A synthetic task with the SPEC sizes.
+"""Does phm reach the loss PyTorch reaches? A synthetic task with the sizes of the reference scenario.
 
 Usage: /usr/bin/python3 bench/peers/lstm_accuracy.py build/bin/phm
 
 Data: 10 groups ("modes") of 190 windows; window w of group g has a health value h decaying
-from 1 to a group-dependent level, and a 62-feature frame (about the scale count of the SPEC
+from 1 to a group-dependent level, and a 62-feature frame (about the scale count of the reference scenario
 CWT) = a fixed random pattern scaled by (1 - h) + a second pattern + unit Gaussian noise.
-Sequences of 10 windows, stride 1, target = median h; chronological split per group as SPEC
+Sequences of 10 windows, stride 1, target = median h; chronological split per group as in the reference scenario
 (70 % first, its last 15 % validation, last 30 % test), written into the CSV's split column.
 Model: LSTM(62, 32) + Linear(32, 1) + sigmoid, MSE, Adam(1e-3), batch 32, <= 60 epochs,
 clip_grad_norm_ 1.0, early stopping with patience 10 and best-weights restore.

@@ -5,7 +5,7 @@ Usage:
   build/examples/section6_cwt_lstm OUT --write-sequences      # writes OUT/section6_sequences.csv
   /usr/bin/python3 bench/peers/lstm_section6_peer.py OUT/section6_sequences.csv build/bin/phm [seeds...]
 
-Protocol (SPEC, as bench/peers/reproduce_peer.py): LSTM(F, 32) + Linear(32, 1) + sigmoid, MSE,
+Protocol (reference scenario, as bench/peers/reproduce_peer.py): LSTM(F, 32) + Linear(32, 1) + sigmoid, MSE,
 Adam(1e-3), batch 32, <= 60 epochs, clip_grad_norm_ 1.0, early stopping (patience 10) with the
 best weights; float32. The CSV's split column (train/validation/test, chronological per mode)
 is used by both. For every seed: torch with torch.manual_seed(seed) (init and shuffling), phm

@@ -324,9 +324,9 @@ TEST_CASE("Cwt: full-resolution frames are the window means of log(1 + |W|)", "[
   }
 }
 
-TEST_CASE("Cwt: multi-rate frames match the full-resolution frames on the SPEC configuration", "[cwt][property]") {
+TEST_CASE("Cwt: multi-rate frames match the full-resolution frames on the reference scenario configuration", "[cwt][property]") {
   // 19 s at 1 kHz (the kept signal of one mode), Morlet 6, L1, 8 voices from 2 to 400 Hz:
-  // white noise (σ = 1, like SPEC's measurement noise) plus a 40.6 Hz tone, a 10 Hz tone with
+  // white noise (σ = 1, like the reference scenario's measurement noise) plus a 40.6 Hz tone, a 10 Hz tone with
   // a growing amplitude, bursts every 0.4 s and a chirp — a scalogram with structure at all scales.
   const double fs = 1000.0;
   const Index n = 19000;

@@ -64,7 +64,7 @@ FeatureSet shape_set() {
 
 }  // namespace
 
-TEST_CASE("FeatureSet: default names are the paper's eight in SPEC order", "[features][unit]") {
+TEST_CASE("FeatureSet: default names are the paper's eight in the reference scenario's order", "[features][unit]") {
   CHECK(FeatureSet{}.names() ==
         std::vector<std::string>{"mean", "rms", "std", "var", "peak_to_peak", "max", "min", "crest_factor"});
   const auto ext = FeatureSet::extended(1000.0).names();

@@ -6,7 +6,7 @@ using phm::Index;
 using phm::Vector;
 using namespace phm::features;
 
-TEST_CASE("window_layout: SPEC defaults tile 19 s at 1 kHz into 190 windows of 100 samples", "[features][unit]") {
+TEST_CASE("window_layout: reference scenario defaults tile 19 s at 1 kHz into 190 windows of 100 samples", "[features][unit]") {
   const WindowLayout l = window_layout(19000, {});
   REQUIRE(l.count() == 190);
   CHECK(l.starts.front() == 0);

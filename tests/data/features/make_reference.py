@@ -36,7 +36,7 @@ out["chi2"] = {
 }
 
 # Beta / F distributions and the finite-sample (Hotelling) Mahalanobis thresholds, for D² computed
-# with the unbiased covariance S (notes/gmm.md section 6).
+# with the unbiased covariance S (Tracy, Young & Mason 1992).
 out["beta"] = {
     "betainc": [[a, b, x, float(scipy.special.betainc(a, b, x))]
                 for a in [0.5, 1.0, 4.0, 20.0] for b in [0.5, 3.0, 21.0, 496.0] for x in [1e-4, 0.05, 0.3, 0.7, 0.999]],
