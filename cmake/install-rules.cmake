@@ -22,3 +22,10 @@ install(FILES
   "${PROJECT_BINARY_DIR}/phmConfigVersion.cmake"
   "${PROJECT_SOURCE_DIR}/cmake/FindFFTW3.cmake"
   DESTINATION "${phm_install_cmakedir}" COMPONENT phm_development)
+
+# Examples that build from the installed package as shipped (tests/package builds and runs them):
+# they include only <phm/...> headers and take their data paths as arguments.
+install(FILES "${PROJECT_SOURCE_DIR}/examples/quickstart.cpp" "${PROJECT_SOURCE_DIR}/examples/cwru_health_indicator.cpp"
+        DESTINATION "${CMAKE_INSTALL_DATADIR}/phm/examples" COMPONENT phm_development)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/examples/data/cwru"
+        DESTINATION "${CMAKE_INSTALL_DATADIR}/phm/examples/data" COMPONENT phm_development)

@@ -1,17 +1,18 @@
 // The GMM-NLL health indicator on real bearing data (CWRU, drive end, 48 kHz, 1 HP): fit on the
 // healthy class, score every class, compare with the Mahalanobis baseline.
 //
-//   build/examples/cwru_health_indicator [features.csv] [output_dir]
-//   (default: examples/data/cwru/cwru_48k_drive_end_1hp_features.csv next to the sources,
-//    output to cwru_output)
+//   cwru_health_indicator features.csv [output_dir]
+//   (the data ship in examples/data/cwru/cwru_48k_drive_end_1hp_features.csv, installed under
+//    share/phm/examples/data/cwru/; output to cwru_output by default)
+//
+// It uses only the installed library (no plotting helper): the per-window HI is written to
+// <output_dir>/cwru_windows.csv for any plotting tool.
 //
 // The first 70 % of the Normal_1 windows (in file order) train the standardizer, the mixture
 // (K by BIC over 1..8, full covariances, 5 restarts, reg 1e-6, seed 42) and the one-Gaussian
 // baseline; the other 30 % are held out, so the healthy row of the table is not in-sample.
 // Prints per class: windows, median HI, Normalized-RUL of the median (Eq. 5 with HI_F = HI_H +
 // 7σ_H from the training windows), the fraction beyond HI_F and the AUC against held-out healthy.
-#include "common/gnuplot.hpp"
-
 #include <phm/health.hpp>
 #include <phm/io.hpp>
 
@@ -25,9 +26,11 @@
 
 int main(int argc, char** argv) try {
   using namespace phm;
-  const std::filesystem::path default_csv =
-      std::filesystem::path(__FILE__).parent_path() / "data/cwru/cwru_48k_drive_end_1hp_features.csv";
-  const std::filesystem::path csv = argc > 1 ? std::filesystem::path(argv[1]) : default_csv;
+  if (argc < 2 || argc > 3) {
+    std::fprintf(stderr, "usage: cwru_health_indicator features.csv [output_dir]\n");
+    return 2;
+  }
+  const std::filesystem::path csv = argv[1];
   const std::filesystem::path out = argc > 2 ? argv[2] : "cwru_output";
   std::filesystem::create_directories(out);
 
@@ -102,31 +105,13 @@ int main(int argc, char** argv) try {
   io::write_csv(out / "cwru_classes.csv", csv_out);
   io::write_json(out / "cwru_gmm_nll.json", gmm.to_json());
 
-  // Figure: HI of every window by class (log scale: faults lie orders of magnitude above).
-  plot::Figure f;
-  f.title = "CWRU: GMM-NLL health indicator by class (fit on 70 % of Normal_1)";
-  f.xlabel = "class";
-  f.ylabel = "HI = -log p(x) (shifted to min 1)";
-  f.log_y = true;
-  const Vector& hi = his["gmm_nll"];
-  const double shift = 1.0 - hi.minCoeff();
-  std::string xt = "set xtics rotate by 30 right (";
-  for (std::size_t c = 0; c < classes.size(); ++c) {
-    plot::Series s{classes[c], {}, {}, "points pt 7 ps 0.3"};
-    for (std::size_t i = 0; i < label.size(); ++i)
-      if (label[i] == static_cast<int>(c)) {
-        s.x.push_back(static_cast<double>(c) + 0.3 * (static_cast<double>(i % 7) / 6.0 - 0.5));
-        s.y.push_back(hi[static_cast<Index>(i)] + shift);
-      }
-    f.series.push_back(std::move(s));
-    xt += (c ? ", \"" : "\"") + classes[c] + "\" " + std::to_string(c);
-  }
-  f.extra = xt + ")\nset key off";
-  std::string error;
-  if (plot::render_png({f}, out / "cwru_hi.png", 1000, 480, &error))
-    std::printf("\nfigure: %s\n", (out / "cwru_hi.png").string().c_str());
-  else
-    std::printf("\nfigure skipped: %s\n", error.c_str());
+  // Per window: class and both indicators, for plotting (faults lie orders of magnitude above).
+  io::Table windows;
+  windows.add_column("class", fault);
+  windows.add_column("hi_gmm_nll", his["gmm_nll"]);
+  windows.add_column("hi_mahalanobis", his["mahalanobis"]);
+  io::write_csv(out / "cwru_windows.csv", windows);
+  std::printf("\nper-window HI: %s\n", (out / "cwru_windows.csv").string().c_str());
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "cwru_health_indicator: error: %s\n", e.what());

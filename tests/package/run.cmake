@@ -8,14 +8,17 @@ execute_process(COMMAND "${CMAKE_COMMAND}" --install "${PHM_BUILD_DIR}" --prefix
 if(rc)
   message(FATAL_ERROR "cmake --install failed (${rc})")
 endif()
-foreach(file include/phm/phm.hpp lib/cmake/phm/phmConfig.cmake lib/cmake/phm/phmConfigVersion.cmake bin/phm)
+set(examples "${prefix}/share/phm/examples")
+foreach(file include/phm/phm.hpp lib/cmake/phm/phmConfig.cmake lib/cmake/phm/phmConfigVersion.cmake bin/phm
+             share/phm/examples/quickstart.cpp share/phm/examples/cwru_health_indicator.cpp
+             share/phm/examples/data/cwru/cwru_48k_drive_end_1hp_features.csv)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "the install tree lacks ${file}")
   endif()
 endforeach()
 execute_process(COMMAND "${CMAKE_COMMAND}" -S "${PHM_CONSUMER_SOURCE}" -B "${PHM_WORK_DIR}/build"
                         -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
-                        -DCMAKE_BUILD_TYPE=Release
+                        -DCMAKE_BUILD_TYPE=Release -DPHM_INSTALLED_EXAMPLES=${examples}
                 RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "configuring the consumer failed (${rc})")
@@ -32,4 +35,15 @@ endif()
 execute_process(COMMAND "${prefix}/bin/phm" --version RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(rc OR NOT out MATCHES "[0-9]+\\.[0-9]+\\.[0-9]+")
   message(FATAL_ERROR "the installed phm tool failed (${rc}): ${out}")
+endif()
+# The installed examples run as shipped: the CWRU data path is an argument.
+execute_process(COMMAND "${PHM_WORK_DIR}/build/cwru_health_indicator"
+                        "${examples}/data/cwru/cwru_48k_drive_end_1hp_features.csv" "${PHM_WORK_DIR}/cwru"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc OR NOT EXISTS "${PHM_WORK_DIR}/cwru/cwru_classes.csv" OR NOT EXISTS "${PHM_WORK_DIR}/cwru/cwru_windows.csv")
+  message(FATAL_ERROR "the installed cwru_health_indicator failed (${rc}): ${out}${err}")
+endif()
+execute_process(COMMAND "${PHM_WORK_DIR}/build/cwru_health_indicator" RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "usage: cwru_health_indicator")
+  message(FATAL_ERROR "cwru_health_indicator without a data path: rc ${rc}, ${err}")
 endif()
