@@ -38,7 +38,7 @@ SequenceTable sequences_from_table(const io::Table& table, bool need_target, con
 }
 
 SequenceTable read_sequence_csv(const std::filesystem::path& path, bool need_target) {
-  return sequences_from_table(io::read_csv(path), need_target, "phm lstm: " + path.string());
+  return sequences_from_table(io::read_table(path), need_target, "phm lstm: " + path.string());  // any table format by extension (docs/io.md)
 }
 
 }  // namespace phm::lstm

@@ -38,7 +38,7 @@ struct SequenceTable {
  */
 [[nodiscard]] SequenceTable sequences_from_table(const io::Table& table, bool need_target, const std::string& where);
 
-/// sequences_from_table of the CSV file at `path`.
+/// sequences_from_table of the table file at `path` (CSV, or another format io::read_table knows by its extension).
 [[nodiscard]] SequenceTable read_sequence_csv(const std::filesystem::path& path, bool need_target);
 
 }  // namespace phm::lstm
