@@ -43,6 +43,10 @@ if(PHM_BUILD_TOOLS)
   add_subdirectory(examples/phm)
 endif()
 
+if(PHM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 if(PHM_INSTALL)
   include(cmake/install-rules.cmake)
 endif()

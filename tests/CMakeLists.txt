@@ -66,4 +66,9 @@ if(PHM_BUILD_TOOLS)
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
       -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cmake")
   set_tests_properties("cli: subcommands, errors as one line, no partial files" PROPERTIES LABELS cli)
+  add_test(NAME "cli: hostile input and faults (output policy, usage errors, limits, interrupts)"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hostile
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile.cmake")
+  set_tests_properties("cli: hostile input and faults (output policy, usage errors, limits, interrupts)"
+                       PROPERTIES LABELS cli)
 endif()

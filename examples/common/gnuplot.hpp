@@ -10,12 +10,22 @@
 #include <phm/core.hpp>
 #include <phm/io.hpp>
 
+#include <atomic>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
+#include <spawn.h>
 #include <string>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <variant>
 #include <vector>
+
+extern char** environ;
 
 namespace phm::plot {
 
@@ -54,13 +64,16 @@ using Panel = std::variant<Figure, Heatmap>;
 
 namespace detail {
 
+// A gnuplot string literal for text that may come from data (mode names, labels, paths).
+// Single quotes: gnuplot does no backslash processing and no `command` substitution inside
+// them (it does inside double quotes); a quote is doubled, a line break would end the command.
 inline std::string quote(const std::string& s) {
-  std::string out = "\"";
+  std::string out = "'";
   for (const char c : s) {
-    if (c == '"' || c == '\\') out.push_back('\\');
-    out.push_back(c);
+    if (c == '\'') out.push_back('\'');
+    out.push_back(c == '\n' || c == '\r' ? ' ' : c);
   }
-  return out + "\"";
+  return out + "'";
 }
 
 inline void labels(std::string& gp, const std::string& title, const std::string& xl, const std::string& yl, bool log_y,
@@ -118,8 +131,60 @@ inline void emit(std::string& gp, const Heatmap& h, std::size_t panel) {
 
 }  // namespace detail
 
-/// True if a gnuplot executable is on PATH.
-inline bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+/// Process id of the gnuplot being waited for (0: none), for the tool's interrupt handler.
+inline std::atomic<int>& running_child() {
+  static std::atomic<int> pid{0};
+  return pid;
+}
+
+/// Run `gnuplot script` with stderr into `log`; "" on success, else the reason. Started with
+/// posix_spawn (not std::system, which ignores SIGINT while it waits) and with the default signal
+/// mask and dispositions, so Ctrl-C reaches it; a gnuplot killed by a signal is a failure.
+inline std::string run_gnuplot(const std::string& script, const std::string& log) {
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaddset(&defaults, s);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  std::string program = "gnuplot";
+  char* argv[] = {program.data(), const_cast<char*>(script.c_str()), nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, "gnuplot", &files, &attr, argv, environ);
+  posix_spawn_file_actions_destroy(&files);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) return std::string("cannot start gnuplot: ") + std::strerror(rc);
+  running_child().store(pid);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  running_child().store(0);
+  if (WIFSIGNALED(status)) return "gnuplot was stopped by signal " + std::to_string(WTERMSIG(status));
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) return "gnuplot exited with status " + std::to_string(WEXITSTATUS(status));
+  return {};
+}
+
+/// True if a gnuplot executable is on PATH (searched here; no shell is started).
+inline bool gnuplot_available() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t colon = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = dirs.substr(start, colon - start);
+    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/gnuplot";
+    if (::access(candidate.c_str(), X_OK) == 0) return true;
+    start = colon + 1;
+  }
+  return false;
+}
 
 /**
  * @brief Draw `panels` stacked vertically into one PNG at `path`.
@@ -144,11 +209,9 @@ inline bool render_png(const std::vector<Panel>& panels, const std::filesystem::
     std::visit([&](const auto& panel) { detail::emit(gp, panel, p); }, panels[p]);
   gp += "unset multiplot\nset output\n";
   io::write_file_atomic(script, gp);
-  const std::string command = "gnuplot " + detail::quote(script.string()) + " 2>" +
-                              detail::quote(script.string() + ".log");
-  const int rc = std::system(command.c_str());
+  const std::string failure = run_gnuplot(script.string(), script.string() + ".log");
   std::error_code ignored;
-  if (rc != 0) {
+  if (!failure.empty()) {
     // Keep the reason, not the debris: the message carries gnuplot's last error line.
     std::string log;
     try {
@@ -160,7 +223,7 @@ inline bool render_png(const std::vector<Panel>& panels, const std::filesystem::
     std::filesystem::remove(tmp_png, ignored);
     std::filesystem::remove(script, ignored);
     std::filesystem::remove(script.string() + ".log", ignored);
-    return fail("gnuplot failed: " + last_line);
+    return fail(failure + (last_line.empty() ? std::string() : ": " + last_line));
   }
   std::filesystem::rename(tmp_png, path);
   std::filesystem::remove(script, ignored);

@@ -147,6 +147,13 @@ std::string run(const phm::Vector& x, const CwtArgs& a) {
   options.padding = parse_padding(a.padding);
   options.remove_mean = a.remove_mean;
   options.threads = a.threads;
+  if (!a.frames) {  // before any allocation: the coefficients and their CSV text
+    const double scales = static_cast<double>(
+        phm::cwt::scales_from_frequency_range(options.wavelet, a.fmin, a.fmax, a.voices, a.fs).size());
+    phm::check_memory(static_cast<double>(x.size()) * scales * (3.0 * sizeof(Scalar) + 24.0),
+                      "the scalogram of " + std::to_string(x.size()) + " samples x " + phm::io::format_number(scales) + " scales",
+                      "use --frames, fewer --voices, a narrower --fmin..--fmax or a shorter signal");
+  }
   const auto cwt = phm::cwt::Cwt<Scalar>::from_frequency_range(x.size(), a.fmin, a.fmax, a.voices, options);
   return a.frames ? frames_csv(cwt, x, a) : scalogram_csv(cwt, x, a);
 }

@@ -7,6 +7,7 @@
 #include <phm/features.hpp>
 #include <phm/io.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -43,6 +44,13 @@ double rate_from_time(const phm::Vector& t, const std::string& name) {
   const double dt = (t[t.size() - 1] - t[0]) / static_cast<double>(t.size() - 1);
   if (!(dt > 0.0))
     throw phm::invalid_argument("phm features: time column '" + name + "' does not increase");
+  // Every step within 0.1 % of the mean step (rounded timestamps pass, gaps and jitter do not).
+  for (phm::Index i = 1; i < t.size(); ++i)
+    if (!(std::abs(t[i] - t[i - 1] - dt) <= 1e-3 * dt))
+      throw phm::invalid_argument("phm features: time column '" + name + "' is not uniformly sampled: step " +
+                                  phm::io::format_number(t[i] - t[i - 1]) + " s at row " + std::to_string(i + 1) +
+                                  " against a mean step of " + phm::io::format_number(dt) +
+                                  " s; resample it or give --sampling-rate");
   return 1.0 / dt;
 }
 
@@ -65,7 +73,12 @@ void run(const FeaturesArgs& a) {
   options.remainder = parse_remainder(a.remainder);
   if (!std::isfinite(a.skip_seconds) || a.skip_seconds < 0.0)
     throw invalid_argument("phm features: --skip-seconds must be >= 0, got " + std::to_string(a.skip_seconds));
-  options.offset = a.offset + static_cast<Index>(std::llround(a.skip_seconds * fs));
+  // Compared as doubles first: llround of 1e300 samples would overflow.
+  const double skip_samples = std::round(a.skip_seconds * fs);
+  if (skip_samples > static_cast<double>(signal.size()))
+    throw invalid_argument("phm features: --skip-seconds " + io::format_number(a.skip_seconds) + " is longer than the signal (" +
+                           std::to_string(signal.size()) + " samples at " + io::format_number(fs) + " Hz)");
+  options.offset = a.offset + static_cast<Index>(skip_samples);
   options.validate("phm features");
   const features::FeatureSet set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
 
@@ -141,7 +154,8 @@ void setup_features(CLI::App& app) {
                   "time column [s]: gives the sampling rate and is passed through if present")
       ->capture_default_str();
   cmd->add_option("--sampling-rate", args->sampling_rate,
-                  "sampling rate [Hz]; default: from the time column, else 1000");
+                  "sampling rate [Hz]; default: from the time column, else 1000")
+      ->check(phm::cli::positive_number());
   cmd->add_option("--label-column", args->label_column,
                   "mode/label column passed through; each run of equal labels is windowed separately");
   cmd->add_option("--remainder", args->remainder, "tail shorter than a window: drop, keep or reject")

@@ -11,6 +11,7 @@
 #include <phm/io.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <memory>
 #include <optional>
 #include <string>
@@ -59,17 +60,21 @@ std::vector<std::string> feature_columns(const phm::io::Table& t, const std::vec
   return names;
 }
 
+// "K" or "K1..K2", whole text only (std::stol would read "1..2x" as 1..2).
 std::pair<Index, Index> parse_range(const std::string& s) {
+  const auto whole = [&](std::string_view part, Index& k) {
+    const auto r = std::from_chars(part.data(), part.data() + part.size(), k);
+    return !part.empty() && r.ec == std::errc() && r.ptr == part.data() + part.size() && k >= 1;
+  };
   const auto dots = s.find("..");
-  try {
-    if (dots == std::string::npos) {
-      const long k = std::stol(s);
-      return {k, k};
-    }
-    return {std::stol(s.substr(0, dots)), std::stol(s.substr(dots + 2))};
-  } catch (const std::exception&) {
-    throw phm::invalid_argument("phm gmm fit: --select-bic must look like 1..8, got '" + s + "'");
-  }
+  Index lo = 0, hi = 0;
+  const bool ok = dots == std::string::npos ? whole(s, lo) && whole(s, hi)
+                                            : whole(std::string_view(s).substr(0, dots), lo) &&
+                                                  whole(std::string_view(s).substr(dots + 2), hi) && lo <= hi;
+  if (!ok)
+    throw phm::invalid_argument("phm gmm fit: --select-bic must look like 1..8 (1 <= K1 <= K2), got '" +
+                                s.substr(0, 40) + "'");
+  return {lo, hi};
 }
 
 void run_fit(const FitArgs& a) {
@@ -112,6 +117,16 @@ void run_fit(const FitArgs& a) {
   if (!a.select_bic.empty()) {
     gmm::SelectOptions so;
     std::tie(so.k_min, so.k_max) = parse_range(a.select_bic);
+    // Before any fit: K components need K rows, and the E-step holds N x K responsibilities
+    // plus K D x D covariances (doubles), for each candidate in turn.
+    if (so.k_max > X.rows())
+      throw invalid_argument("phm gmm fit: --select-bic " + a.select_bic.substr(0, 40) + " asks for up to " +
+                             std::to_string(so.k_max) + " components but the data has only " + std::to_string(X.rows()) +
+                             " rows");
+    const double k = static_cast<double>(so.k_max), d = static_cast<double>(X.cols());
+    check_memory(8.0 * k * (2.0 * static_cast<double>(X.rows()) + d * d + d),
+                 "a " + std::to_string(so.k_max) + "-component mixture of " + std::to_string(X.rows()) + " rows",
+                 "use a smaller --select-bic range");
     so.covariance_types.clear();
     for (const auto& c : a.covariance) so.covariance_types.push_back(gmm::parse_covariance_type(c));
     so.fit = fo;
@@ -161,11 +176,11 @@ void run_score(const ScoreArgs& a) {
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const nlohmann::json doc = io::read_json(a.model);
-  const gmm::GaussianMixture model = gmm::GaussianMixture::from_json(doc);
+  const gmm::GaussianMixture model = io::in_json_file(a.model, [&] { return gmm::GaussianMixture::from_json(doc); });
   const io::Table table = io::read_csv(a.in);
   std::vector<std::string> names;
   if (doc.contains("columns")) {
-    names = doc["columns"].get<std::vector<std::string>>();
+    names = io::in_json_file(a.model, [&] { return doc["columns"].get<std::vector<std::string>>(); });
   } else {
     names = table.numeric_names({"window_start", "t", "time"});
     if (static_cast<Index>(names.size()) != model.n_features())
@@ -175,7 +190,7 @@ void run_score(const ScoreArgs& a) {
   }
   Matrix X = table.matrix(names);
   if (doc.contains("standardizer") && !doc["standardizer"].is_null())
-    X = features::Standardizer::from_json(doc["standardizer"]).transform(X);
+    X = io::in_json_file(a.model, [&] { return features::Standardizer::from_json(doc["standardizer"]); }).transform(X);
   const Vector nll = -model.score_samples(X, a.threads);
   io::Table out;
   out.add_column("nll", nll);

@@ -113,7 +113,7 @@ nlohmann::json fit(const TrainArgs& a, const lstm::SequenceSet& train_set, const
 // Sequences straight from a pipeline configuration: §3–§5 and the CWT frames by phm::pipeline,
 // then the configuration's sequence and split options; the split column marks train/validation/test.
 SequenceCsv sequences_from_config(const std::string& path, const phm::cli::Progress& progress) {
-  auto config = phm::pipeline::config_from_json(phm::io::read_json(path));
+  auto config = phm::io::read_json(path, [](const auto& doc) { return phm::pipeline::config_from_json(doc); });
   config.run_lstm = false;
   const auto res = phm::pipeline::run(config, [&](std::string_view stage, std::size_t done, std::size_t total) {
     progress(stage, done, total);
@@ -244,18 +244,19 @@ void run_train(const TrainArgs& a) {
 void run_predict(const std::string& weights, const std::string& in, const std::string& out, bool quiet) {
   phm::cli::Stopwatch clock;
   const auto doc = phm::io::read_json(weights);
-  const auto model = lstm::model_from_json<double>(doc);
+  const auto model = phm::io::in_json_file(weights, [&] { return lstm::model_from_json<double>(doc); });
   auto data = read_sequences(in, false);
   PHM_CHECK(data.set.feature_count() == model.config().input_size, "phm lstm predict", in, " has ",
             data.set.feature_count(), " features but the model expects ", model.config().input_size);
   if (doc.contains("features")) {
-    const auto names = doc["features"].get<std::vector<std::string>>();
+    const auto names = phm::io::in_json_file(weights, [&] { return doc["features"].get<std::vector<std::string>>(); });
     PHM_CHECK(names == data.features, "phm lstm predict", "the feature columns of ", in,
               " differ from those the model was trained on");
   }
   lstm::SequenceSet set = data.set;
   if (doc.contains("standardizer")) {
-    const auto scaler = phm::features::Standardizer::from_json(doc["standardizer"]);
+    const auto scaler =
+        phm::io::in_json_file(weights, [&] { return phm::features::Standardizer::from_json(doc["standardizer"]); });
     set = lstm::SequenceSet(data.set.feature_count());
     for (Index n = 0; n < data.set.size(); ++n)
       set.add(scaler.transform(data.set.frames(n)), data.set.target(n), data.set.group(n));
@@ -290,14 +291,14 @@ void setup_lstm(CLI::App& app) {
   tr->add_option("--history", args->history, "loss history CSV to write (epoch, train_loss, validation_loss, gradient_norm)");
   tr->add_option("--init", args->init, "start from these weights (JSON from phm or a PyTorch state_dict dump)")
       ->check(CLI::ExistingFile);
-  tr->add_option("--epochs", args->epochs, "maximum epochs")->capture_default_str()->check(CLI::PositiveNumber);
-  tr->add_option("--batch", args->batch, "mini-batch size")->capture_default_str()->check(CLI::PositiveNumber);
-  tr->add_option("--lr", args->lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--epochs", args->epochs, "maximum epochs")->capture_default_str()->check(phm::cli::positive_number());
+  tr->add_option("--batch", args->batch, "mini-batch size")->capture_default_str()->check(phm::cli::positive_number());
+  tr->add_option("--lr", args->lr, "Adam learning rate")->capture_default_str()->check(phm::cli::positive_number());
   tr->add_option("--seed", args->seed, "shuffling seed")->capture_default_str();
   tr->add_option("--init-seed", args->init_seed, "initialisation seed (ignored with --init)")->capture_default_str();
   tr->add_flag("--no-shuffle", args->no_shuffle, "keep the file order in every epoch");
-  tr->add_option("--hidden", args->hidden, "LSTM hidden units")->capture_default_str()->check(CLI::PositiveNumber);
-  tr->add_option("--layers", args->layers, "stacked LSTM layers")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--hidden", args->hidden, "LSTM hidden units")->capture_default_str()->check(phm::cli::positive_number());
+  tr->add_option("--layers", args->layers, "stacked LSTM layers")->capture_default_str()->check(phm::cli::positive_number());
   tr->add_option("--patience", args->patience, "early-stopping patience in epochs (0: never stop early)")
       ->capture_default_str();
   tr->add_option("--validation-fraction", args->validation_fraction,

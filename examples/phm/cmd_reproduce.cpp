@@ -5,8 +5,8 @@
 //   phm reproduce --signal my.csv --column accel --label-column phase --healthy ok,new --fs 2000 --out out/mine
 //   phm reproduce --print-config > my.json                # every parameter, to edit
 //
-// The report folder is written next to its final place and renamed into it only when
-// complete, so an error never leaves a half-written report behind.
+// The report folder is written next to its final place and swapped into it only when
+// complete; an existing folder is replaced only if phm made it (docs/error_handling.md).
 #include "command.hpp"
 #include "report.hpp"
 
@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
-#include <unistd.h>
 
 namespace {
 
@@ -39,7 +38,7 @@ std::vector<std::string> split_list(const std::string& s) {
 
 void run(const ReproduceArgs& a, const CLI::App& cmd) {
   auto config = a.config.empty() ? phm::pipeline::paper_config()
-                                 : phm::pipeline::config_from_json(phm::io::read_json(a.config));
+                                 : phm::io::read_json(a.config, [](const auto& doc) { return phm::pipeline::config_from_json(doc); });
   for (const char* flag : {"--column", "--label-column", "--healthy", "--fs", "--skip-seconds"})
     PHM_CHECK(a.signal.empty() == false || cmd.count(flag) == 0, flag, "only applies with --signal");
   if (!a.signal.empty()) {
@@ -60,32 +59,26 @@ void run(const ReproduceArgs& a, const CLI::App& cmd) {
     return;
   }
 
+  // The report folder is one output of the command's set (main.cpp): staged next to --out before
+  // the run (a refused --out costs nothing) and swapped into place at commit; only an empty
+  // folder or one phm made is ever replaced.
+  const fs::path out = a.out;
+  phm::io::OutputSet single;
+  phm::io::OutputSet& outputs = phm::io::OutputSet::current() ? *phm::io::OutputSet::current() : single;
+  const fs::path staging = outputs.add_folder(out);
   const phm::cli::Progress progress(a.quiet);
   const phm::cli::Stopwatch clock;
   const auto results = phm::pipeline::run(config, [&](std::string_view stage, std::size_t done, std::size_t total) {
     progress(stage, done, total);
   });
 
-  const fs::path out = a.out;
-  const fs::path partial = out.string() + ".partial-" + std::to_string(::getpid());
-  const fs::path old = out.string() + ".old-" + std::to_string(::getpid());
-  std::error_code ec;
-  fs::remove_all(partial, ec);
-  try {
-    const phm::cli::Stopwatch report_clock;
-    const auto files = phm::cli::write_report(results, partial);
-    if (fs::exists(out)) fs::rename(out, old);
-    fs::rename(partial, out);
-    fs::remove_all(old, ec);
-    if (!a.quiet) {
-      progress.stage_done("report", report_clock.seconds());
-      std::cerr << "phm reproduce: " << files.size() << " files in " << out.string() << " (report.md); total "
-                << clock.seconds() << " s\n";
-    }
-  } catch (...) {
-    fs::remove_all(partial, ec);
-    if (!fs::exists(out) && fs::exists(old)) fs::rename(old, out, ec);
-    throw;
+  const phm::cli::Stopwatch report_clock;
+  const auto files = phm::cli::write_report(results, staging);
+  if (&outputs == &single) single.commit();
+  if (!a.quiet) {
+    progress.stage_done("report", report_clock.seconds());
+    std::cerr << "phm reproduce: " << files.size() << " files in " << out.string() << " (report.md); total "
+              << clock.seconds() << " s\n";
   }
 }
 
@@ -95,14 +88,14 @@ void setup(CLI::App& app) {
                                  "Run the paper end to end (simulation, features, GMM-NLL, CWT-LSTM) and write a report");
   cmd->add_option("--config", args->config, "pipeline configuration JSON (format phm.pipeline); default: SPEC reference")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out, "report folder (replaced when complete)")->capture_default_str();
+  cmd->add_option("--out", args->out, "report folder (replaced when complete; only an empty folder or one phm made)")->capture_default_str();
   cmd->add_option("--signal", args->signal, "use this recorded signal CSV instead of the simulator")->check(CLI::ExistingFile);
   cmd->add_option("--column", args->column, "signal column of --signal")->capture_default_str();
   cmd->add_option("--label-column", args->label_column, "segment label column of --signal")->capture_default_str();
   cmd->add_option("--healthy", args->healthy, "comma-separated labels of the healthy segments of --signal");
-  cmd->add_option("--fs", args->fs, "sampling rate of --signal [Hz]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--fs", args->fs, "sampling rate of --signal [Hz]")->capture_default_str()->check(phm::cli::positive_number());
   cmd->add_option("--skip-seconds", args->skip, "dropped at the start of every segment of --signal [s]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(phm::cli::non_negative_number());
   cmd->add_option("--threads", args->threads, "worker threads (0 = all cores); results do not depend on it");
   cmd->add_flag("--no-lstm", args->no_lstm, "stop after the health indicator (skip the LSTM training)");
   cmd->add_flag("--print-config", args->print_config, "print the effective configuration as JSON and exit");

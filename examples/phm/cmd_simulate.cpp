@@ -29,8 +29,9 @@ struct SimulateArgs {
 void run(const SimulateArgs& a, const CLI::App& cmd) {
   namespace dyn = phm::dynamics;
   dyn::Config cfg;
-  if (!a.config.empty()) cfg = dyn::config_from_json(phm::io::read_json(a.config));
-  if (!a.modes_file.empty()) cfg.modes = dyn::modes_from_json(phm::io::read_json(a.modes_file), a.modes_file);
+  if (!a.config.empty()) cfg = phm::io::read_json(a.config, [](const auto& doc) { return dyn::config_from_json(doc); });
+  if (!a.modes_file.empty())
+    cfg.modes = phm::io::read_json(a.modes_file, [&](const auto& doc) { return dyn::modes_from_json(doc, a.modes_file); });
   dyn::ScenarioOptions& so = cfg.scenario;
   if (cmd.count("--duration")) so.duration = a.duration;
   if (cmd.count("--fs")) so.sample_rate = a.fs;
@@ -55,6 +56,11 @@ void run(const SimulateArgs& a, const CLI::App& cmd) {
   } else {
     selected.push_back(dyn::find_mode(cfg.modes, a.mode));
   }
+  // Before anything is simulated: the records, their tables and the CSV text, about 500 bytes
+  // per sample (docs/error_handling.md, "Limits").
+  const double samples = so.duration * so.sample_rate * static_cast<double>(selected.size());
+  phm::check_memory(samples * 500.0, "simulating " + phm::io::format_number(samples) + " samples",
+                    "use a shorter --duration, a lower --fs or fewer modes");
   const phm::cli::Progress progress(a.quiet);
   const phm::cli::Stopwatch watch;
   std::vector<dyn::ModeRecord> records;
@@ -74,7 +80,9 @@ void run(const SimulateArgs& a, const CLI::App& cmd) {
 
   if (!a.out_dir.empty()) {
     std::filesystem::create_directories(a.out_dir);
-    for (const auto& r : records) phm::io::write_csv(std::filesystem::path(a.out_dir) / (r.name + ".csv"), phm::dynamics::to_table(r));
+    for (const auto& r : records)  // mode names come from data: never a path of their own
+      phm::io::write_csv(std::filesystem::path(a.out_dir) / (phm::io::safe_file_name(r.name) + ".csv"),
+                         phm::dynamics::to_table(r));
   } else if (records.size() == 1) {
     phm::io::write_csv(a.out, phm::dynamics::to_table(records[0]));
   } else {

@@ -45,6 +45,10 @@ class Progress {
   bool quiet_;
 };
 
+/// Option checks with short messages (CLI::PositiveNumber prints DBL_MAX with 309 digits).
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+
 /// Wall-clock stopwatch in seconds.
 class Stopwatch {
  public:

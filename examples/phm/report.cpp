@@ -165,7 +165,8 @@ double window_hop_seconds(const Results& r) { return static_cast<double>(r.confi
 /// gnuplot xtics naming mode k at x = k.
 std::string mode_tics(const Results& r) {
   std::string tics = "set xtics (";
-  for (std::size_t k = 0; k < r.modes.size(); ++k) tics += (k ? ", \"" : "\"") + r.modes[k].name + "\" " + std::to_string(k);
+  for (std::size_t k = 0; k < r.modes.size(); ++k)
+    tics += (k ? ", " : "") + plot::detail::quote(r.modes[k].name) + " " + std::to_string(k);  // names from data
   return tics + ")";
 }
 
@@ -287,7 +288,7 @@ std::vector<plot::Panel> fig8(const Results& r) {
       }
     }
     const double span = static_cast<double>(m.frames.rows()) * dt_window;
-    tics += (k ? ", \"" : "\"") + m.name + "\" " + fixed(offset + span / 2, 2);
+    tics += (k ? ", " : "") + plot::detail::quote(m.name) + " " + fixed(offset + span / 2, 2);  // names from data
     offset += span;
   }
   f.series.push_back({"target (median of per-window Eq. 5)", xt, yt, "lines lw 2 lc rgb 'black'"});

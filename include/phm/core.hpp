@@ -3,6 +3,7 @@
 #define PHM_CORE_HPP
 
 #include <phm/core/error.hpp>
+#include <phm/core/limits.hpp>
 #include <phm/core/random.hpp>
 #include <phm/core/types.hpp>
 #include <phm/core/version.hpp>

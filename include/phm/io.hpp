@@ -10,6 +10,7 @@
 
 #include <phm/core.hpp>
 #include <phm/io/json_reader.hpp>
+#include <phm/io/output.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -85,8 +86,36 @@ void write_csv(const std::filesystem::path& path, const Table& table);
 /// @throws phm::runtime_error naming the path; the target is untouched on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
-/// Read a JSON file. @throws phm::invalid_argument on malformed JSON (with the position).
+/// Deepest nesting of arrays and objects accepted in a JSON input (checked before parsing).
+inline constexpr std::size_t json_max_depth = 256;
+/// Parse JSON text. Nesting deeper than json_max_depth and numbers beyond the range of a double
+/// are refused before the tree is built. @throws phm::invalid_argument naming `source`, the line,
+/// the column and the key.
+[[nodiscard]] nlohmann::json parse_json(std::string_view text, std::string_view source);
+/// Read a JSON file (parse_json). @throws phm::invalid_argument on malformed JSON (with the position).
 [[nodiscard]] nlohmann::json read_json(const std::filesystem::path& path);
+/// A nlohmann exception as one readable line: "key 'columns[0]': type must be string, but is number".
+[[nodiscard]] std::string json_error_message(const nlohmann::json::exception& e);
+/// throw phm::invalid_argument("<path>: <message>") (the path is not repeated).
+[[noreturn]] void raise_in_json_file(const std::filesystem::path& path, std::string_view message);
+/// Run `interpret()` on a document read from `path`; every error it raises is reported as
+/// "<path>: <key>: <problem>" (phm::invalid_argument).
+template <class Interpret>
+auto in_json_file(const std::filesystem::path& path, Interpret&& interpret) {
+  try {
+    return interpret();
+  } catch (const nlohmann::json::exception& e) {
+    raise_in_json_file(path, json_error_message(e));
+  } catch (const invalid_argument& e) {
+    raise_in_json_file(path, e.what());
+  }
+}
+/// Read a JSON file and interpret it with `interpret(doc)` (errors as in_json_file()).
+template <class Interpret>
+auto read_json(const std::filesystem::path& path, Interpret&& interpret) {
+  const nlohmann::json doc = read_json(path);
+  return in_json_file(path, [&] { return interpret(doc); });
+}
 /// Write pretty-printed JSON atomically.
 void write_json(const std::filesystem::path& path, const nlohmann::json& value);
 

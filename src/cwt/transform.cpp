@@ -363,6 +363,13 @@ Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& sca
   } else {
     const double p = std::ceil(options.pad_efolding_times * wavelet.coi_factor() * s_max * fs);
     PHM_CHECK(p < 1e9, where, "padding of ", p, " samples is too large (largest scale ", s_max, " s)");
+    // A wavelet much longer than the signal measures mostly padding and costs memory in
+    // proportion to its length: refuse more than 16 signal lengths (+ 4096 samples) of it.
+    const double p_limit = 16.0 * static_cast<double>(n) + 4096.0;
+    const double f_lowest = scale_to_frequency(wavelet, s_max);
+    PHM_CHECK(p <= p_limit, where, "the lowest frequency ", f_lowest, " Hz needs a wavelet of ", p,
+              " samples, more than 16 times the signal (", n, " samples); use a lowest frequency of at least ",
+              f_lowest * p / p_limit, " Hz or a longer signal");
     pad = static_cast<Index>(p);
     m = efficient_fft_length(n + 2 * pad);
   }

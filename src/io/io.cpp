@@ -2,12 +2,14 @@
 #include <phm/io.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace phm::io {
 
@@ -228,11 +230,13 @@ Table parse_csv(std::string_view text, std::string_view source) {
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  if (auto* outputs = OutputSet::current()) outputs->note_input(path);  // outputs may not alias inputs
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) detail::raise<runtime_error>("cannot open '", path.string(), "' for reading");
+  if (!in) detail::raise<runtime_error>("cannot open '", path.string(), "' for reading: ", std::strerror(errno ? errno : ENOENT));
   std::ostringstream ss;
   ss << in.rdbuf();
-  if (in.bad()) detail::raise<runtime_error>("error while reading '", path.string(), "'");
+  if (in.bad()) detail::raise<runtime_error>("error while reading '", path.string(), "': ", std::strerror(errno ? errno : EIO));
   return std::move(ss).str();
 }
 
@@ -274,39 +278,19 @@ std::string format_csv(const Table& table) {
 void write_csv(const std::filesystem::path& path, const Table& table) { write_file_atomic(path, format_csv(table)); }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
-  namespace fs = std::filesystem;
-  const fs::path target = path;
-  fs::path tmp = target;
-  tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) detail::raise<runtime_error>("cannot open '", tmp.string(), "' for writing (output '", target.string(), "')");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      detail::raise<runtime_error>("error while writing '", target.string(), "'");
-    }
+  // The policy lives in OutputSet: inside a command the write joins its all-or-nothing set;
+  // alone (or inside a staged report folder) it is a set of one, committed at once.
+  OutputSet* outputs = OutputSet::current();
+  if (outputs && !outputs->inside_staged_folder(path)) {
+    outputs->add(path, content);
+    return;
   }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    detail::raise<runtime_error>("cannot move the finished file into place at '", target.string(), "': ", ec.message());
-  }
+  OutputSet single;
+  single.add(path, content);
+  single.commit();
 }
 
-nlohmann::json read_json(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    detail::raise<invalid_argument>(path.string(), ": malformed JSON: ", e.what());
-  }
-}
+nlohmann::json read_json(const std::filesystem::path& path) { return parse_json(read_file(path), path.string()); }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& value) {
   write_file_atomic(path, value.dump(2) + "\n");
@@ -318,10 +302,13 @@ int check_format(const nlohmann::json& doc, std::string_view format, int max_ver
   const auto got = doc["format"].get<std::string>();
   PHM_CHECK(got == format, where, "\"format\" is '", got, "' but '", format, "' was expected");
   PHM_CHECK(doc.contains("version") && doc["version"].is_number_integer(), where, "missing integer field \"version\"");
-  const int version = doc["version"].get<int>();
-  PHM_CHECK(version >= 1 && version <= max_version, where, "unsupported version ", version, " (this build reads 1..",
-            max_version, ")");
-  return version;
+  const auto& v = doc["version"];
+  // Compare in 64 bits: a narrowing get<int>() would read 4294967297 as 1.
+  const bool in_range = v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(max_version) &&
+                                                     v.get<std::uint64_t>() >= 1
+                                               : v.get<std::int64_t>() >= 1 && v.get<std::int64_t>() <= max_version;
+  PHM_CHECK(in_range, where, "unsupported version ", v.dump(), " (this build reads 1..", max_version, ")");
+  return static_cast<int>(v.get<std::int64_t>());
 }
 
 }  // namespace phm::io

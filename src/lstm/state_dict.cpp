@@ -98,6 +98,19 @@ Model<Scalar> model_from_json(const nlohmann::json& doc, Activation activation) 
       ::phm::detail::raise<invalid_argument>(where, ": bad \"config\": ", e.what());
     }
     sd = &doc["state_dict"];
+    // Before the model is allocated: every layer has 4 tensors in the file, and the first one
+    // has the declared shape, so the model is never larger than the file that describes it.
+    PHM_CHECK(cfg.num_layers >= 1 && cfg.hidden_size >= 1 && cfg.input_size >= 1, where,
+              "config sizes must be >= 1, got input_size ", cfg.input_size, ", hidden_size ", cfg.hidden_size,
+              ", num_layers ", cfg.num_layers);
+    PHM_CHECK(static_cast<double>(cfg.num_layers) * 4 <= static_cast<double>(sd->size()), where, "config.num_layers = ",
+              cfg.num_layers, " needs ", 4.0 * static_cast<double>(cfg.num_layers), " tensors but \"state_dict\" has ",
+              sd->size());
+    const auto s0 = shape_of(require(*sd, "lstm.weight_ih_l0", where), "lstm.weight_ih_l0", where);
+    PHM_CHECK(s0.size() == 2 && static_cast<double>(s0[0]) == 4.0 * static_cast<double>(cfg.hidden_size) &&
+                  s0[1] == cfg.input_size,
+              where, "tensor \"lstm.weight_ih_l0\" does not have the shape (4 * hidden_size, input_size) = (",
+              4.0 * static_cast<double>(cfg.hidden_size), ", ", cfg.input_size, ") of \"config\"");
   } else {
     // Bare state_dict: infer the architecture from the shapes.
     const auto s_ih = shape_of(require(doc, "lstm.weight_ih_l0", where), "lstm.weight_ih_l0", where);
@@ -107,6 +120,20 @@ Model<Scalar> model_from_json(const nlohmann::json& doc, Activation activation) 
     cfg.num_layers = 0;
     while (lookup(doc, "lstm.weight_ih_l" + std::to_string(cfg.num_layers)) != nullptr) ++cfg.num_layers;
     cfg.output_activation = activation;
+  }
+  {
+    // The model is never larger than the file that describes it: count the numbers of the
+    // tensors before the parameters are allocated (a 200-byte file may claim 10^7 layers).
+    double numbers = 0;
+    for (const auto& t : sd->items())
+      if (t.value().is_array() && !t.value().empty())
+        numbers += static_cast<double>(t.value().size()) *
+                   (t.value().front().is_array() ? static_cast<double>(t.value().front().size()) : 1.0);
+    const double h = static_cast<double>(cfg.hidden_size), f = static_cast<double>(cfg.input_size);
+    const double needed = 4 * h * (f + h + 2) + (static_cast<double>(cfg.num_layers) - 1) * 4 * h * (2 * h + 2) + h + 1;
+    PHM_CHECK(cfg.hidden_size >= 1 && cfg.input_size >= 1 && cfg.num_layers >= 1 && needed <= numbers, where,
+              "config (input_size ", cfg.input_size, ", hidden_size ", cfg.hidden_size, ", num_layers ", cfg.num_layers,
+              ") needs ", needed, " parameters but the tensors hold ", numbers, " numbers");
   }
   Model<Scalar> model(cfg, 0);
   for (const auto& p : model.parameter_info()) {
@@ -139,8 +166,7 @@ void save(const Model<Scalar>& model, const std::filesystem::path& path) {
 
 template <class Scalar>
 Model<Scalar> load(const std::filesystem::path& path, Activation activation) {
-  const nlohmann::json doc = io::read_json(path);
-  return phm::lstm::model_from_json<Scalar>(doc, activation);
+  return io::read_json(path, [&](const nlohmann::json& doc) { return phm::lstm::model_from_json<Scalar>(doc, activation); });
 }
 
 template nlohmann::json to_json<double>(const Model<double>&);

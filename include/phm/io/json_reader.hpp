@@ -123,9 +123,18 @@ class JsonReader {
     }
   }
 
+  /// A short description of `j` for messages. Never dumps an array or object (a huge or deep
+  /// value would cost time and stack), only names it with its size.
   static std::string shown(const json& j) {
-    std::string s = j.is_null() ? "null" : j.dump();
-    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+    if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
+    if (j.is_object()) return "an object with " + std::to_string(j.size()) + " keys";
+    if (j.is_string()) {
+      const auto& s = j.get_ref<const std::string&>();
+      // replace: a cut inside a UTF-8 sequence must not throw
+      const auto quoted = [](const std::string& t) { return json(t).dump(-1, ' ', false, json::error_handler_t::replace); };
+      return s.size() > 60 ? quoted(s.substr(0, 57)) + "..." : quoted(s);
+    }
+    return j.dump();  // a number, a boolean or null: short
   }
 
  private:

@@ -27,6 +27,16 @@ Model<Scalar>::Model(const ModelConfig& config, std::uint64_t seed) : config_(co
   PHM_CHECK(config.input_size >= 1, where, "config.input_size must be >= 1, got ", config.input_size);
   PHM_CHECK(config.hidden_size >= 1, where, "config.hidden_size must be >= 1, got ", config.hidden_size);
   PHM_CHECK(config.num_layers >= 1, where, "config.num_layers must be >= 1, got ", config.num_layers);
+  {
+    // Before any allocation: parameters 4H(F + H + 2) for layer 1, 4H(2H + 2) for the others, as
+    // doubles so huge sizes cannot overflow; training keeps four copies (weights, gradient, Adam m, v).
+    const double h = static_cast<double>(config.hidden_size);
+    const double params = 4 * h * (static_cast<double>(config.input_size) + h + 2) +
+                          (static_cast<double>(config.num_layers) - 1) * 4 * h * (2 * h + 2) + h + 1;
+    check_memory(params * 4 * sizeof(Scalar), "phm::lstm::Model: " + std::to_string(config.num_layers) + " layers of " +
+                                                  std::to_string(config.hidden_size) + " hidden units",
+                 "use fewer hidden units or layers");
+  }
   layout();
   // PyTorch: LSTM.reset_parameters draws U(-k, k), k = 1/sqrt(H), for every tensor; nn.Linear(H, 1)
   // draws weight and bias from U(-1/sqrt(fan_in), 1/sqrt(fan_in)) with fan_in = H: the same bound.

@@ -1,0 +1,350 @@
+// The output policy of phm (include/phm/io/output.hpp, docs/error_handling.md).
+#include <phm/core/error.hpp>
+#include <phm/io/output.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <mutex>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <utility>
+#include <vector>
+
+namespace phm::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string os_reason() { return std::strerror(errno); }
+
+// One lock for the registry of live sets: staging (file creation), commits and the interrupt
+// cleanup are mutually exclusive, so a signal never sees a half-registered temporary.
+std::mutex& registry_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<OutputSet::Impl*>& live_sets() {
+  static std::vector<OutputSet::Impl*> sets;
+  return sets;
+}
+bool interrupted = false;  // guarded by registry_mutex()
+std::atomic<OutputSet*> current_set{nullptr};
+std::atomic<unsigned long> temp_counter{0};
+
+// Follow a chain of symlinks to the file that would be written ("write through").
+fs::path resolve_links(fs::path p) {
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
+    std::error_code ec;
+    const fs::path link = fs::read_symlink(p, ec);
+    if (ec) detail::raise<runtime_error>("cannot read the symlink '", p.string(), "': ", ec.message());
+    p = link.is_absolute() ? link : p.parent_path() / link;
+  }
+  detail::raise<runtime_error>("'", p.string(), "': too many levels of symbolic links");
+}
+
+fs::path temp_name(const fs::path& target) {
+  fs::path tmp = target;
+  tmp += ".phm-tmp-" + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1));
+  return tmp;
+}
+
+void write_all(int fd, std::string_view content, const std::string& shown) {
+  while (!content.empty()) {
+    const ssize_t n = ::write(fd, content.data(), content.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      detail::raise<runtime_error>("cannot write '", shown, "': ", os_reason());
+    }
+    content.remove_prefix(static_cast<std::size_t>(n));
+  }
+}
+
+bool same_file(const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; }
+
+}  // namespace
+
+struct OutputSet::Impl {
+  enum class Kind { file, direct, standard_output, folder };
+  struct Entry {
+    Kind kind;
+    fs::path shown;   // as the user named it
+    fs::path target;  // symlinks resolved
+    fs::path temp;    // staged file or folder (file, folder)
+    std::string content;  // direct and standard_output: written at commit
+  };
+  std::vector<Entry> entries;
+  std::vector<struct stat> inputs;
+  std::vector<fs::path> input_paths;  // absolute, for inputs inside a replaced folder
+
+  void check_not_input(const fs::path& shown, const fs::path& target) const {
+    struct stat st {};
+    if (::stat(target.c_str(), &st) != 0) return;
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+      if (same_file(st, inputs[i]))
+        detail::raise<invalid_argument>("output '", shown.string(), "' is also an input of this command ('",
+                                        input_paths[i].string(), "'); write to another file");
+  }
+  void check_new_target(const fs::path& shown, const fs::path& target) const {
+    const fs::path key = fs::absolute(target).lexically_normal();
+    for (const auto& e : entries)
+      if (e.kind != Kind::standard_output && fs::absolute(e.target).lexically_normal() == key)
+        detail::raise<invalid_argument>("output '", shown.string(), "' is written twice by this command (",
+                                        "two outputs have the same name)");
+    check_not_input(shown, target);
+  }
+  void check_no_input_inside(const fs::path& shown, const fs::path& folder) const {
+    std::error_code ec;
+    fs::path absolute = fs::weakly_canonical(folder, ec);
+    if (ec) absolute = fs::absolute(folder).lexically_normal();
+    for (const auto& input : input_paths) {
+      const auto rel = input.lexically_relative(absolute);
+      if (!rel.empty() && *rel.begin() != "..")
+        detail::raise<invalid_argument>("output folder '", shown.string(), "' contains the input '", input.string(),
+                                        "'; choose another folder");
+    }
+  }
+  void remove_temporaries() noexcept {
+    for (auto& e : entries) {
+      std::error_code ignored;
+      if (e.kind == Kind::file) fs::remove(e.temp, ignored);
+      if (e.kind == Kind::folder)
+        for (int attempt = 0; attempt < 5 && fs::exists(e.temp, ignored); ++attempt) fs::remove_all(e.temp, ignored);
+    }
+    entries.clear();
+  }
+};
+
+OutputSet::OutputSet() : impl_(std::make_unique<Impl>()) {
+  const std::lock_guard lock(registry_mutex());
+  live_sets().push_back(impl_.get());
+}
+
+OutputSet::~OutputSet() {
+  const std::lock_guard lock(registry_mutex());
+  impl_->remove_temporaries();
+  auto& sets = live_sets();
+  sets.erase(std::remove(sets.begin(), sets.end(), impl_.get()), sets.end());
+}
+
+void OutputSet::discard() noexcept {
+  const std::lock_guard lock(registry_mutex());
+  impl_->remove_temporaries();
+}
+
+void OutputSet::note_input(const fs::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return;  // the reader reports the failure itself
+  const std::lock_guard lock(registry_mutex());
+  impl_->inputs.push_back(st);
+  std::error_code ec;
+  const fs::path absolute = fs::weakly_canonical(path, ec);
+  impl_->input_paths.push_back(ec ? path : absolute);
+}
+
+bool OutputSet::inside_staged_folder(const fs::path& path) const {
+  const std::string p = fs::absolute(path).lexically_normal().string();
+  const std::lock_guard lock(registry_mutex());
+  for (const auto& e : impl_->entries) {
+    if (e.kind != Impl::Kind::folder) continue;
+    const std::string dir = fs::absolute(e.temp).lexically_normal().string() + "/";
+    if (p.compare(0, dir.size(), dir) == 0) return true;
+  }
+  return false;
+}
+
+void OutputSet::add(const fs::path& shown, std::string_view content) {
+  if (shown.empty()) detail::raise<invalid_argument>("output path is empty");
+  if (shown == "-") {
+    const std::lock_guard lock(registry_mutex());
+    for (const auto& e : impl_->entries)
+      if (e.kind == Impl::Kind::standard_output)
+        detail::raise<invalid_argument>("only one output can go to standard output ('-')");
+    impl_->entries.push_back({Impl::Kind::standard_output, shown, shown, {}, std::string(content)});
+    return;
+  }
+  const fs::path target = resolve_links(shown);
+  struct stat st {};
+  const bool exists = ::stat(target.c_str(), &st) == 0;
+  if (exists && S_ISDIR(st.st_mode))
+    detail::raise<invalid_argument>("output '", shown.string(), "' is a folder; give a file name");
+  if (!exists) {
+    const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    struct stat pst {};
+    if (::stat(parent.c_str(), &pst) != 0)
+      detail::raise<runtime_error>("cannot write '", shown.string(), "': folder '", parent.string(), "': ", os_reason());
+    if (!S_ISDIR(pst.st_mode))
+      detail::raise<runtime_error>("cannot write '", shown.string(), "': '", parent.string(), "' is not a folder");
+  }
+  if (exists && !S_ISREG(st.st_mode)) {  // device node, FIFO, socket: written as they are, at commit
+    const std::lock_guard lock(registry_mutex());
+    impl_->check_new_target(shown, target);
+    impl_->entries.push_back({Impl::Kind::direct, shown, target, {}, std::string(content)});
+    return;
+  }
+  int fd = -1;
+  fs::path temp;
+  {
+    const std::lock_guard lock(registry_mutex());
+    if (interrupted) detail::raise<runtime_error>("interrupted");
+    impl_->check_new_target(shown, target);
+    temp = temp_name(target);
+    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) detail::raise<runtime_error>("cannot write '", shown.string(), "': ", os_reason());
+    impl_->entries.push_back({Impl::Kind::file, shown, target, temp, {}});
+  }
+  try {
+    if (exists) {
+      // Keep the permission bits of the file being replaced (fchmod ignores the umask), and its
+      // owner where the process may set it.
+      if (::fchmod(fd, st.st_mode & 07777) != 0)
+        detail::raise<runtime_error>("cannot set the permissions of '", temp.string(), "': ", os_reason());
+      [[maybe_unused]] const int ignored = ::fchown(fd, st.st_uid, st.st_gid);
+    }
+    write_all(fd, content, shown.string());
+    if (::close(fd) != 0) {
+      fd = -1;
+      detail::raise<runtime_error>("cannot write '", shown.string(), "': ", os_reason());
+    }
+    fd = -1;
+  } catch (...) {
+    if (fd >= 0) ::close(fd);
+    throw;  // the temporary stays registered and is removed with the set
+  }
+}
+
+fs::path OutputSet::add_folder(const fs::path& shown) {
+  if (shown.empty() || shown == "-") detail::raise<invalid_argument>("a folder output needs a folder name, got '", shown.string(), "'");
+  const fs::path target = resolve_links(shown);
+  std::error_code ec;
+  const auto status = fs::status(target, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status))
+      detail::raise<invalid_argument>("output folder '", shown.string(), "' exists and is not a folder; phm replaces only "
+                                      "folders it made (choose another name or remove it)");
+    const bool empty = fs::is_empty(target, ec);
+    if (!empty && !fs::exists(target / folder_marker, ec))
+      detail::raise<invalid_argument>("output folder '", shown.string(), "' exists and was not made by phm (no ",
+                                      folder_marker, " inside); choose another name or remove it yourself");
+  }
+  const fs::path parent = target.parent_path();
+  if (!parent.empty()) {
+    fs::create_directories(parent, ec);
+    if (ec) detail::raise<runtime_error>("cannot create the folder '", parent.string(), "': ", ec.message());
+  }
+  const std::lock_guard lock(registry_mutex());
+  if (interrupted) detail::raise<runtime_error>("interrupted");
+  impl_->check_new_target(shown, target);
+  impl_->check_no_input_inside(shown, target);
+  const fs::path temp = temp_name(target);
+  if (::mkdir(temp.c_str(), 0777) != 0)
+    detail::raise<runtime_error>("cannot create the folder '", temp.string(), "': ", os_reason());
+  impl_->entries.push_back({Impl::Kind::folder, shown, target, temp, {}});
+  const fs::path marker = temp / folder_marker;
+  const int fd = ::open(marker.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) detail::raise<runtime_error>("cannot write '", marker.string(), "': ", os_reason());
+  const std::string_view text = "This folder was written by phm; phm may replace it as a whole.\n";
+  const ssize_t n = ::write(fd, text.data(), text.size());
+  ::close(fd);
+  if (n != static_cast<ssize_t>(text.size()))
+    detail::raise<runtime_error>("cannot write '", marker.string(), "': ", os_reason());
+  return temp;
+}
+
+namespace {
+
+void commit_folder(const OutputSet::Impl::Entry& e) {
+  std::error_code ec;
+  if (!fs::exists(e.target, ec)) {
+    if (::rename(e.temp.c_str(), e.target.c_str()) != 0)
+      detail::raise<runtime_error>("cannot move the finished folder into place at '", e.shown.string(), "': ", os_reason());
+    return;
+  }
+  // Swap old and new atomically; the old content then sits at the temporary name.
+#ifdef RENAME_EXCHANGE
+  if (::renameat2(AT_FDCWD, e.temp.c_str(), AT_FDCWD, e.target.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(e.temp, ec);
+    return;
+  }
+#endif
+  const fs::path old = temp_name(e.target);
+  if (::rename(e.target.c_str(), old.c_str()) != 0)
+    detail::raise<runtime_error>("cannot replace the folder '", e.shown.string(), "': ", os_reason());
+  if (::rename(e.temp.c_str(), e.target.c_str()) != 0) {
+    const std::string reason = os_reason();
+    (void)::rename(old.c_str(), e.target.c_str());
+    detail::raise<runtime_error>("cannot move the finished folder into place at '", e.shown.string(), "': ", reason);
+  }
+  fs::remove_all(old, ec);
+}
+
+void write_direct(const OutputSet::Impl::Entry& e) {
+  if (e.kind == OutputSet::Impl::Kind::standard_output) {
+    write_all(STDOUT_FILENO, e.content, "<standard output>");
+    return;
+  }
+  const int fd = ::open(e.target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) detail::raise<runtime_error>("cannot write '", e.shown.string(), "': ", os_reason());
+  try {
+    write_all(fd, e.content, e.shown.string());
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+void OutputSet::commit() {
+  const std::lock_guard lock(registry_mutex());
+  if (interrupted) detail::raise<runtime_error>("interrupted");
+  auto& entries = impl_->entries;
+  for (const auto& e : entries)
+    if (e.kind == Impl::Kind::file || e.kind == Impl::Kind::direct) impl_->check_not_input(e.shown, e.target);
+    else if (e.kind == Impl::Kind::folder) impl_->check_no_input_inside(e.shown, e.target);
+  for (const auto& e : entries)
+    if (e.kind == Impl::Kind::direct || e.kind == Impl::Kind::standard_output) write_direct(e);
+  for (auto& e : entries) {
+    if (e.kind == Impl::Kind::file) {
+      if (::rename(e.temp.c_str(), e.target.c_str()) != 0)
+        detail::raise<runtime_error>("cannot move the finished file into place at '", e.shown.string(), "': ", os_reason());
+      e.kind = Impl::Kind::direct;  // done: nothing left to remove
+    } else if (e.kind == Impl::Kind::folder) {
+      commit_folder(e);
+      e.kind = Impl::Kind::direct;
+    }
+  }
+  entries.clear();
+}
+
+OutputSet::Scope::Scope(OutputSet& set) : previous_(current_set.exchange(&set)) {}
+OutputSet::Scope::~Scope() { current_set.store(previous_); }
+OutputSet* OutputSet::current() noexcept { return current_set.load(); }
+
+void discard_all_outputs() noexcept {
+  const std::lock_guard lock(registry_mutex());
+  interrupted = true;
+  for (auto* set : live_sets()) set->remove_temporaries();
+}
+
+std::string safe_file_name(std::string_view label) {
+  std::string out;
+  for (const char c : label.substr(0, 100)) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                      c == '_' || c == '+' || c == '-';
+    out.push_back(keep ? c : '_');
+  }
+  if (out.empty()) out = "_";
+  if (out.front() == '.') out.front() = '_';
+  return out;
+}
+
+}  // namespace phm::io

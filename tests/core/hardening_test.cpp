@@ -1,0 +1,140 @@
+// The output policy (phm::io::OutputSet), the JSON limits and the resource-limit helper
+// (docs/error_handling.md).
+#include <phm/io.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("phm_hardening_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("OutputSet: nothing changes before commit, everything after", "[io][output]") {
+  const auto d = fresh_dir("commit");
+  phm::io::write_file_atomic(d / "a.txt", "old a");
+  {
+    phm::io::OutputSet set;
+    set.add(d / "a.txt", "new a");
+    set.add(d / "b.txt", "new b");
+    CHECK(phm::io::read_file(d / "a.txt") == "old a");
+    CHECK_FALSE(fs::exists(d / "b.txt"));
+    // a failing third output: the set is abandoned, the destructor removes the temporaries
+    CHECK_THROWS_AS(set.add(d / "missing" / "c.txt", "c"), phm::runtime_error);
+  }
+  CHECK(phm::io::read_file(d / "a.txt") == "old a");
+  CHECK_FALSE(fs::exists(d / "b.txt"));
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++files;
+  CHECK(files == 1);  // no temporary left
+  phm::io::OutputSet set;
+  set.add(d / "a.txt", "new a");
+  set.add(d / "b.txt", "new b");
+  set.commit();
+  CHECK(phm::io::read_file(d / "a.txt") == "new a");
+  CHECK(phm::io::read_file(d / "b.txt") == "new b");
+  fs::remove_all(d);
+}
+
+TEST_CASE("OutputSet: symlinks written through, modes kept, aliases and duplicates refused", "[io][output]") {
+  const auto d = fresh_dir("links");
+  phm::io::write_file_atomic(d / "real.txt", "old");
+  fs::create_symlink("real.txt", d / "link.txt");
+  phm::io::write_file_atomic(d / "link.txt", "new");
+  CHECK(fs::is_symlink(d / "link.txt"));
+  CHECK(phm::io::read_file(d / "real.txt") == "new");
+
+  ::chmod((d / "real.txt").c_str(), 0600);
+  phm::io::write_file_atomic(d / "real.txt", "newer");
+  struct stat st {};
+  REQUIRE(::stat((d / "real.txt").c_str(), &st) == 0);
+  CHECK((st.st_mode & 07777) == 0600);
+
+  phm::io::OutputSet set;
+  set.note_input(d / "real.txt");
+  CHECK_THAT(message_of([&] { set.add(d / "link.txt", "x"); }), Catch::Contains("also an input"));
+  set.add(d / "other.txt", "x");
+  CHECK_THAT(message_of([&] { set.add(d / "other.txt", "y"); }), Catch::Contains("written twice"));
+  CHECK_THAT(message_of([&] { set.add(d, "y"); }), Catch::Contains("is a folder"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("OutputSet: a folder output replaces only a folder phm made", "[io][output]") {
+  const auto d = fresh_dir("folders");
+  fs::create_directories(d / "user");
+  phm::io::write_file_atomic(d / "user" / "rec.csv", "x");
+  {
+    phm::io::OutputSet set;
+    CHECK_THAT(message_of([&] { (void)set.add_folder(d / "user"); }), Catch::Contains("not made by phm"));
+  }
+  CHECK(phm::io::read_file(d / "user" / "rec.csv") == "x");
+  for (int round = 0; round < 2; ++round) {  // the second round replaces the first one's folder
+    phm::io::OutputSet set;
+    const fs::path staging = set.add_folder(d / "report");
+    phm::io::write_file_atomic(staging / "r.md", "round " + std::to_string(round));
+    set.commit();
+  }
+  CHECK(phm::io::read_file(d / "report" / "r.md") == "round 1");
+  CHECK(fs::exists(d / "report" / phm::io::folder_marker));
+  fs::remove_all(d);
+}
+
+TEST_CASE("safe_file_name keeps names inside their folder", "[io][output]") {
+  CHECK(phm::io::safe_file_name("M7") == "M7");
+  CHECK(phm::io::safe_file_name("../escaped") == "_._escaped");
+  CHECK(phm::io::safe_file_name("/etc/passwd") == "_etc_passwd");
+  CHECK(phm::io::safe_file_name("") == "_");
+  CHECK(phm::io::safe_file_name("..") == "_.");
+  CHECK(phm::io::safe_file_name(std::string(300, 'a')).size() == 100);
+}
+
+TEST_CASE("parse_json: depth limit before the tree, numbers and messages with line, column and key", "[io][json]") {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  CHECK_THAT(message_of([&] { (void)phm::io::parse_json(deep, "d.json"); }),
+             Catch::Contains("d.json: JSON nested deeper than 256 levels at line 1, column 257"));
+  const std::string ok = std::string(256, '[') + std::string(256, ']');
+  CHECK_NOTHROW(phm::io::parse_json(ok, "ok.json"));
+  CHECK_THAT(message_of([] { (void)phm::io::parse_json("{\"a\": {\"b\": [1, 1e400]}}", "n.json"); }),
+             Catch::Contains("n.json: number 1e400 at line 1, column 18 (key 'a.b[1]') is outside the range"));
+  const auto broken = message_of([] { (void)phm::io::parse_json("{\"a\":\n [1, 2", "b.json"); });
+  CHECK_THAT(broken, Catch::StartsWith("b.json: malformed JSON at line 2"));
+  CHECK_THAT(broken, Catch::Contains("key 'a"));
+  CHECK(broken.find("json.exception") == std::string::npos);
+}
+
+TEST_CASE("check_format compares the version in 64 bits", "[io][json]") {
+  const auto doc = [](const std::string& v) { return phm::io::parse_json("{\"format\": \"f\", \"version\": " + v + "}", "v"); };
+  CHECK(phm::io::check_format(doc("1"), "f", 1, "w") == 1);
+  CHECK_THROWS_WITH(phm::io::check_format(doc("4294967297"), "f", 1, "w"), Catch::Contains("unsupported version 4294967297"));
+  CHECK_THROWS_WITH(phm::io::check_format(doc("18446744073709551615"), "f", 1, "w"), Catch::Contains("unsupported version"));
+  CHECK_THROWS_WITH(phm::io::check_format(doc("-1"), "f", 1, "w"), Catch::Contains("unsupported version -1"));
+}
+
+TEST_CASE("check_memory refuses with the estimate", "[core][limits]") {
+  CHECK_NOTHROW(phm::check_memory(1e3, "a small thing", "hint"));
+  CHECK_THROWS_WITH(phm::check_memory(1e20, "a huge thing", "use less"),
+                    Catch::Contains("a huge thing would need 100 EB but this machine has") && Catch::Contains("use less"));
+  CHECK(phm::format_bytes(15.2e9) == "15.2 GB");
+}
