@@ -16,5 +16,8 @@
 #include <phm/dynamics/modes.hpp>
 #include <phm/dynamics/scenario.hpp>
 #include <phm/dynamics/json.hpp>
+#include <phm/dynamics/rotational.hpp>
+#include <phm/dynamics/msl_examples.hpp>
+#include <phm/dynamics/preset.hpp>
 
 #endif  // PHM_DYNAMICS_HPP

@@ -158,7 +158,7 @@ fails(seed_float 2 "--seed" simulate --mode M0 --seed 1e23 --out u.csv)
 fails(patience_negative 2 "--patience" lstm train --in f.csv --patience -1 --out u.json)
 fails(sampling_rate_negative 2 "--sampling-rate.*positive" features --in sim.csv --sampling-rate -1 --out u.csv)
 fails(unknown_option 2 "--bogus" features --in sim.csv --bogus --out u.csv)
-fails(select_bic_trailing 1 "--select-bic must look like" gmm fit --in f.csv --select-bic 1..2x --out u.json)
+fails(select_bic_trailing 1 "--select-bic must be a range" gmm fit --in f.csv --select-bic 1..2x --out u.json)
 # ---- #16 no overflow in messages; non-uniform time refused --------------------------------------
 fails(skip_seconds_huge 1 "longer than the signal" features --in sim.csv --skip-seconds 1e300 --out u.csv)
 file(WRITE "${dir}/jitter.csv" "t,alpha\n0,1\n0.001,2\n0.002,3\n0.0035,4\n0.0045,5\n")
