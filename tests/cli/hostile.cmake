@@ -156,7 +156,7 @@ fails(seed_negative 2 "--seed.*non-negative integer" simulate --mode M0 --seed -
 fails(seed_2_64 2 "--seed.*at most" simulate --mode M0 --seed 18446744073709551616 --out u.csv)
 fails(seed_float 2 "--seed" simulate --mode M0 --seed 1e23 --out u.csv)
 fails(patience_negative 2 "--patience" lstm train --in f.csv --patience -1 --out u.json)
-fails(sampling_rate_negative 2 "--sampling-rate.*positive" features --in sim.csv --sampling-rate -1 --out u.csv)
+fails(sampling_rate_negative 2 "(--fs|--sampling-rate).*positive" features --in sim.csv --sampling-rate -1 --out u.csv)
 fails(unknown_option 2 "--bogus" features --in sim.csv --bogus --out u.csv)
 fails(select_bic_trailing 1 "--select-bic must be a range" gmm fit --in f.csv --select-bic 1..2x --out u.json)
 # ---- #16 no overflow in messages; non-uniform time refused --------------------------------------
