@@ -8,6 +8,7 @@
 #include <phm/features.hpp>
 #include <phm/io.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -58,7 +59,12 @@ void run(const FeaturesArgs& a) {
   options.remainder = parse_remainder(a.remainder);
   if (!std::isfinite(a.skip_seconds) || a.skip_seconds < 0.0)
     throw invalid_argument("phm features: --skip-seconds must be >= 0, got " + std::to_string(a.skip_seconds));
-  options.offset = a.offset + static_cast<Index>(std::llround(a.skip_seconds * fs));
+  // Compared as doubles first: llround of 1e300 samples would overflow.
+  const double skip_samples = std::round(a.skip_seconds * fs);
+  if (skip_samples > static_cast<double>(signal.size()))
+    throw invalid_argument("phm features: --skip-seconds " + io::format_number(a.skip_seconds) + " is longer than the signal (" +
+                           std::to_string(signal.size()) + " samples at " + io::format_number(fs) + " Hz)");
+  options.offset = a.offset + static_cast<Index>(skip_samples);
   options.validate("phm features");
   features::FeatureSet set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
   if (!a.bands.empty()) {
@@ -130,7 +136,8 @@ void setup_features(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--fs,--sampling-rate", args->sampling_rate,
                   "sampling rate [Hz]; default: the file's own rate (WAV, HDF5 sample_rate), else a uniform time "
-                  "column; else an error");
+                  "column; else an error")
+      ->check(phm::cli::positive_number());
   cmd->add_option("--label-column", args->label_column,
                   "mode/label column passed through; each run of equal labels is windowed separately");
   cmd->add_option("--remainder", args->remainder, "tail shorter than a window: drop, keep or reject")

@@ -169,6 +169,17 @@ void run_fit(const FitArgs& a) {
     std::tie(options.select.k_min, options.select.k_max) = parse_range(a.select_bic);
     total = static_cast<std::size_t>(std::max<Index>(0, options.select.k_max - options.select.k_min + 1)) *
             options.select.covariance_types.size();
+    // Before any fit: K components need K rows, and the E-step holds N x K responsibilities
+    // plus K D x D covariances (doubles), for each candidate in turn.
+    if (options.select.k_max > X.rows())
+      throw invalid_argument("phm gmm fit: --select-bic " + a.select_bic.substr(0, 40) + " asks for up to " +
+                             std::to_string(options.select.k_max) + " components but the data has only " +
+                             std::to_string(X.rows()) + " rows");
+    const double k = static_cast<double>(options.select.k_max), d = static_cast<double>(X.cols());
+    check_memory(8.0 * k * (2.0 * static_cast<double>(X.rows()) + d * d + d),
+                 "a " + std::to_string(options.select.k_max) + "-component mixture of " + std::to_string(X.rows()) +
+                     " rows",
+                 "use a smaller --select-bic range");
     for (const auto type : options.select.covariance_types)
       check_parameter_count(type, options.select.k_max, X.cols(), X.rows(), a.force);
     options.select.fit.progress = [&](std::string_view, std::size_t it, std::size_t) {
@@ -217,11 +228,11 @@ void run_score(const ScoreArgs& a) {
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const nlohmann::json doc = io::read_json(a.model);
-  const auto indicator = health::GmmNllIndicator::from_json(doc);  // also older phm.gmm files
+  const auto indicator = io::in_json_file(a.model, [&] { return health::GmmNllIndicator::from_json(doc); });  // also older phm.gmm files
   const io::Table table = cli::read_input(a.in, a.input, {}).table;
   std::vector<std::string> names;
   if (doc.contains("columns")) {
-    names = doc["columns"].get<std::vector<std::string>>();
+    names = io::in_json_file(a.model, [&] { return doc["columns"].get<std::vector<std::string>>(); });
   } else {
     names = table.numeric_names({"window_start", "t", "time"});
     if (static_cast<Index>(names.size()) != indicator.n_features())

@@ -4,6 +4,7 @@
 
 #include <phm/core/error.hpp>
 #include <phm/core/label_runs.hpp>
+#include <phm/core/limits.hpp>
 #include <phm/core/random.hpp>
 #include <phm/core/statistics.hpp>
 #include <phm/core/types.hpp>
