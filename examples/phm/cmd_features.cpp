@@ -8,6 +8,7 @@
 #include <phm/features.hpp>
 #include <phm/io.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -58,7 +59,12 @@ void run(const FeaturesArgs& a) {
   options.remainder = parse_remainder(a.remainder);
   if (!std::isfinite(a.skip_seconds) || a.skip_seconds < 0.0)
     throw invalid_argument("phm features: --skip-seconds must be >= 0, got " + std::to_string(a.skip_seconds));
-  options.offset = a.offset + static_cast<Index>(std::llround(a.skip_seconds * fs));
+  // Compared as doubles first: llround of 1e300 samples would overflow.
+  const double skip_samples = std::round(a.skip_seconds * fs);
+  if (skip_samples > static_cast<double>(signal.size()))
+    throw invalid_argument("phm features: --skip-seconds " + io::format_number(a.skip_seconds) + " is longer than the signal (" +
+                           std::to_string(signal.size()) + " samples at " + io::format_number(fs) + " Hz)");
+  options.offset = a.offset + static_cast<Index>(skip_samples);
   options.validate("phm features");
   features::FeatureSet set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
   if (!a.bands.empty()) {
@@ -71,20 +77,8 @@ void run(const FeaturesArgs& a) {
   // offset (including --skip-seconds) applies from the start of every run.
   std::vector<std::string> labels;
   if (!a.label_column.empty()) labels = table.text(a.label_column);
-  struct Run {
-    Index begin, end;
-  };
-  std::vector<Run> runs;
-  if (labels.empty()) {
-    runs.push_back({0, signal.size()});
-  } else {
-    Index begin = 0;
-    for (Index i = 1; i <= signal.size(); ++i)
-      if (i == signal.size() || labels[static_cast<std::size_t>(i)] != labels[static_cast<std::size_t>(begin)]) {
-        runs.push_back({begin, i});
-        begin = i;
-      }
-  }
+  std::vector<LabelRun> runs = label_runs(labels);
+  if (labels.empty()) runs.push_back({"", 0, signal.size(), 1});
 
   std::vector<std::string> out_labels;
   std::vector<double> starts;
@@ -92,7 +86,7 @@ void run(const FeaturesArgs& a) {
   Matrix values(0, set.size());
   const Vector time = has_time ? table.column(a.time_column) : Vector();
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    const Run run = runs[r];
+    const LabelRun& run = runs[r];
     features::FeatureMatrix fm;
     try {
       fm = features::extract(signal.segment(run.begin, run.end - run.begin), options, set);
@@ -135,14 +129,15 @@ void setup_features(CLI::App& app) {
   cmd->add_option("--hop", args->hop, "hop between window starts [samples]")->capture_default_str();
   cmd->add_option("--offset", args->offset, "first sample of the first window [samples]")->capture_default_str();
   cmd->add_option("--skip-seconds", args->skip_seconds,
-                  "drop this start-up transient [s] before windowing (SPEC's paper preset: 1)")
+                  "drop this start-up transient [s] before windowing (reference scenario: 1)")
       ->capture_default_str();
   cmd->add_option("--time-column", args->time_column,
                   "time column [s]: gives the sampling rate and is passed through if present")
       ->capture_default_str();
   cmd->add_option("--fs,--sampling-rate", args->sampling_rate,
                   "sampling rate [Hz]; default: the file's own rate (WAV, HDF5 sample_rate), else a uniform time "
-                  "column; else an error");
+                  "column; else an error")
+      ->check(phm::cli::positive_number());
   cmd->add_option("--label-column", args->label_column,
                   "mode/label column passed through; each run of equal labels is windowed separately");
   cmd->add_option("--remainder", args->remainder, "tail shorter than a window: drop, keep or reject")

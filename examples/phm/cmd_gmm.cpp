@@ -7,8 +7,8 @@
 #include "command.hpp"
 #include "input.hpp"
 
-#include <phm/features/standardizer.hpp>
 #include <phm/gmm.hpp>
+#include <phm/health.hpp>
 #include <phm/io.hpp>
 
 #include <algorithm>
@@ -142,11 +142,6 @@ void run_fit(const FitArgs& a) {
     X = Matrix(X(rows, Eigen::all));
   }
   if (a.restarts < 1) throw invalid_argument("phm gmm fit: --restarts must be >= 1, got " + std::to_string(a.restarts));
-  std::optional<features::Standardizer> scaler;
-  if (a.standardize) {
-    scaler = features::Standardizer::fit(X);
-    X = scaler->transform(X);
-  }
   gmm::FitOptions fo;
   fo.n_components = a.components;
   fo.covariance_type = gmm::parse_covariance_type(a.covariance.front());
@@ -160,47 +155,64 @@ void run_fit(const FitArgs& a) {
   fo.threads = a.threads;
   fo.on_collapse = a.reseed ? gmm::CollapsePolicy::reseed : gmm::CollapsePolicy::stop;
 
-  nlohmann::json doc;
-  gmm::FitResult result;
+  // The model is a phm::health GMM-NLL indicator: the same file `phm reproduce` writes and
+  // phm::health::indicator_from_json reads (docs/file_formats.md).
+  health::GmmNllOptions options;
+  options.standardize = a.standardize;
+  options.select.fit = fo;
+  options.select.covariance_types.clear();
+  for (const auto& c : a.covariance) options.select.covariance_types.push_back(gmm::parse_covariance_type(c));
+  std::size_t total = 1;
+  const std::size_t done = 0;  // candidates report no count of their own; the bar shows the stage
   if (!a.select_bic.empty()) {
-    gmm::SelectOptions so;
-    std::tie(so.k_min, so.k_max) = parse_range(a.select_bic);
-    so.covariance_types.clear();
-    for (const auto& c : a.covariance) so.covariance_types.push_back(gmm::parse_covariance_type(c));
-    for (const auto type : so.covariance_types) check_parameter_count(type, so.k_max, X.cols(), X.rows(), a.force);
-    so.fit = fo;
-    const auto total = static_cast<std::size_t>(std::max<Index>(0, so.k_max - so.k_min + 1)) * so.covariance_types.size();
-    std::size_t done = 0;
-    so.fit.progress = [&](std::string_view, std::size_t it, std::size_t) {
+    options.n_components = 0;
+    std::tie(options.select.k_min, options.select.k_max) = parse_range(a.select_bic);
+    total = static_cast<std::size_t>(std::max<Index>(0, options.select.k_max - options.select.k_min + 1)) *
+            options.select.covariance_types.size();
+    // Before any fit: K components need K rows, and the E-step holds N x K responsibilities
+    // plus K D x D covariances (doubles), for each candidate in turn.
+    if (options.select.k_max > X.rows())
+      throw invalid_argument("phm gmm fit: --select-bic " + a.select_bic.substr(0, 40) + " asks for up to " +
+                             std::to_string(options.select.k_max) + " components but the data has only " +
+                             std::to_string(X.rows()) + " rows");
+    const double k = static_cast<double>(options.select.k_max), d = static_cast<double>(X.cols());
+    check_memory(8.0 * k * (2.0 * static_cast<double>(X.rows()) + d * d + d),
+                 "a " + std::to_string(options.select.k_max) + "-component mixture of " + std::to_string(X.rows()) +
+                     " rows",
+                 "use a smaller --select-bic range");
+    for (const auto type : options.select.covariance_types)
+      check_parameter_count(type, options.select.k_max, X.cols(), X.rows(), a.force);
+    options.select.fit.progress = [&](std::string_view, std::size_t it, std::size_t) {
       if (it == 1) progress("gmm select", done, total);
     };
-    gmm::SelectionResult sel = gmm::select(X, so);
-    done = total;
-    progress("gmm select", done, total);
+  } else {
+    options.n_components = a.components;
+    check_parameter_count(fo.covariance_type, fo.n_components, X.cols(), X.rows(), a.force);
+    options.select.fit.progress = [&](std::string_view, std::size_t it, std::size_t n) { progress("gmm em", it, n); };
+  }
+  const auto indicator = health::GmmNllIndicator::fit(X, options);
+  if (!a.select_bic.empty()) progress("gmm select", total, total);
+  const gmm::FitResult& result = *indicator.fit_result();
+  nlohmann::json doc = indicator.to_json();
+  if (const auto& sel = indicator.selection()) {
     nlohmann::json curve = nlohmann::json::array();
-    for (const auto& c : sel.candidates)
+    for (const auto& c : sel->candidates)
       curve.push_back({{"n_components", c.n_components}, {"covariance_type", std::string(gmm::to_string(c.covariance_type))},
                        {"ok", c.ok}, {"bic", c.ok ? nlohmann::json(c.bic) : nlohmann::json(nullptr)},
                        {"aic", c.ok ? nlohmann::json(c.aic) : nlohmann::json(nullptr)},
                        {"converged", c.ok && c.status == gmm::FitStatus::converged}, {"error", c.error}});
-    doc = sel.best_fit.model.to_json();
     doc["selection"] = {{"criterion", "bic"}, {"candidates", curve}};
-    result = std::move(sel.best_fit);
-  } else {
-    check_parameter_count(fo.covariance_type, fo.n_components, X.cols(), X.rows(), a.force);
-    fo.progress = [&](std::string_view, std::size_t it, std::size_t total) { progress("gmm em", it, total); };
-    result = gmm::fit(X, fo);
-    doc = result.model.to_json();
   }
+  // BIC/AIC of the mixture on the data it was fitted to (standardised when --standardize).
+  const Matrix Z = indicator.standardizer() ? indicator.standardizer()->transform(X) : X;
   doc["columns"] = names;
-  doc["standardizer"] = scaler ? scaler->to_json() : nlohmann::json(nullptr);
   doc["converged_"] = result.converged();
   doc["n_iter_"] = result.n_iter;
   doc["lower_bound_"] = result.lower_bound;
   doc["status"] = std::string(gmm::to_string(result.status));
   doc["n_samples"] = X.rows();
-  doc["bic"] = result.model.bic(X);
-  doc["aic"] = result.model.aic(X);
+  doc["bic"] = result.model.bic(Z);
+  doc["aic"] = result.model.aic(Z);
   io::write_json(a.out, doc);
   if (!a.quiet)
     std::fprintf(stderr, "[gmm fit] K = %ld, %s, %s after %ld iterations, mean log-likelihood %.6g, BIC %.6g\n",
@@ -216,22 +228,19 @@ void run_score(const ScoreArgs& a) {
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const nlohmann::json doc = io::read_json(a.model);
-  const gmm::GaussianMixture model = gmm::GaussianMixture::from_json(doc);
+  const auto indicator = io::in_json_file(a.model, [&] { return health::GmmNllIndicator::from_json(doc); });  // also older phm.gmm files
   const io::Table table = cli::read_input(a.in, a.input, {}).table;
   std::vector<std::string> names;
   if (doc.contains("columns")) {
-    names = doc["columns"].get<std::vector<std::string>>();
+    names = io::in_json_file(a.model, [&] { return doc["columns"].get<std::vector<std::string>>(); });
   } else {
     names = table.numeric_names({"window_start", "t", "time"});
-    if (static_cast<Index>(names.size()) != model.n_features())
+    if (static_cast<Index>(names.size()) != indicator.n_features())
       throw invalid_argument("phm gmm score: the model has no \"columns\" and the input has " +
                              std::to_string(names.size()) + " numeric columns for " +
-                             std::to_string(model.n_features()) + " features");
+                             std::to_string(indicator.n_features()) + " features");
   }
-  Matrix X = table.matrix(names);
-  if (doc.contains("standardizer") && !doc["standardizer"].is_null())
-    X = features::Standardizer::from_json(doc["standardizer"]).transform(X);
-  const Vector nll = -model.score_samples(X, a.threads);
+  const Vector nll = indicator.evaluate(table.matrix(names), a.threads);
   io::Table out;
   std::vector<std::string> keep = a.keep;
   if (keep.empty())

@@ -1,12 +1,7 @@
 // `phm lstm train` and `phm lstm predict`: the CWT–LSTM regressor on sequence CSV files.
 //
-// Sequence CSV (docs/lstm.md): one row per frame, frames of a sequence on consecutive rows.
-//   sequence  id of the sequence (number or text); a new id starts a new sequence
-//   target    the sequence's target, repeated on each of its rows (train: required)
-//   group     optional integer (e.g. the mode): the validation split is taken per group
-//   split     optional text train|validation|test: if present it decides the split
-//   step      optional frame index, ignored
-//   every other numeric column is a feature, in file order.
+// Sequence CSV (docs/lstm.md): the format phm::lstm::read_sequence_csv reads
+// (include/phm/lstm/sequence_csv.hpp).
 #include "command.hpp"
 
 #include <phm/features/standardizer.hpp>
@@ -28,52 +23,7 @@ namespace {
 namespace lstm = phm::lstm;
 using phm::Index;
 
-struct SequenceCsv {
-  lstm::SequenceSet set;
-  std::vector<std::string> ids;       // per sequence
-  std::vector<std::string> splits;    // per sequence ("" without a split column)
-  std::vector<std::string> features;  // feature column names
-  bool has_target = false;
-  bool has_group = false;
-};
-
-SequenceCsv read_sequences(const std::string& path, bool need_target) {
-  const auto table = phm::io::read_table(path);  // any format by extension (docs/io.md)
-  const std::string where = "phm lstm: " + path;
-  PHM_CHECK(table.has("sequence"), where.c_str(), "missing column \"sequence\" (see `phm lstm --help`)");
-  SequenceCsv out;
-  out.has_target = table.has("target");
-  out.has_group = table.has("group");
-  PHM_CHECK(out.has_target || !need_target, where.c_str(), "missing column \"target\"");
-  out.features = table.numeric_names({"sequence", "target", "group", "split", "step"});
-  PHM_CHECK(!out.features.empty(), where.c_str(), "no numeric feature columns");
-  const auto ids = table.text("sequence");
-  const phm::Matrix frames = table.matrix(out.features);
-  const phm::Vector target = out.has_target ? table.column("target") : phm::Vector::Zero(static_cast<Index>(table.rows()));
-  const phm::Vector group = out.has_group ? table.column("group") : phm::Vector::Zero(static_cast<Index>(table.rows()));
-  const auto split = table.has("split") ? table.text("split") : std::vector<std::string>(table.rows());
-  out.set = lstm::SequenceSet(static_cast<Index>(out.features.size()));
-  std::size_t first = 0;
-  while (first < table.rows()) {
-    std::size_t last = first + 1;
-    while (last < table.rows() && ids[last] == ids[first]) ++last;
-    const auto f = static_cast<Index>(first);
-    const auto n = static_cast<Index>(last - first);
-    for (std::size_t r = first; r < last; ++r) {
-      PHM_CHECK(target[static_cast<Index>(r)] == target[f], where.c_str(), "sequence \"", ids[first],
-                "\" has different targets on its rows (row ", r + 2, ")");
-      PHM_CHECK(split[r] == split[first], where.c_str(), "sequence \"", ids[first], "\" has different splits (row ",
-                r + 2, ")");
-    }
-    const double g = group[f];
-    PHM_CHECK(g == std::floor(g) && std::abs(g) < 1e9, where.c_str(), "group must be an integer, got ", g);
-    out.set.add(frames.middleRows(f, n), target[f], static_cast<int>(g));
-    out.ids.push_back(ids[first]);
-    out.splits.push_back(split[first]);
-    first = last;
-  }
-  return out;
-}
+using SequenceCsv = lstm::SequenceTable;  // the sequence CSV format, read by phm::lstm
 
 struct TrainArgs {
   std::string in, config, out, history, init;
@@ -113,7 +63,7 @@ nlohmann::json fit(const TrainArgs& a, const lstm::SequenceSet& train_set, const
 // Sequences straight from a pipeline configuration: §3–§5 and the CWT frames by phm::pipeline,
 // then the configuration's sequence and split options; the split column marks train/validation/test.
 SequenceCsv sequences_from_config(const std::string& path, const phm::cli::Progress& progress) {
-  auto config = phm::pipeline::config_from_json(phm::io::read_json(path));
+  auto config = phm::io::read_json(path, [](const auto& doc) { return phm::pipeline::config_from_json(doc); });
   config.run_lstm = false;
   const auto res = phm::pipeline::run(config, [&](std::string_view stage, std::size_t done, std::size_t total) {
     progress(stage, done, total);
@@ -123,7 +73,7 @@ SequenceCsv sequences_from_config(const std::string& path, const phm::cli::Progr
   for (Index j = 0; j < res.frequencies.size(); ++j) out.features.push_back("f" + std::to_string(j));
   for (std::size_t k = 0; k < res.modes.size(); ++k) {
     const auto& m = res.modes[k];
-    out.set.append(lstm::make_sequences(m.frames, m.rul_gmm.head(m.frames.rows()), config.prognostics.sequences,
+    out.set.append(lstm::make_sequences(m.frames, m.indicators[phm::pipeline::Results::primary].rul.head(m.frames.rows()), config.prognostics.sequences,
                                         static_cast<int>(k)));
   }
   const auto split = lstm::chronological_split(out.set, config.prognostics.split);
@@ -139,7 +89,7 @@ void run_train(const TrainArgs& a) {
   phm::cli::Progress progress(a.quiet);
   phm::cli::Stopwatch clock;
   PHM_CHECK(a.in.empty() != a.config.empty(), "phm lstm train", "give exactly one of --in and --config");
-  const auto data = a.in.empty() ? sequences_from_config(a.config, progress) : read_sequences(a.in, true);
+  const auto data = a.in.empty() ? sequences_from_config(a.config, progress) : lstm::read_sequence_csv(a.in, true);
   const std::string source = a.in.empty() ? a.config : a.in;
   std::vector<Index> train_idx, val_idx, test_idx;
   if (!data.splits.empty() && !data.splits.front().empty()) {
@@ -244,18 +194,19 @@ void run_train(const TrainArgs& a) {
 void run_predict(const std::string& weights, const std::string& in, const std::string& out, bool quiet) {
   phm::cli::Stopwatch clock;
   const auto doc = phm::io::read_json(weights);
-  const auto model = lstm::model_from_json<double>(doc);
-  auto data = read_sequences(in, false);
+  const auto model = phm::io::in_json_file(weights, [&] { return lstm::model_from_json<double>(doc); });
+  auto data = lstm::read_sequence_csv(in, false);
   PHM_CHECK(data.set.feature_count() == model.config().input_size, "phm lstm predict", in, " has ",
             data.set.feature_count(), " features but the model expects ", model.config().input_size);
   if (doc.contains("features")) {
-    const auto names = doc["features"].get<std::vector<std::string>>();
+    const auto names = phm::io::in_json_file(weights, [&] { return doc["features"].get<std::vector<std::string>>(); });
     PHM_CHECK(names == data.features, "phm lstm predict", "the feature columns of ", in,
               " differ from those the model was trained on");
   }
   lstm::SequenceSet set = data.set;
   if (doc.contains("standardizer")) {
-    const auto scaler = phm::features::Standardizer::from_json(doc["standardizer"]);
+    const auto scaler =
+        phm::io::in_json_file(weights, [&] { return phm::features::Standardizer::from_json(doc["standardizer"]); });
     set = lstm::SequenceSet(data.set.feature_count());
     for (Index n = 0; n < data.set.size(); ++n)
       set.add(scaler.transform(data.set.frames(n)), data.set.target(n), data.set.group(n));
@@ -290,14 +241,14 @@ void setup_lstm(CLI::App& app) {
   tr->add_option("--history", args->history, "loss history CSV to write (epoch, train_loss, validation_loss, gradient_norm)");
   tr->add_option("--init", args->init, "start from these weights (JSON from phm or a PyTorch state_dict dump)")
       ->check(CLI::ExistingFile);
-  tr->add_option("--epochs", args->epochs, "maximum epochs")->capture_default_str()->check(CLI::PositiveNumber);
-  tr->add_option("--batch", args->batch, "mini-batch size")->capture_default_str()->check(CLI::PositiveNumber);
-  tr->add_option("--lr", args->lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--epochs", args->epochs, "maximum epochs")->capture_default_str()->check(phm::cli::positive_number());
+  tr->add_option("--batch", args->batch, "mini-batch size")->capture_default_str()->check(phm::cli::positive_number());
+  tr->add_option("--lr", args->lr, "Adam learning rate")->capture_default_str()->check(phm::cli::positive_number());
   tr->add_option("--seed", args->seed, "shuffling seed")->capture_default_str();
   tr->add_option("--init-seed", args->init_seed, "initialisation seed (ignored with --init)")->capture_default_str();
   tr->add_flag("--no-shuffle", args->no_shuffle, "keep the file order in every epoch");
-  tr->add_option("--hidden", args->hidden, "LSTM hidden units")->capture_default_str()->check(CLI::PositiveNumber);
-  tr->add_option("--layers", args->layers, "stacked LSTM layers")->capture_default_str()->check(CLI::PositiveNumber);
+  tr->add_option("--hidden", args->hidden, "LSTM hidden units")->capture_default_str()->check(phm::cli::positive_number());
+  tr->add_option("--layers", args->layers, "stacked LSTM layers")->capture_default_str()->check(phm::cli::positive_number());
   tr->add_option("--patience", args->patience, "early-stopping patience in epochs (0: never stop early)")
       ->capture_default_str();
   tr->add_option("--validation-fraction", args->validation_fraction,
