@@ -138,6 +138,29 @@ std::vector<Candidate> candidates(bool quick) {
     c.smoothing.ewma_alpha = a;
     out.push_back({"fused, EWMA alpha " + fmt(a, 1) + ", similarity", c});
   }
+  // The point quantile (docs/prognostics.md §Point estimate) and the onset switch (§Onset), on the
+  // similarity model and on the trend models that the switch may rescue; chosen like everything else.
+  for (const double z : {0.0, 3.0, 6.0, 10.0, 20.0, 40.0, 80.0})
+    for (const double q : {0.5, 0.4, 0.3, 0.2, 0.1}) {
+      if (z == 0 && q == 0.5) continue;  // the plain similarity row above
+      auto c = sim;
+      c.onset_z = z;
+      c.point_quantile = q;
+      out.push_back({"fused, EWMA, similarity, onset z " + (z > 0 ? fmt(z, 0) : std::string("off")) +
+                         ", point quantile " + fmt(q, 1),
+                     c});
+    }
+  for (const auto kind : {prog::ModelKind::particle_filter, prog::ModelKind::exponential})
+    for (const double z : {6.0, 20.0, 40.0})
+      for (const double q : {0.5, 0.3}) {
+        auto c = ewma;
+        c.model = kind;
+        c.onset_z = z;
+        c.point_quantile = q;
+        out.push_back({"fused, EWMA, " + std::string(prog::to_string(kind)) + ", onset z " + fmt(z, 0) +
+                           ", point quantile " + fmt(q, 1),
+                       c});
+      }
   return out;
 }
 
