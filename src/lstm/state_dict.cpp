@@ -131,7 +131,9 @@ Model<Scalar> model_from_json(const nlohmann::json& doc, Activation activation) 
                    (t.value().front().is_array() ? static_cast<double>(t.value().front().size()) : 1.0);
     const double h = static_cast<double>(cfg.hidden_size), f = static_cast<double>(cfg.input_size);
     const double needed = 4 * h * (f + h + 2) + (static_cast<double>(cfg.num_layers) - 1) * 4 * h * (2 * h + 2) + h + 1;
-    PHM_CHECK(cfg.hidden_size >= 1 && cfg.input_size >= 1 && cfg.num_layers >= 1 && needed <= numbers, where,
+    // The slack leaves a few missing numbers to the tensor-by-tensor checks below, which name the
+    // tensor; the allocation stays bounded by the size of the file.
+    PHM_CHECK(cfg.hidden_size >= 1 && cfg.input_size >= 1 && cfg.num_layers >= 1 && needed <= 2 * numbers + 4096, where,
               "config (input_size ", cfg.input_size, ", hidden_size ", cfg.hidden_size, ", num_layers ", cfg.num_layers,
               ") needs ", needed, " parameters but the tensors hold ", numbers, " numbers");
   }

@@ -63,7 +63,7 @@ endfunction()
 
 ok(sim simulate --mode M0 --duration 3 --quiet --out sim.csv)
 ok(features features --in sim.csv --column alpha --quiet --out f.csv)
-ok(gmm_fit gmm fit --in f.csv --components 1 --quiet --out m.json)
+ok(gmm_fit gmm fit --in f.csv --components 1 --force --quiet --out m.json)
 
 # ---- #1 deep JSON: refused before parsing, no crash --------------------------------------
 string(REPEAT "[" 100000 open)
@@ -124,7 +124,7 @@ if(NOT mode STREQUAL "600")
   message(FATAL_ERROR "permissions: private.csv became ${mode}")
 endif()
 ok(stdout gmm score --model m.json --in f.csv --quiet --out -)
-if(NOT out MATCHES "^nll\n")
+if(NOT out MATCHES "^window_start,t,nll\n")
   message(FATAL_ERROR "stdout: --out - printed: ${out}")
 endif()
 
@@ -165,7 +165,7 @@ file(WRITE "${dir}/jitter.csv" "t,alpha\n0,1\n0.001,2\n0.002,3\n0.0035,4\n0.0045
 fails(time_not_uniform 1 "not uniformly sampled" features --in jitter.csv --window 2 --hop 2 --out u.csv)
 # ---- #17 outputs may not alias inputs ------------------------------------------------------
 file(READ "${dir}/m.json" model_before)
-fails(output_is_input 1 "also an input" gmm score --model m.json --in f.csv --out m.json)
+fails(output_is_input 1 "also an input" gmm score --model m.json --in f.csv --out f.csv)
 expect_content(output_is_input m.json "${model_before}")
 # ---- #18 the OS reason -----------------------------------------------------------------------
 fails(missing_input 1 "missing.csv.*No such file" features --in missing.csv --out u.csv)

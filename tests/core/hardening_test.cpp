@@ -117,7 +117,7 @@ TEST_CASE("parse_json: depth limit before the tree, numbers and messages with li
   const std::string ok = std::string(256, '[') + std::string(256, ']');
   CHECK_NOTHROW(phm::io::parse_json(ok, "ok.json"));
   CHECK_THAT(message_of([] { (void)phm::io::parse_json("{\"a\": {\"b\": [1, 1e400]}}", "n.json"); }),
-             Catch::Contains("n.json: number 1e400 at line 1, column 18 (key 'a.b[1]') is outside the range"));
+             Catch::Contains("n.json: number 1e400 at line 1, column 17 (key 'a.b[1]') is outside the range"));
   const auto broken = message_of([] { (void)phm::io::parse_json("{\"a\":\n [1, 2", "b.json"); });
   CHECK_THAT(broken, Catch::StartsWith("b.json: malformed JSON at line 2"));
   CHECK_THAT(broken, Catch::Contains("key 'a"));
