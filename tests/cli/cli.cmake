@@ -1,30 +1,12 @@
 cmake_minimum_required(VERSION 3.22)  # script mode: modern policies (quoted arguments are not variables)
 # The `phm` tool as a user meets it: --help and --version, one pipeline through every
 # subcommand, and bad input answered by one line on stderr, a non-zero exit and no output file.
-set(dir "${WORK}")
-file(REMOVE_RECURSE "${dir}")
-file(MAKE_DIRECTORY "${dir}")
-
-function(phm_ok name)
-  execute_process(COMMAND "${PHM}" ${ARGN} WORKING_DIRECTORY "${dir}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(rc)
-    message(FATAL_ERROR "${name}: `phm ${ARGN}` failed (${rc}): ${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/common.cmake")
 
 # bad input: exit status != 0, exactly one line "phm: error: ..." (matching `pattern`), `file` not created
 function(phm_fails name pattern file)
-  execute_process(COMMAND "${PHM}" ${ARGN} WORKING_DIRECTORY "${dir}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(rc EQUAL 0)
-    message(FATAL_ERROR "${name}: `phm ${ARGN}` succeeded but should fail")
-  endif()
-  if(NOT err MATCHES "^phm: error: [^\n]*\n$")
-    message(FATAL_ERROR "${name}: expected one line 'phm: error: ...' on stderr, got: ${err}")
-  endif()
-  if(NOT err MATCHES "${pattern}")
-    message(FATAL_ERROR "${name}: the message does not say '${pattern}': ${err}")
-  endif()
+  phm_run(${ARGN})
+  phm_check_error("${name}" "${pattern}")
   file(GLOB leftovers "${dir}/${file}*")
   if(leftovers)
     message(FATAL_ERROR "${name}: a failed run left ${leftovers}")
