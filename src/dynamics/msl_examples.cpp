@@ -203,10 +203,30 @@ Example test_friction() {
   return e;
 }
 
+Example lossy_gear_demo1() {
+  Example e{"LossyGearDemo1", {}, experiment(0.5, 1e-3), {"Inertia1.w", "Inertia2.w", "gear.tau_loss", "gear.mode"}};
+  Model& m = e.model;
+  // lossTable = [0, 0.5, 0.5, 0, 0]: mesh efficiency 0.5 in both power-flow directions, no bearing friction.
+  auto gear = m.add(LossyGear{.name = "gear", .ratio = 2, .eta1 = 0.5, .eta2 = 0.5});
+  auto inertia1 = m.add(Inertia{.name = "Inertia1", .J = 1});
+  auto inertia2 = m.add(Inertia{.name = "Inertia2", .J = 1.5});
+  auto torque1 = m.add(Torque{.name = "torque1", .tau = Sine<double>{10.0, 1.0, 0.0, 0.0, 0.0}});
+  auto torque2 = m.add(Torque{.name = "torque2", .tau = Ramp<double>{5.0, 2.0, -10.0, 0.0}});
+  auto fixed = m.add(Fixed{.name = "fixed"});
+  m.connect(inertia1.b, gear.a);
+  m.connect(gear.b, inertia2.a);
+  m.connect(torque1.flange(), inertia1.a);
+  m.connect(torque2.flange(), inertia2.b);
+  m.connect(fixed.flange(), gear.support);
+  m.connect(fixed.flange(), torque1.support);
+  m.connect(fixed.flange(), torque2.support);
+  return e;
+}
+
 std::vector<Example> all_examples() {
   std::vector<Example> v;
   for (auto* make : {&first, &first_grounded, &friction, &backlash, &elastic_bearing, &coupled_clutches, &one_way_clutch,
-                     &simple_gear_shift, &test_friction})
+                     &simple_gear_shift, &test_friction, &lossy_gear_demo1})
     v.push_back(make());
   return v;
 }

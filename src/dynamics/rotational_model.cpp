@@ -10,6 +10,7 @@
 #include <bit>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 
 namespace phm::dynamics::rotational {
 
@@ -44,6 +45,14 @@ void ElastoBacklash::validate() const {
   detail::check_non_negative(name, "d", d);
   detail::check_non_negative(name, "b", b);
   detail::check_finite(name, "phi_rel0", phi_rel0);
+}
+void LossyGear::validate() const {
+  if (!std::isfinite(ratio) || ratio == 0) phm::detail::raise<invalid_argument>(name, ".ratio: must be finite and non-zero, got ", ratio);
+  for (const auto& [key, eta] : {std::pair{"eta1", eta1}, std::pair{"eta2", eta2}})
+    if (!std::isfinite(eta) || !(eta > 0) || eta > 1)
+      phm::detail::raise<invalid_argument>(name, ".", key, ": mesh efficiency must be in (0, 1], got ", eta);
+  detail::check_non_negative(name, "tau_bf1", tau_bf1);
+  detail::check_non_negative(name, "tau_bf2", tau_bf2);
 }
 void QuadraticSpeedDependentTorque::validate() const {
   detail::check_finite(name, "tau_nominal", tau_nominal);
@@ -117,7 +126,7 @@ void Friction::validate() const {
 
 // ---- Model --------------------------------------------------------------------------------
 
-enum class ComponentKind { inertia, fixed, gear, planetary, friction, motion, force };
+enum class ComponentKind { inertia, fixed, gear, planetary, friction, motion, force, lossy };
 
 struct Model::Impl {
   struct Record {
@@ -132,6 +141,7 @@ struct Model::Impl {
   std::vector<Fixed> fixeds;
   std::vector<IdealGear> gears;
   std::vector<IdealPlanetary> planetaries;
+  std::vector<LossyGear> lossies;
   std::vector<Friction> frictions;
   std::vector<Motion> motions;
   std::vector<std::shared_ptr<const detail::ForceBase>> forces;
@@ -177,6 +187,12 @@ Part Model::add(Fixed fixed) {
 Part Model::add(IdealGear gear) {
   impl_->gears.push_back(gear);
   return impl_->record(gear.name, ComponentKind::gear, impl_->gears.size() - 1, {{0, "flange_a"}, {1, "flange_b"}, {2, "support"}});
+}
+Part Model::add(LossyGear gear) {
+  std::string name = gear.name;
+  impl_->lossies.push_back(std::move(gear));
+  return impl_->record(std::move(name), ComponentKind::lossy, impl_->lossies.size() - 1,
+                       {{0, "flange_a"}, {1, "flange_b"}, {2, "support"}});
 }
 Part Model::add(IdealPlanetary planetary) {
   impl_->planetaries.push_back(planetary);
@@ -322,6 +338,7 @@ void add_coef(detail::Row& row, int node, double coef) {
 
 template <class Impl>
 void add_rows(const Impl& m, const Nodes& nodes, detail::Assembly& a) {
+  a.lossy_store.reserve(m.lossies.size());
   for (std::size_t c = 0; c < m.records.size(); ++c) {
     const auto& r = m.records[c];
     auto node = [&](int s) { return nodes.free[slot_id(c, s)]; };
@@ -332,6 +349,16 @@ void add_rows(const Impl& m, const Nodes& nodes, detail::Assembly& a) {
       add_coef(k.row, node(0), 1.0);
       add_coef(k.row, node(1), -ratio);
       add_coef(k.row, node(2), ratio - 1.0);
+    } else if (r.kind == ComponentKind::lossy) {
+      const LossyGear& g = a.lossy_store.emplace_back(m.lossies[r.index]);
+      g.validate();
+      k.lossy = static_cast<int>(a.lossy.size());
+      a.lossy.push_back({c, &g, a.kinematic.size(), node(0), node(1), node(2)});
+      if (node(0) >= 0 && node(0) == node(2))
+        phm::detail::raise<invalid_argument>(r.name, ": flange_a and support are on one node");
+      add_coef(k.row, node(0), 1.0);
+      add_coef(k.row, node(1), -g.ratio);
+      add_coef(k.row, node(2), g.ratio - 1.0);
     } else if (r.kind == ComponentKind::planetary) {
       const double ratio = m.planetaries[r.index].ratio;
       detail::check_positive(r.name, "ratio", ratio);
@@ -433,7 +460,9 @@ void check_assembly(const detail::Assembly& a) {
     if (std::abs(residual) > 1e-12 * std::max(1.0, scale))
       phm::detail::raise<invalid_argument>(a.names[k.component], ": the initial speeds violate its constraint (residual ", residual, " rad/s)");
   }
-  if (a.n > 0 && !a.kkt_inverse(0))
+  std::uint64_t rolling = 0;  // every LossyGear rolling forward with flange_a driving
+  for (std::size_t j = 0; j < a.lossy.size(); ++j) rolling |= std::uint64_t{1} << (3 * j);
+  if (a.n > 0 && !a.kkt_inverse(0, rolling))
     phm::detail::raise<invalid_argument>(
         "phm::dynamics::rotational::Model: singular model (a shaft without inertia that no constraint holds, or two Fixed "
         "flanges locked against each other through gears)");
@@ -443,9 +472,12 @@ void check_assembly(const detail::Assembly& a) {
 
 namespace detail {
 
-std::optional<Eigen::MatrixXd> Assembly::kkt_inverse(std::uint64_t locked) const {
+std::optional<Eigen::MatrixXd> Assembly::kkt_inverse(std::uint64_t locked, std::uint64_t lossy_codes) const {
   const auto nn = static_cast<Index>(n);
-  const auto m = static_cast<Index>(kinematic.size()) + std::popcount(locked);
+  auto code = [&](std::size_t j) { return static_cast<LossyCode>((lossy_codes >> (3 * j)) & 7U); };
+  Index stuck_lossy = 0;
+  for (std::size_t j = 0; j < lossy.size(); ++j) stuck_lossy += code(j) == LossyCode::stuck ? 1 : 0;
+  const auto m = static_cast<Index>(kinematic.size()) + std::popcount(locked) + stuck_lossy;
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nn + m, nn + m);
   K.topLeftCorner(nn, nn).diagonal() = J;
   Index r = nn;
@@ -455,13 +487,36 @@ std::optional<Eigen::MatrixXd> Assembly::kkt_inverse(std::uint64_t locked) const
     K(node, r) += coef;
   };
   for (const auto& k : kinematic) {
-    for (const auto& [node, coef] : k.row.coef) put(node, coef);
+    if (k.lossy < 0) {
+      for (const auto& [node, coef] : k.row.coef) put(node, coef);
+    } else {
+      const LossyRef& g = lossy[static_cast<std::size_t>(k.lossy)];
+      const LossyCode c = code(static_cast<std::size_t>(k.lossy));
+      const double factor = c == LossyCode::stuck || g.gear->ideal()
+                                ? 1.0
+                                : g.gear->law(c == LossyCode::forward_a || c == LossyCode::forward_b,
+                                              c == LossyCode::forward_a || c == LossyCode::backward_a).first;
+      const double ratio = g.gear->ratio;
+      // Row: the kinematic constraint; column: the torques the multiplier τ_a puts on the shafts.
+      for (const auto& [node, row_coef, col_coef] :
+           {std::tuple{g.a, 1.0, 1.0}, std::tuple{g.b, -ratio, -ratio * factor}, std::tuple{g.s, ratio - 1.0, ratio * factor - 1.0}}) {
+        if (node < 0) continue;
+        K(r, node) += row_coef;
+        K(node, r) += col_coef;
+      }
+    }
     ++r;
   }
   for (std::size_t i = 0; i < frictions.size(); ++i) {
     if (!((locked >> i) & 1U)) continue;
     put(frictions[i].p, 1.0);
     put(frictions[i].q, -1.0);
+    ++r;
+  }
+  for (std::size_t j = 0; j < lossy.size(); ++j) {
+    if (code(j) != LossyCode::stuck) continue;
+    put(lossy[j].a, 1.0);
+    put(lossy[j].s, -1.0);
     ++r;
   }
   Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
@@ -489,6 +544,7 @@ const detail::Assembly& Model::assembly() const {
     a->has_motion_output[a->frictions[i].component] = true;
   }
   if (a->frictions.size() > 64) phm::detail::raise<invalid_argument>("phm::dynamics::rotational::Model: at most 64 friction elements");
+  if (a->lossy.size() > 21) phm::detail::raise<invalid_argument>("phm::dynamics::rotational::Model: at most 21 LossyGear elements");
   check_assembly(*a);
   impl_->assembled = a;
   return *impl_->assembled;

@@ -30,6 +30,7 @@ struct Eval {
   Eigen::VectorXd f, b, y;         // generalized forces, KKT right-hand side, solution [ω̇; λ]
   std::vector<double> force_tau;   // per force element
   std::vector<double> friction_tau, friction_wrel;
+  std::vector<double> lossy_tau, lossy_loss, lossy_wa;  // per LossyGear: flange_a.tau, tau_loss, w_a
   double active_power = 0, passive_power = 0;
 };
 
@@ -41,13 +42,27 @@ class Engine {
     ev_.force_tau.resize(a.forces.size());
     ev_.friction_tau.resize(a.frictions.size());
     ev_.friction_wrel.resize(a.frictions.size());
+    ev_.lossy_tau.resize(a.lossy.size());
+    ev_.lossy_loss.resize(a.lossy.size());
+    ev_.lossy_wa.resize(a.lossy.size());
     modes_.assign(a.frictions.size(), FrictionMode::stuck);
+    codes_.assign(a.lossy.size(), detail::LossyCode::stuck);
   }
   [[nodiscard]] const detail::Assembly& assembly() const noexcept { return a_; }
   [[nodiscard]] std::size_t n() const noexcept { return a_.n; }
   [[nodiscard]] std::size_t size() const noexcept { return 2 * a_.n + a_.z_count + (energy_ ? 2 : 0); }
   [[nodiscard]] FrictionMode mode(std::size_t i) const noexcept { return modes_[i]; }
   [[nodiscard]] std::uint64_t locked() const noexcept { return locked_; }
+  [[nodiscard]] detail::LossyCode code(std::size_t j) const noexcept { return codes_[j]; }
+  /// Set a LossyGear's configuration; false if the new configuration is singular.
+  bool set_code(std::size_t j, detail::LossyCode c) {
+    codes_[j] = c;
+    packed_ = 0;
+    for (std::size_t k = 0; k < codes_.size(); ++k) packed_ |= static_cast<std::uint64_t>(codes_[k]) << (3 * k);
+    return refresh();
+  }
+  /// Number of guards: one per friction element, two per LossyGear (speed, driving side).
+  [[nodiscard]] std::size_t guards() const noexcept { return a_.frictions.size() + 2 * a_.lossy.size(); }
   /// Set a friction element's mode; false if the new configuration is singular.
   bool set_mode(std::size_t i, FrictionMode m) {
     modes_[i] = m;
@@ -56,14 +71,17 @@ class Engine {
   }
   /// Fetch (or compute and cache) the KKT inverse of the current configuration.
   bool refresh() {
-    auto it = cache_.find(locked_);
+    auto it = cache_.find({locked_, packed_});
     if (it == cache_.end()) {
-      auto inverse = a_.kkt_inverse(locked_);
+      auto inverse = a_.kkt_inverse(locked_, packed_);
       if (!inverse) return false;
-      it = cache_.emplace(locked_, std::move(*inverse)).first;
+      it = cache_.emplace(std::pair{locked_, packed_}, std::move(*inverse)).first;
     }
     kinv_ = &it->second;
     return true;
+  }
+  [[nodiscard]] double node_w(int node, const State& x) const {
+    return node >= 0 ? x[a_.n + static_cast<std::size_t>(node)] : 0.0;
   }
   [[nodiscard]] double w_rel(std::size_t i, const State& x) const {
     const auto& r = a_.frictions[i];
@@ -74,22 +92,36 @@ class Engine {
     const std::uint64_t below = locked_ & ((std::uint64_t{1} << i) - 1);
     return static_cast<Index>(a_.kinematic.size()) + std::popcount(below);
   }
+  /// Row (in λ) of the lock row of stuck LossyGear j.
+  [[nodiscard]] Index lossy_lock_row(std::size_t j) const {
+    Index below = 0;
+    for (std::size_t k = 0; k < j; ++k) below += codes_[k] == detail::LossyCode::stuck ? 1 : 0;
+    return static_cast<Index>(a_.kinematic.size()) + std::popcount(locked_) + below;
+  }
   const Eval& evaluate(double t, const State& x);
   void rhs(const State& x, State& dx, double t);
   /// Guard of friction i: an event when it goes from >= 0 to < 0.
   [[nodiscard]] double guard(std::size_t i, double t, const State& x);
   /// Make ω consistent with the locked rows (smallest change in the kinetic metric).
   void project(State& x, double t) const;
+  [[nodiscard]] static bool is_forward(detail::LossyCode c) noexcept {
+    return c == detail::LossyCode::forward_a || c == detail::LossyCode::forward_b;
+  }
+  [[nodiscard]] static bool a_drives(detail::LossyCode c) noexcept {
+    return c == detail::LossyCode::forward_a || c == detail::LossyCode::backward_a;
+  }
   mutable std::size_t calls = 0;
 
  private:
   void forces(double t, const State& x, const State* z_dot_target);
+  double lossy_guard(std::size_t g, double t, const State& x);
   const detail::Assembly& a_;
   bool energy_;
   std::vector<FrictionMode> modes_;
-  std::uint64_t locked_ = 0;
+  std::vector<detail::LossyCode> codes_;
+  std::uint64_t locked_ = 0, packed_ = 0;
   const Eigen::MatrixXd* kinv_ = nullptr;
-  std::map<std::uint64_t, Eigen::MatrixXd> cache_;  // per configuration
+  std::map<std::pair<std::uint64_t, std::uint64_t>, Eigen::MatrixXd> cache_;  // per configuration
   Eval ev_;
   State dz_;
 };
@@ -128,6 +160,16 @@ void Engine::forces(double t, const State& x, const State* /*unused*/) {
     if (r.q >= 0) ev_.f[r.q] += tau;
     ev_.passive_power -= tau * wr;
   }
+  // A rolling LossyGear's law τ_a − tau_loss = k·τ_a − c: the constant c puts −ratio·c on
+  // flange_b's shaft and +ratio·c on the support's (rotational_components.hpp).
+  for (std::size_t j = 0; j < a_.lossy.size(); ++j) {
+    const auto& g = a_.lossy[j];
+    const detail::LossyCode c = codes_[j];
+    if (c == detail::LossyCode::stuck || g.gear->ideal()) continue;
+    const double bearing = g.gear->law(is_forward(c), a_drives(c)).second * g.gear->ratio;
+    if (g.b >= 0) ev_.f[g.b] -= bearing;
+    if (g.s >= 0) ev_.f[g.s] += bearing;
+  }
 }
 
 const Eval& Engine::evaluate(double t, const State& x) {
@@ -146,6 +188,23 @@ const Eval& Engine::evaluate(double t, const State& x) {
       ev_.active_power -= ev_.y[nn + static_cast<Index>(k)] * a_.kinematic[k].motion->w(t);
   for (std::size_t i = 0; i < a_.frictions.size(); ++i)
     if (modes_[i] == FrictionMode::stuck) ev_.friction_tau[i] = ev_.y[nn + lambda_row(i)];
+  for (std::size_t j = 0; j < a_.lossy.size(); ++j) {
+    const auto& g = a_.lossy[j];
+    const double lambda = ev_.y[nn + static_cast<Index>(g.row)];
+    const double wa = node_w(g.a, x) - node_w(g.s, x);
+    double tau_a = lambda, loss = 0;
+    if (codes_[j] == detail::LossyCode::stuck) {
+      loss = ev_.y[nn + lossy_lock_row(j)];  // the lock row's multiplier is tau_loss
+      tau_a += loss;
+    } else if (!g.gear->ideal()) {
+      const auto [k, c] = g.gear->law(is_forward(codes_[j]), a_drives(codes_[j]));
+      loss = lambda - (k * lambda - c);
+    }
+    ev_.lossy_tau[j] = tau_a;
+    ev_.lossy_loss[j] = loss;
+    ev_.lossy_wa[j] = wa;
+    ev_.passive_power -= loss * wa;  // the gear dissipates tau_loss·w_a
+  }
   return ev_;
 }
 
@@ -164,6 +223,7 @@ void Engine::rhs(const State& x, State& dx, double t) {
 }
 
 double Engine::guard(std::size_t i, double t, const State& x) {
+  if (i >= a_.frictions.size()) return lossy_guard(i - a_.frictions.size(), t, x);
   if (modes_[i] == FrictionMode::forward) return w_rel(i, x);
   if (modes_[i] == FrictionMode::backward) return -w_rel(i, x);
   const Eval& e = evaluate(t, x);
@@ -171,6 +231,26 @@ double Engine::guard(std::size_t i, double t, const State& x) {
   const double limit = a_.frictions[i].friction->breakaway(t);
   if (a_.frictions[i].friction->kind == Friction::Kind::one_way_clutch) return limit - lambda;
   return limit - std::abs(lambda);
+}
+
+double Engine::lossy_guard(std::size_t g, double t, const State& x) {
+  const std::size_t j = g % a_.lossy.size();
+  const bool side = g >= a_.lossy.size();
+  const detail::LossyCode c = codes_[j];
+  const LossyGear& gear = *a_.lossy[j].gear;
+  if (gear.ideal()) return 1.0;  // MSL: an ideal LossyGear is never stuck
+  if (!side && c != detail::LossyCode::stuck) {
+    const double wa = node_w(a_.lossy[j].a, x) - node_w(a_.lossy[j].s, x);
+    return is_forward(c) ? wa : -wa;
+  }
+  if (side && c == detail::LossyCode::stuck) return 1.0;
+  const Eval& e = evaluate(t, x);
+  const double tau_a = e.lossy_tau[j];
+  if (!side) return std::min(gear.loss_max(tau_a) - e.lossy_loss[j], e.lossy_loss[j] - gear.loss_min(tau_a));
+  // Driving side (MSL tau_eta): forward τ_a − τ_bf_a >= 0 and backward τ_a + τ_bf_a < 0 mean a drives.
+  const double tau_eta = is_forward(c) ? tau_a - gear.tau_bf_a() : tau_a + gear.tau_bf_a();
+  const double a_side = is_forward(c) ? tau_eta : -tau_eta;
+  return a_drives(c) ? a_side : -a_side;
 }
 
 void Engine::project(State& x, double t) const {
@@ -185,6 +265,8 @@ void Engine::project(State& x, double t) const {
   }
   for (std::size_t i = 0; i < a_.frictions.size(); ++i)
     if (modes_[i] == FrictionMode::stuck) residual[lambda_row(i)] = w_rel(i, x);
+  for (std::size_t j = 0; j < a_.lossy.size(); ++j)
+    if (codes_[j] == detail::LossyCode::stuck) residual[lossy_lock_row(j)] = node_w(a_.lossy[j].a, x) - node_w(a_.lossy[j].s, x);
   // [M Gᵀ; G 0][Δω; µ] = [0; −residual]: the M-orthogonal correction onto G ω = target.
   const Eigen::VectorXd dw = kinv_->topRightCorner(nn, m) * (-residual);
   for (Index k = 0; k < nn; ++k) x[a_.n + static_cast<std::size_t>(k)] += dw[k];
@@ -198,7 +280,7 @@ struct System {
 
 /// Output columns of the Result (see rotational.hpp) and how to fill them.
 struct Columns {
-  enum class What { phi, w, a, w_rel, force_tau, friction_tau, friction_mode, kinematic_tau };
+  enum class What { phi, w, a, w_rel, force_tau, friction_tau, friction_mode, kinematic_tau, lossy_tau, lossy_loss, lossy_mode };
   struct Column {
     What what;
     std::size_t index;  // node / element / friction / kinematic row
@@ -233,7 +315,16 @@ Columns make_columns(const detail::Assembly& a) {
       c.add(nm + ".tau", Columns::What::friction_tau, i);
       c.add(nm + ".mode", Columns::What::friction_mode, i);
     }
-    if (kin_of[comp] >= 0) c.add(nm + ".tau", Columns::What::kinematic_tau, static_cast<std::size_t>(kin_of[comp]));
+    if (kin_of[comp] >= 0) {
+      const int lossy = a.kinematic[static_cast<std::size_t>(kin_of[comp])].lossy;
+      if (lossy < 0) {
+        c.add(nm + ".tau", Columns::What::kinematic_tau, static_cast<std::size_t>(kin_of[comp]));
+      } else {  // MSL LossyGear: flange_a.tau, tauLoss, mode
+        c.add(nm + ".tau", Columns::What::lossy_tau, static_cast<std::size_t>(lossy));
+        c.add(nm + ".tau_loss", Columns::What::lossy_loss, static_cast<std::size_t>(lossy));
+        c.add(nm + ".mode", Columns::What::lossy_mode, static_cast<std::size_t>(lossy));
+      }
+    }
   }
   return c;
 }
@@ -258,6 +349,11 @@ class Run {
  private:
   void initial_state();
   bool settle(double t);
+  bool settle_lossy(std::size_t j, double t);
+  static detail::LossyCode flip_side(detail::LossyCode c);
+  bool switch_lossy(std::size_t j, detail::LossyCode to, double t);
+  [[nodiscard]] bool lossy_stuck_guard(std::size_t i) const;
+  bool lossy_event(std::size_t g, FrictionMode direction, double t);
   void emit(double tk, const State& x);
   [[nodiscard]] double next_kink(double after) const;
   std::optional<std::pair<std::size_t, double>> locate(double t0, double t1, FrictionMode& direction);
@@ -316,6 +412,13 @@ void Run::emit(double tk, const State& x) {
       case Columns::What::friction_tau: v = e.friction_tau[c.index]; break;
       case Columns::What::friction_mode: v = static_cast<double>(static_cast<int>(engine_.mode(c.index))); break;
       case Columns::What::kinematic_tau: v = e.y[static_cast<Index>(n + c.index)]; break;
+      case Columns::What::lossy_tau: v = e.lossy_tau[c.index]; break;
+      case Columns::What::lossy_loss: v = e.lossy_loss[c.index]; break;
+      case Columns::What::lossy_mode: {
+        const detail::LossyCode code = engine_.code(c.index);
+        v = code == detail::LossyCode::stuck ? 0.0 : (Engine::is_forward(code) ? 1.0 : -1.0);
+        break;
+      }
     }
     result_.values(k_, col++) = v;
   }
@@ -355,6 +458,12 @@ void Run::initial_state() {
                                            ": a one-way clutch needs an initial relative speed >= 0, got ", wr);
     (void)engine_.set_mode(i, wr > 0 ? FrictionMode::forward : (wr < 0 ? FrictionMode::backward : FrictionMode::stuck));
   }
+  for (std::size_t j = 0; j < a.lossy.size(); ++j) {
+    const double wa = engine_.node_w(a.lossy[j].a, x_) - engine_.node_w(a.lossy[j].s, x_);
+    using detail::LossyCode;
+    (void)engine_.set_code(j, a.lossy[j].gear->ideal() || wa > 0 ? LossyCode::forward_a
+                                                                 : (wa < 0 ? LossyCode::backward_a : LossyCode::stuck));
+  }
   if (!engine_.refresh())
     phm::detail::raise<invalid_argument>("phm::dynamics::rotational::simulate: the initial configuration is singular");
   just_restarted_ = true;
@@ -381,7 +490,7 @@ bool Run::switch_mode(std::size_t i, FrictionMode to, double t) {
 /// break loose those whose torque exceeds the breakaway torque, one at a time.
 bool Run::settle(double t) {
   const auto& a = engine_.assembly();
-  for (std::size_t iteration = 0; iteration <= 2 * a.frictions.size() + 1; ++iteration) {
+  for (std::size_t iteration = 0; iteration <= 2 * (a.frictions.size() + 2 * a.lossy.size()) + 1; ++iteration) {
     bool changed = false;
     for (std::size_t i = 0; i < a.frictions.size() && !changed; ++i) {
       if (engine_.mode(i) != FrictionMode::stuck || !(engine_.guard(i, t, x_) < 0)) continue;
@@ -390,10 +499,83 @@ bool Run::settle(double t) {
       if (!switch_mode(i, forward ? FrictionMode::forward : FrictionMode::backward, t)) return false;
       changed = true;
     }
+    for (std::size_t j = 0; j < a.lossy.size() && !changed; ++j) changed = settle_lossy(j, t);
+    if (result_.status != Status::ok) return false;
     if (!changed) return true;
   }
   result_.status = Status::chattering;
   return false;
+}
+
+/// A stuck LossyGear whose tau_loss left [loss_min, loss_max] starts rolling; a rolling one
+/// whose driving side is inconsistent flips it. True when something changed.
+bool Run::settle_lossy(std::size_t j, double t) {
+  using detail::LossyCode;
+  const auto& a = engine_.assembly();
+  const std::size_t f = a.frictions.size(), l = a.lossy.size();
+  const LossyCode c = engine_.code(j);
+  if (c == LossyCode::stuck) {
+    if (!(engine_.guard(f + j, t, x_) < 0)) return false;
+    const Eval& e = engine_.evaluate(t, x_);
+    const bool forward = e.lossy_loss[j] - a.lossy[j].gear->loss_max(e.lossy_tau[j]) >
+                         a.lossy[j].gear->loss_min(e.lossy_tau[j]) - e.lossy_loss[j];
+    (void)switch_lossy(j, forward ? LossyCode::forward_a : LossyCode::backward_a, t);
+    return true;
+  }
+  if (!(engine_.guard(f + l + j, t, x_) < 0)) return false;
+  (void)switch_lossy(j, flip_side(c), t);
+  return true;
+}
+
+detail::LossyCode Run::flip_side(detail::LossyCode c) {
+  using detail::LossyCode;
+  switch (c) {
+    case LossyCode::forward_a: return LossyCode::forward_b;
+    case LossyCode::forward_b: return LossyCode::forward_a;
+    case LossyCode::backward_a: return LossyCode::backward_b;
+    case LossyCode::backward_b: return LossyCode::backward_a;
+    default: return c;
+  }
+}
+
+/// True when guard i (>= the friction count) is the breakaway guard of a stuck LossyGear.
+bool Run::lossy_stuck_guard(std::size_t i) const {
+  const std::size_t g = i - engine_.assembly().frictions.size(), l = engine_.assembly().lossy.size();
+  return g < l && engine_.code(g) == detail::LossyCode::stuck;
+}
+
+/// Handle LossyGear guard g (speed guards first, then side guards): roll → stuck, stuck →
+/// roll in `direction`, or flip the driving side.
+bool Run::lossy_event(std::size_t g, FrictionMode direction, double t) {
+  using detail::LossyCode;
+  const std::size_t l = engine_.assembly().lossy.size(), j = g % l;
+  const LossyCode c = engine_.code(j);
+  if (g >= l) return switch_lossy(j, flip_side(c), t);
+  if (c != LossyCode::stuck) return switch_lossy(j, LossyCode::stuck, t);
+  return switch_lossy(j, direction == FrictionMode::forward ? LossyCode::forward_a : LossyCode::backward_a, t);
+}
+
+/// Switch LossyGear j (event log: stuck / forward / backward, as MSL's gear.mode).
+bool Run::switch_lossy(std::size_t j, detail::LossyCode to, double t) {
+  using detail::LossyCode;
+  const auto& a = engine_.assembly();
+  auto mode = [](LossyCode c) {
+    return c == LossyCode::stuck ? FrictionMode::stuck : (Engine::is_forward(c) ? FrictionMode::forward : FrictionMode::backward);
+  };
+  const LossyCode from = engine_.code(j);
+  if (mode(from) != mode(to)) result_.events.push_back({t, a.names[a.lossy[j].component], mode(from), mode(to)});
+  same_time_events_ = (t - last_event_time_ <= 1e-12) ? same_time_events_ + 1 : 0;
+  last_event_time_ = t;
+  if (same_time_events_ > 100) {
+    result_.status = Status::chattering;
+    return false;
+  }
+  if (!engine_.set_code(j, to)) {
+    result_.status = Status::event_failure;
+    return false;
+  }
+  if (to == LossyCode::stuck) engine_.project(x_, t);
+  return true;
 }
 
 double Run::next_kink(double after) const {
@@ -414,7 +596,8 @@ std::optional<std::pair<std::size_t, double>> Run::locate(double t0, double t1, 
   std::optional<std::pair<std::size_t, double>> best;
   const State& x0 = stepper_.previous_state();
   const State& x1 = stepper_.current_state();
-  for (std::size_t i = 0; i < a.frictions.size(); ++i) {
+  const std::size_t frictions = a.frictions.size();
+  for (std::size_t i = 0; i < engine_.guards(); ++i) {
     const double g0 = engine_.guard(i, t0, x0), g1 = engine_.guard(i, t1, x1);
     if (!(g1 < 0)) continue;
     double te = t0;
@@ -427,12 +610,21 @@ std::optional<std::pair<std::size_t, double>> Run::locate(double t0, double t1, 
       std::uintmax_t iterations = 200;
       te = boost::math::tools::toms748_solve(g, t0, t1, g0, g1, [tol](double l, double r) { return r - l <= tol; },
                                              iterations).second;
-    } else if (engine_.mode(i) != FrictionMode::stuck && just_restarted_) {
-      continue;  // a sliding element that has just started at ω_rel = 0
+    } else if (just_restarted_ && (i >= frictions ? !lossy_stuck_guard(i) : engine_.mode(i) != FrictionMode::stuck)) {
+      continue;  // a sliding element that has just started at ω_rel = 0 (or a gear's side just chosen)
     }
     if (best && !(te < best->second)) continue;
     best = std::make_pair(i, te);
-    if (engine_.mode(i) == FrictionMode::stuck) {
+    if (i >= frictions) {
+      if (!lossy_stuck_guard(i)) continue;
+      if (g0 > 0) stepper_.calc_state(te, scratch_);
+      const Eval& e = g0 > 0 ? engine_.evaluate(te, scratch_) : engine_.evaluate(t1, x1);
+      const std::size_t j = i - frictions;
+      // The bound that tau_loss has crossed (the farther outside of the two) gives the direction.
+      const double over = e.lossy_loss[j] - a.lossy[j].gear->loss_max(e.lossy_tau[j]);
+      const double under = a.lossy[j].gear->loss_min(e.lossy_tau[j]) - e.lossy_loss[j];
+      direction = over > under ? FrictionMode::forward : FrictionMode::backward;
+    } else if (engine_.mode(i) == FrictionMode::stuck) {
       if (g0 > 0) stepper_.calc_state(te, scratch_);
       const double lambda = g0 > 0 ? engine_.evaluate(te, scratch_).friction_tau[i] : engine_.evaluate(t1, x1).friction_tau[i];
       direction = a.frictions[i].friction->kind == Friction::Kind::one_way_clutch || lambda > 0 ? FrictionMode::forward
@@ -482,8 +674,13 @@ bool Run::advance() {
   if (event) {
     stepper_.calc_state(t_stop, x_);
     const std::size_t i = event->first;
-    const FrictionMode to = engine_.mode(i) == FrictionMode::stuck ? direction : FrictionMode::stuck;
-    if (!switch_mode(i, to, t_stop) || !settle(t_stop)) return false;
+    if (i < engine_.assembly().frictions.size()) {
+      const FrictionMode to = engine_.mode(i) == FrictionMode::stuck ? direction : FrictionMode::stuck;
+      if (!switch_mode(i, to, t_stop)) return false;
+    } else if (!lossy_event(i - engine_.assembly().frictions.size(), direction, t_stop)) {
+      return false;
+    }
+    if (!settle(t_stop)) return false;
     if (t_next_ - t_stop <= kink_slack * std::max(1.0, std::abs(t_next_))) {  // the event sits on a kink
       if (t_next_ >= t_end_) {
         while (k_ < n_samples_) emit(grid(k_), x_);

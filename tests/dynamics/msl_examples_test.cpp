@@ -106,3 +106,15 @@ TEST_CASE("MSL SimpleGearShift: after the shift engine and load turn together al
   }
   CHECK(worst <= 1e-7);
 }
+
+TEST_CASE("MSL LossyGearDemo1 within the tube of a hand-reduced SciPy reference", "[dynamics][msl]") {
+  const rot::msl::Example e = rot::msl::lossy_gear_demo1();
+  check_example(e);
+  // The gear takes all modes (MSL's documentation): backward, stuck, forward, stuck, backward.
+  const rot::Result r = rot::simulate(e.model, e.options);
+  std::vector<phm::dynamics::FrictionMode> modes;
+  for (const auto& ev : r.events)
+    if (ev.component == "gear") modes.push_back(ev.to);
+  using M = phm::dynamics::FrictionMode;
+  CHECK(modes == std::vector<M>{M::backward, M::stuck, M::forward, M::stuck, M::backward});
+}

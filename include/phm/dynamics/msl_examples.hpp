@@ -28,6 +28,7 @@ struct Example {
 [[nodiscard]] Example one_way_clutch();     ///< OneWayClutch: periodically engaged one-way clutch
 [[nodiscard]] Example simple_gear_shift();  ///< SimpleGearShift: planetary gear, clutch and brake
 [[nodiscard]] Example test_friction();      ///< ModelicaTest TestFriction: bearing, brake, clutch, one-way clutch
+[[nodiscard]] Example lossy_gear_demo1();   ///< LossyGearDemo1: gear efficiency 0.5 leading to stuck motion
 /// All of the above, in this order.
 [[nodiscard]] std::vector<Example> all_examples();
 

@@ -43,6 +43,7 @@ class Model {
   Part add(Fixed fixed);
   Part add(IdealGear gear);
   Part add(IdealPlanetary planetary);
+  Part add(LossyGear gear);     ///< ports flange_a, flange_b, support (unconnected: the housing)
   Part add(Friction friction);  ///< BearingFriction, Brake, Clutch, OneWayClutch (see the factories)
   Part add(Motion motion);      ///< Speed / Position sources
   /// Any force element, built-in (Spring, Damper, ...) or the user's own (concept ForceElement).

@@ -302,6 +302,48 @@ struct IdealGear {
   double ratio = 1;  ///< ω_a / ω_b, != 0
 };
 
+/**
+ * MSL `Components.LossyGear` (Pelchen, Schweiger, Otter 2002, with the driving-side fix of
+ * Bertsch 2009): φ_a − φ_s = ratio·(φ_b − φ_s) and the torque balance
+ * 0 = flange_b.tau + ratio·(flange_a.tau − tau_loss), with w_a = ω_a − ω_s and
+ * τ_a = flange_a.tau (torque flowing into the gear at flange_a):
+ *   w_a > 0, τ_a − τ_bf_a >= 0 (a drives):  tau_loss = (1 − η1)·τ_a + τ_bf1
+ *   w_a > 0, τ_a − τ_bf_a <  0 (b drives):  tau_loss = (1 − 1/η2)·τ_a + τ_bf2
+ *   w_a < 0, τ_a + τ_bf_a >= 0 (b drives):  tau_loss = (1 − 1/η2)·τ_a − τ_bf2
+ *   w_a < 0, τ_a + τ_bf_a <  0 (a drives):  tau_loss = (1 − η1)·τ_a − τ_bf1
+ *   w_a = 0: stuck (tau_loss is the constraint torque) until it leaves [tauLossMin, tauLossMax]
+ * with τ_bf_a = (τ_bf1 − τ_bf2)/(η1 − 1/η2) (τ_bf1/2 when η1 = η2 = 1). The loss table is one
+ * row (|w_a|-independent efficiencies and bearing friction, as in LossyGearDemo1/2).
+ */
+struct LossyGear {
+  std::string name = "lossy_gear";
+  double ratio = 1;    ///< ω_a / ω_b, != 0
+  double eta1 = 1;     ///< mesh efficiency when flange_a drives, (0, 1]
+  double eta2 = 1;     ///< mesh efficiency when flange_b drives, (0, 1]
+  double tau_bf1 = 0;  ///< resultant bearing friction w.r.t. flange_a when a drives [N·m], >= 0
+  double tau_bf2 = 0;  ///< ... when b drives [N·m], >= 0
+  /// True for the lossless table [0, 1, 1, 0, 0] (MSL `ideal`: the gear never sticks).
+  [[nodiscard]] bool ideal() const noexcept { return eta1 == 1 && eta2 == 1 && tau_bf1 == 0 && tau_bf2 == 0; }
+  /// MSL tau_bf_a: the bearing friction on the flange_a side that decides the driving side.
+  [[nodiscard]] double tau_bf_a() const noexcept {
+    return eta1 == 1 && eta2 == 1 ? tau_bf1 / 2 : (tau_bf1 - tau_bf2) / (eta1 - 1 / eta2);
+  }
+  /// Sliding law in one quadrant: τ_a − tau_loss = k·τ_a − c (forward: w_a > 0; a_drives as above).
+  [[nodiscard]] std::pair<double, double> law(bool forward, bool a_drives) const noexcept {
+    if (forward) return a_drives ? std::pair{eta1, tau_bf1} : std::pair{1 / eta2, tau_bf2};
+    return a_drives ? std::pair{eta1, -tau_bf1} : std::pair{1 / eta2, -tau_bf2};
+  }
+  /// Largest tau_loss a stuck gear carries before rolling forward (MSL tauLossMax_p) ...
+  [[nodiscard]] double loss_max(double tau_a) const noexcept {
+    return tau_a - tau_bf_a() > 0 ? (1 - eta1) * tau_a + tau_bf1 : (1 - 1 / eta2) * tau_a + tau_bf2;
+  }
+  /// ... and the smallest before rolling backward (MSL tauLossMin_m).
+  [[nodiscard]] double loss_min(double tau_a) const noexcept {
+    return tau_a + tau_bf_a() > 0 ? (1 - 1 / eta2) * tau_a - tau_bf2 : (1 - eta1) * tau_a - tau_bf1;
+  }
+  void validate() const;
+};
+
 /// MSL `Components.IdealPlanetary`: (1 + ratio)·φ_carrier = φ_sun + ratio·φ_ring,
 /// ratio = z_ring / z_sun. Ports: sun (a), ring (b), carrier (support).
 struct IdealPlanetary {

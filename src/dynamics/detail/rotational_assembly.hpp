@@ -35,7 +35,20 @@ struct KinematicRef {
   std::size_t component = 0;
   Row row;
   const Motion* motion = nullptr;  ///< prescribed motion (rhs a(t)), else rhs 0
+  int lossy = -1;                  ///< index into Assembly::lossy when the row is a LossyGear's
 };
+
+/// A LossyGear: its permanent kinematic row and the nodes of its three flanges.
+struct LossyRef {
+  std::size_t component = 0;
+  const LossyGear* gear = nullptr;
+  std::size_t row = 0;       ///< index into Assembly::kinematic
+  int a = -1, b = -1, s = -1;  ///< free indices of flange_a, flange_b, support (−1 = grounded)
+};
+
+/// Configuration code of one LossyGear: stuck, or rolling forward/backward with flange_a or
+/// flange_b driving (which fixes the linear torque law of rotational_components.hpp).
+enum class LossyCode : std::uint8_t { stuck = 0, forward_a = 1, forward_b = 2, backward_a = 3, backward_b = 4 };
 
 struct FrictionRef {
   std::size_t component = 0;
@@ -57,10 +70,15 @@ struct Assembly {
   std::vector<std::shared_ptr<const ForceBase>> keep_alive;
   std::vector<Friction> friction_store;
   std::vector<Motion> motion_store;
+  std::vector<LossyRef> lossy;
+  std::vector<LossyGear> lossy_store;
 
-  /// Inverse of the KKT matrix for the configuration `locked` (bit i: friction i locked;
-  /// rows: permanent rows, then the locked frictions in index order); nullopt when singular.
-  [[nodiscard]] std::optional<Eigen::MatrixXd> kkt_inverse(std::uint64_t locked) const;
+  /// Inverse of the KKT matrix for the configuration `locked` (bit i: friction i locked) and
+  /// `lossy` (3 bits per LossyGear j at bit 3j, a LossyCode). Rows: permanent rows,
+  /// the locked frictions in index order, then one lock row (w_a = 0) per stuck LossyGear.
+  /// A rolling LossyGear's column is (1, −ratio·k, ratio·k − 1) instead of its row's
+  /// (1, −ratio, ratio − 1): its flange_b torque is k times the ideal one. nullopt when singular.
+  [[nodiscard]] std::optional<Eigen::MatrixXd> kkt_inverse(std::uint64_t locked, std::uint64_t lossy) const;
 };
 
 }  // namespace phm::dynamics::rotational::detail

@@ -301,6 +301,116 @@ def test_friction():
                {f"inertia{'' if i == 0 else i}.w": (lambda i: lambda t, x, m: x[6 + i])(i) for i in range(6)})
 
 
+def lossy_gear_demo1():
+    """LossyGearDemo1 reduced by hand to the speed w1 of Inertia1 (w2 = w1 / i, support fixed).
+
+    Rolling with law  tau_a - tau_loss = k*tau_a  (k = eta1 when flange_a drives, 1/eta2 when
+    flange_b drives; no bearing friction), the torque tau_a into the gear solves
+        J1 w1' = tau_d - tau_a,   J2 w1'/i = load + i*k*tau_a
+    so tau_a = (J2 tau_d / (i J1) - load) / (i k + J2 / (i J1)). Stuck: w1' = 0, tau_a = tau_d,
+    flange_b.tau = load, tau_loss = tau_a + flange_b.tau / i; rolling starts forward when tau_loss
+    > tauLossMax(tau_a) and backward when tau_loss < tauLossMin(tau_a) (MSL LossyGear).
+    """
+    j1, j2, i, eta = 1.0, 1.5, 2.0, 0.5
+    drive = lambda t: 10 * math.sin(2 * math.pi * t)
+    load = lambda t: -10 + 5 * min(t / 2, 1.0)
+
+    def tau_a_of(t, k):
+        return (j2 * drive(t) / (i * j1) - load(t)) / (i * k + j2 / (i * j1))
+
+    def law(mode, a_drives):
+        return eta if a_drives else 1 / eta
+
+    def side_ok(mode, a_drives, ta):  # forward: a drives iff tau_a >= 0; backward: iff tau_a < 0
+        return (ta >= 0) == a_drives if mode > 0 else (ta < 0) == a_drives
+
+    def pick_side(t, mode):
+        for a_drives in (True, False):
+            if side_ok(mode, a_drives, tau_a_of(t, law(mode, a_drives))):
+                return a_drives
+        return True
+
+    def stuck_loss(t):
+        ta = drive(t)
+        return ta, ta + load(t) / i
+
+    def loss_max(ta):
+        return (1 - eta) * ta if ta > 0 else (1 - 1 / eta) * ta
+
+    def loss_min(ta):
+        return (1 - 1 / eta) * ta if ta > 0 else (1 - eta) * ta
+
+    t_end, dt = 0.5, 0.005
+    grid = np.round(np.arange(0, t_end + dt / 2, dt), 12)
+    out = {}
+    t, w1, mode, a_drives = 0.0, 0.0, 0, True
+    while t < t_end - 1e-15:
+        if mode == 0:
+            ta, loss = stuck_loss(t)
+            if loss > loss_max(ta):
+                mode = 1
+            elif loss < loss_min(ta):
+                mode = -1
+            if mode != 0:
+                a_drives = pick_side(t, mode)
+                continue
+
+            def g_break(s, y):
+                ta, loss = stuck_loss(s)
+                return min(loss_max(ta) - loss, loss - loss_min(ta))
+            g_break.terminal, g_break.direction = True, -1
+            sol = solve_ivp(lambda s, y: [0.0], (t, t_end), [w1], method="DOP853", rtol=RTOL, atol=ATOL,
+                            dense_output=True, events=g_break, max_step=1e-3)
+        else:
+            k = law(mode, a_drives)
+
+            def rhs(s, y):
+                return [(drive(s) - tau_a_of(s, k)) / j1]
+
+            def g_stop(s, y):
+                return y[0] * mode
+            g_stop.terminal, g_stop.direction = True, -1
+
+            def g_side(s, y):
+                ta = tau_a_of(s, k)
+                sign = 1 if mode > 0 else -1
+                return sign * ta if a_drives else -sign * ta
+            g_side.terminal, g_side.direction = True, -1
+            sol = solve_ivp(rhs, (t, t_end), [w1], method="DOP853", rtol=RTOL, atol=ATOL, dense_output=True,
+                            events=[g_stop, g_side], max_step=1e-3)
+        t1 = sol.t[-1]
+        for tk in grid[(grid >= t) & (grid <= t1)]:
+            if tk < t1 or sol.status == 0:
+                out[tk] = (sol.sol(tk)[0], mode, a_drives)
+        w1 = sol.y[0, -1]
+        if sol.status == 1:
+            if mode == 0:
+                ta, loss = stuck_loss(t1)
+                # the nearer violated bound decides (the root lies within 1e-12 s of the crossing)
+                mode, w1 = (1 if loss - loss_max(ta) > loss_min(ta) - loss else -1), 0.0
+                a_drives = pick_side(t1, mode)
+            elif len(sol.t_events[0]) > 0 and (len(sol.t_events[1]) == 0 or sol.t_events[0][0] <= sol.t_events[1][0]):
+                mode, w1 = 0, 0.0
+            else:
+                a_drives = not a_drives
+        t = t1
+        if sol.status == 0:
+            break
+    ts = sorted(out)
+
+    def loss_at(tk, w, m, a):
+        if m == 0:
+            return stuck_loss(tk)[1]
+        ta = tau_a_of(tk, law(m, a))
+        return ta - law(m, a) * ta
+
+    write("LossyGearDemo1", np.array(ts), {
+        "Inertia1.w": [out[tk][0] for tk in ts],
+        "Inertia2.w": [out[tk][0] / i for tk in ts],
+        "gear.tau_loss": [loss_at(tk, *out[tk]) for tk in ts],
+    })
+
+
 if __name__ == "__main__":
     first()
     elastic_bearing()
@@ -310,3 +420,4 @@ if __name__ == "__main__":
     one_way_clutch()
     simple_gear_shift()
     test_friction()
+    lossy_gear_demo1()
