@@ -1,6 +1,8 @@
 // rotational::Model: components, connections, validation and assembly into nodes.
 #include "detail/rotational_assembly.hpp"
 
+#include <phm/dynamics/detail/component_fields.hpp>
+
 #include <phm/core.hpp>
 
 #include <Eigen/LU>
@@ -28,36 +30,49 @@ void check_non_negative(std::string_view component, std::string_view key, double
     phm::detail::raise<invalid_argument>(component, ".", key, ": must be non-negative, got ", value);
 }
 
+void check_rule(std::string_view component, std::string_view key, double value, Rule rule) {
+  switch (rule) {
+    case Rule::finite: check_finite(component, key, value); break;
+    case Rule::non_negative: check_non_negative(component, key, value); break;
+    case Rule::positive: check_positive(component, key, value); break;
+    case Rule::non_zero:
+      if (!std::isfinite(value) || value == 0)
+        phm::detail::raise<invalid_argument>(component, ".", key, ": must be finite and non-zero, got ", value);
+      break;
+    case Rule::at_least_one:
+      if (!std::isfinite(value) || value < 1) phm::detail::raise<invalid_argument>(component, ".", key, ": must be >= 1, got ", value);
+      break;
+    case Rule::efficiency:
+      if (!std::isfinite(value) || !(value > 0) || value > 1)
+        phm::detail::raise<invalid_argument>(component, ".", key, ": mesh efficiency must be in (0, 1], got ", value);
+      break;
+  }
+}
+
+void Checker::table(std::string_view key, const TimeTable& table) const {
+  if (table.empty()) phm::detail::raise<invalid_argument>(component, ".", key, ": must not be empty");
+  if (table.front()[0] != 0)
+    phm::detail::raise<invalid_argument>(component, ".", key, ": the first table row must be at speed 0, got ", table.front()[0]);
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (!std::isfinite(table[i][0]) || !std::isfinite(table[i][1]) || table[i][1] < 0)
+      phm::detail::raise<invalid_argument>(component, ".", key, "[", i, "]: table values must be finite and non-negative, got ",
+                                           table[i][1]);
+    if (i > 0 && !(table[i][0] > table[i - 1][0]))
+      phm::detail::raise<invalid_argument>(component, ".", key, ": table speeds must increase, row ", i);
+  }
+}
+void Checker::signal(std::string_view key, const Signal& s) const {
+  if (!s.value) phm::detail::raise<invalid_argument>(component, ".", key, ": empty signal");
+}
+
 }  // namespace detail
 
-void Spring::validate() const {
-  detail::check_non_negative(name, "c", c);
-  detail::check_finite(name, "phi_rel0", phi_rel0);
-}
-void Damper::validate() const { detail::check_non_negative(name, "d", d); }
-void SpringDamper::validate() const {
-  detail::check_non_negative(name, "c", c);
-  detail::check_non_negative(name, "d", d);
-  detail::check_finite(name, "phi_rel0", phi_rel0);
-}
-void ElastoBacklash::validate() const {
-  detail::check_non_negative(name, "c", c);
-  detail::check_non_negative(name, "d", d);
-  detail::check_non_negative(name, "b", b);
-  detail::check_finite(name, "phi_rel0", phi_rel0);
-}
-void LossyGear::validate() const {
-  if (!std::isfinite(ratio) || ratio == 0) phm::detail::raise<invalid_argument>(name, ".ratio: must be finite and non-zero, got ", ratio);
-  for (const auto& [key, eta] : {std::pair{"eta1", eta1}, std::pair{"eta2", eta2}})
-    if (!std::isfinite(eta) || !(eta > 0) || eta > 1)
-      phm::detail::raise<invalid_argument>(name, ".", key, ": mesh efficiency must be in (0, 1], got ", eta);
-  detail::check_non_negative(name, "tau_bf1", tau_bf1);
-  detail::check_non_negative(name, "tau_bf2", tau_bf2);
-}
-void QuadraticSpeedDependentTorque::validate() const {
-  detail::check_finite(name, "tau_nominal", tau_nominal);
-  detail::check_positive(name, "w_nominal", w_nominal);
-}
+void Spring::validate() const { detail::check_fields(*this); }
+void Damper::validate() const { detail::check_fields(*this); }
+void SpringDamper::validate() const { detail::check_fields(*this); }
+void ElastoBacklash::validate() const { detail::check_fields(*this); }
+void LossyGear::validate() const { detail::check_fields(*this); }
+void QuadraticSpeedDependentTorque::validate() const { detail::check_fields(*this); }
 
 Signal table_signal(TimeTable table) {
   struct TableBlock {
@@ -110,18 +125,13 @@ double Friction::breakaway(double t) const {
   return peak * normal(t) * table_value(table, 0.0);
 }
 void Friction::validate() const {
-  if (table.empty()) phm::detail::raise<invalid_argument>(name, ".", kind == Kind::bearing ? "tau_pos" : "mu_pos", ": must not be empty");
-  if (table.front()[0] != 0)
-    phm::detail::raise<invalid_argument>(name, ": the first table row must be at speed 0, got ", table.front()[0]);
-  for (std::size_t i = 0; i < table.size(); ++i) {
-    detail::check_non_negative(name, "table value", table[i][1]);
-    if (i > 0 && !(table[i][0] > table[i - 1][0]))
-      phm::detail::raise<invalid_argument>(name, ": table speeds must increase, row ", i);
+  // The field table of the public component this element was made from.
+  switch (kind) {
+    case Kind::bearing: detail::check_fields(BearingFriction{name, table, peak}); break;
+    case Kind::brake: detail::check_fields(Brake{name, table, peak, cgeo, fn_max, f_normalized}); break;
+    case Kind::clutch: detail::check_fields(Clutch{name, table, peak, cgeo, fn_max, f_normalized}); break;
+    case Kind::one_way_clutch: detail::check_fields(OneWayClutch{name, table, peak, cgeo, fn_max, f_normalized}); break;
   }
-  if (!std::isfinite(peak) || peak < 1) phm::detail::raise<invalid_argument>(name, ".peak: must be >= 1, got ", peak);
-  detail::check_non_negative(name, "cgeo", cgeo);
-  detail::check_non_negative(name, "fn_max", fn_max);
-  if (!f_normalized.value) phm::detail::raise<invalid_argument>(name, ".f_normalized: empty signal");
 }
 
 // ---- Model --------------------------------------------------------------------------------
@@ -344,8 +354,8 @@ void add_rows(const Impl& m, const Nodes& nodes, detail::Assembly& a) {
     auto node = [&](int s) { return nodes.free[slot_id(c, s)]; };
     detail::KinematicRef k{c, {}, nullptr};
     if (r.kind == ComponentKind::gear) {
+      detail::check_fields(m.gears[r.index]);
       const double ratio = m.gears[r.index].ratio;
-      if (!std::isfinite(ratio) || ratio == 0) phm::detail::raise<invalid_argument>(r.name, ".ratio: must be finite and non-zero, got ", ratio);
       add_coef(k.row, node(0), 1.0);
       add_coef(k.row, node(1), -ratio);
       add_coef(k.row, node(2), ratio - 1.0);
@@ -360,8 +370,8 @@ void add_rows(const Impl& m, const Nodes& nodes, detail::Assembly& a) {
       add_coef(k.row, node(1), -g.ratio);
       add_coef(k.row, node(2), g.ratio - 1.0);
     } else if (r.kind == ComponentKind::planetary) {
+      detail::check_fields(m.planetaries[r.index]);
       const double ratio = m.planetaries[r.index].ratio;
-      detail::check_positive(r.name, "ratio", ratio);
       add_coef(k.row, node(0), 1.0);
       add_coef(k.row, node(1), ratio);
       add_coef(k.row, node(2), -(1.0 + ratio));
@@ -435,9 +445,7 @@ void set_inertias(const Impl& m, const Nodes& nodes, detail::Assembly& a) {
     a.has_motion_output[c] = r.kind == ComponentKind::inertia;
     if (r.kind != ComponentKind::inertia) continue;
     const Inertia& in = m.inertias[r.index];
-    if (!std::isfinite(in.J) || in.J < 0) phm::detail::raise<invalid_argument>(r.name, ".J: must be non-negative, got ", in.J);
-    detail::check_finite(r.name, "phi0", in.phi0);
-    detail::check_finite(r.name, "w0", in.w0);
+    detail::check_fields(in);
     if (node < 0) continue;  // an inertia held by a Fixed housing
     const auto k = static_cast<Index>(node);
     if (set[static_cast<std::size_t>(node)] && (a.phi0[k] != in.phi0 || a.w0[k] != in.w0))
