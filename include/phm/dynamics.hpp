@@ -17,6 +17,7 @@
 #include <phm/dynamics/scenario.hpp>
 #include <phm/dynamics/json.hpp>
 #include <phm/dynamics/rotational.hpp>
+#include <phm/dynamics/model_json.hpp>
 #include <phm/dynamics/msl_examples.hpp>
 #include <phm/dynamics/preset.hpp>
 
