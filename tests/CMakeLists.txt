@@ -80,3 +80,11 @@ if(PHM_BUILD_TOOLS)
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/rul.cmake")
   set_tests_properties("cli: rul fit/predict round trips, errors as one line, no partial files" PROPERTIES LABELS cli)
 endif()
+
+# `phm simulate --model`: a component model file (phm.dynamics.model) to CSV, bad files.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: simulate --model runs a component model file, errors as one line"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/model_work
+      -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/model.cmake")
+  set_tests_properties("cli: simulate --model runs a component model file, errors as one line" PROPERTIES LABELS cli)
+endif()

@@ -6,6 +6,7 @@
 //   phm simulate --all --out-dir sim/                 # sim/M0.csv ... sim/M9.csv
 //   phm simulate --modes my_modes.json --mode wear --out wear.csv
 //   phm simulate --config examples/configs/paper.json --all --out-dir sim/
+//   phm simulate --model examples/msl/LossyGearDemo1.json --out lossy.csv   # a component model file
 #include "command.hpp"
 
 #include <phm/dynamics.hpp>
@@ -19,15 +20,38 @@
 namespace {
 
 struct SimulateArgs {
-  std::string config, modes_file, mode, out, out_dir, stats;
+  std::string config, modes_file, mode, out, out_dir, stats, model;
   bool all = false, quiet = false, exact_columns = false;
   double duration = 0, fs = 0, transient = 0, noise = 0, jitter = 0;
   std::uint64_t seed = 0;
   unsigned threads = 0;
 };
 
+/// `--model file.json`: a "phm.dynamics.model" component model (docs/dynamics.md §10); columns t
+/// and the file's "outputs" (all result columns when it has none); --duration/--fs override its
+/// experiment.
+void run_model(const SimulateArgs& a, const CLI::App& cmd) {
+  namespace rot = phm::dynamics::rotational;
+  for (const char* other : {"--config", "--modes", "--mode", "--all", "--out-dir", "--transient", "--noise", "--seed",
+                            "--threads", "--jitter", "--stats"})
+    if (cmd.count(other)) throw phm::invalid_argument(std::string("simulate: ") + other + " does not apply to --model");
+  if (a.out.empty()) throw phm::invalid_argument("simulate: --model needs --out FILE.csv");
+  rot::ModelFile file = phm::io::read_json(a.model, [&](const auto& doc) { return rot::model_from_json(doc, a.model); });
+  if (cmd.count("--duration")) file.options.duration = a.duration;
+  if (cmd.count("--fs")) file.options.sample_rate = a.fs;
+  const rot::Result r = rot::simulate(file.build(), file.options);
+  if (r.status != phm::dynamics::Status::ok)
+    throw phm::runtime_error("simulate: " + a.model + ": integration ended with status " +
+                             std::string(phm::dynamics::to_string(r.status)) + "; no output written");
+  phm::io::Table table;
+  table.add_column("t", r.t);
+  for (const std::string& name : file.outputs.empty() ? r.names : file.outputs) table.add_column(name, r.column(name));
+  phm::io::write_csv(a.out, table);
+}
+
 void run(const SimulateArgs& a, const CLI::App& cmd) {
   namespace dyn = phm::dynamics;
+  if (!a.model.empty()) return run_model(a, cmd);
   dyn::Config cfg;
   if (!a.config.empty()) cfg = phm::io::read_json(a.config, [](const auto& doc) { return dyn::config_from_json(doc); });
   if (!a.modes_file.empty())
@@ -131,6 +155,7 @@ void setup_simulate(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--modes", args->modes_file, "JSON mode table (an array or a phm.modes document); default Table 2")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--model", args->model, "component model file (format phm.dynamics.model); writes t and its outputs");
   cmd->add_option("--mode", args->mode, "name of the mode to simulate (e.g. M7)");
   cmd->add_flag("--all", args->all, "simulate every mode of the table (in parallel)");
   cmd->add_option("--duration", args->duration, "simulated time per mode [s] (default 20)");
