@@ -6,6 +6,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 namespace dyn = phm::dynamics;
 
 static void BM_reference_scenario(benchmark::State& state) {
@@ -135,5 +137,40 @@ static void BM_preset_from_components(benchmark::State& state) {
       benchmark::Counter(o.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_preset_from_components)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The preset through the component engine for the whole reference scenario: all ten modes of
+/// Table 2, 20 s each at 1 kHz, one thread, library time only (models built outside the loop);
+/// compare with BM_reference_scenario/1 (the specialised four-state path) in the same run.
+static void BM_preset_scenario_components(benchmark::State& state) {
+  std::vector<dyn::rotational::Model> models;
+  for (const auto& mode : dyn::paper_modes()) models.push_back(dyn::rotational::drivetrain_model(dyn::apply_mode(dyn::Drivetrain{}, mode)));
+  dyn::rotational::Options o;
+  o.duration = 20;
+  o.max_step = 1e-3;  // as the specialised path (docs/dynamics.md §3)
+  for (auto _ : state) {
+    for (const auto& m : models) {
+      auto r = dyn::rotational::simulate(m, o);
+      benchmark::DoNotOptimize(r.values.data());
+    }
+  }
+  state.counters["simulated_s_per_s"] = benchmark::Counter(
+      static_cast<double>(models.size()) * o.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_preset_scenario_components)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// MSL LossyGearDemo1 loaded from its model file's equivalent C++ builder, repeated to 10 s of
+/// simulated time per iteration (20 runs of 0.5 s): the LossyGear's stuck/rolling events.
+static void BM_lossy_gear_demo(benchmark::State& state) {
+  const auto e = dyn::rotational::msl::lossy_gear_demo1();
+  for (auto _ : state) {
+    for (int k = 0; k < 20; ++k) {
+      auto r = dyn::rotational::simulate(e.model, e.options);
+      benchmark::DoNotOptimize(r.values.data());
+    }
+  }
+  state.counters["simulated_s_per_s"] =
+      benchmark::Counter(20 * e.options.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_lossy_gear_demo)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
