@@ -350,6 +350,8 @@ class Run {
   void initial_state();
   bool settle(double t);
   bool settle_lossy(std::size_t j, double t);
+  bool not_chattering(double t);
+  bool configured(bool regular, bool locked, double t);
   static detail::LossyCode flip_side(detail::LossyCode c);
   bool switch_lossy(std::size_t j, detail::LossyCode to, double t);
   [[nodiscard]] bool lossy_stuck_guard(std::size_t i) const;
@@ -472,17 +474,26 @@ void Run::initial_state() {
 bool Run::switch_mode(std::size_t i, FrictionMode to, double t) {
   const auto& a = engine_.assembly();
   result_.events.push_back({t, a.names[a.frictions[i].component], engine_.mode(i), to});
+  return not_chattering(t) && configured(engine_.set_mode(i, to), to == FrictionMode::stuck, t);
+}
+
+/// Count events at one instant; false (status chattering) after 100 of them.
+bool Run::not_chattering(double t) {
   same_time_events_ = (t - last_event_time_ <= 1e-12) ? same_time_events_ + 1 : 0;
   last_event_time_ = t;
-  if (same_time_events_ > 100) {
-    result_.status = Status::chattering;
+  if (same_time_events_ <= 100) return true;
+  result_.status = Status::chattering;
+  return false;
+}
+
+/// After a configuration change: false (status event_failure) if it is singular; a new lock
+/// row projects the speeds onto it.
+bool Run::configured(bool regular, bool locked, double t) {
+  if (!regular) {
+    result_.status = Status::event_failure;
     return false;
   }
-  if (!engine_.set_mode(i, to)) {
-    result_.status = Status::event_failure;  // the new configuration is singular
-    return false;
-  }
-  if (to == FrictionMode::stuck) engine_.project(x_, t);
+  if (locked) engine_.project(x_, t);
   return true;
 }
 
@@ -564,18 +575,7 @@ bool Run::switch_lossy(std::size_t j, detail::LossyCode to, double t) {
   };
   const LossyCode from = engine_.code(j);
   if (mode(from) != mode(to)) result_.events.push_back({t, a.names[a.lossy[j].component], mode(from), mode(to)});
-  same_time_events_ = (t - last_event_time_ <= 1e-12) ? same_time_events_ + 1 : 0;
-  last_event_time_ = t;
-  if (same_time_events_ > 100) {
-    result_.status = Status::chattering;
-    return false;
-  }
-  if (!engine_.set_code(j, to)) {
-    result_.status = Status::event_failure;
-    return false;
-  }
-  if (to == LossyCode::stuck) engine_.project(x_, t);
-  return true;
+  return not_chattering(t) && configured(engine_.set_code(j, to), to == LossyCode::stuck, t);
 }
 
 double Run::next_kink(double after) const {
