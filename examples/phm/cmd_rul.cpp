@@ -61,6 +61,10 @@ struct FitArgs {
   long samples = 2000;
   std::uint64_t seed = phm::default_seed;
   std::string loo_out;
+  long loo_folds = 0;
+  long loo_random_cuts = 0;
+  std::string selection_metric = "phm2012";
+  std::string calibration = "none";
 };
 
 struct PredictArgs {
@@ -173,6 +177,10 @@ prog::RulEstimatorOptions estimator_options(const FitArgs& a) {
   o.samples = a.samples;
   o.seed = a.seed;
   o.threads = a.input.threads;
+  o.loo_folds = a.loo_folds;
+  o.loo_random_cuts = a.loo_random_cuts;
+  o.selection_metric = prog::selection_metric_from_string(a.selection_metric);
+  o.calibration = prog::calibration_kind_from_string(a.calibration);
   return o;
 }
 
@@ -214,6 +222,9 @@ void run_fit(const FitArgs& a) {
   json summary = json::array();
   for (const auto& m : estimator.selection_report().models)
     summary.push_back({{"model", m.model}, {"score", m.score}, {"coverage", m.coverage}, {"criterion", m.criterion}});
+  if (estimator.selection_report().calibrated_coverage > 0)
+    summary.push_back({{"model", "calibrated " + estimator.selection_report().chosen},
+                       {"coverage", estimator.selection_report().calibrated_coverage}});
   const json doc = {{"format", "phm.rul.cli"}, {"version", 1}, {"input", input}, {"estimator", est},
                     {"loo_summary", summary}};
   if (!a.loo_out.empty() && !estimator.selection_report().models.empty()) write_loo(a.loo_out, estimator.selection_report());
@@ -222,9 +233,17 @@ void run_fit(const FitArgs& a) {
     std::fprintf(stderr, "[rul fit] %zu units, %zu features, model %s, threshold %.6g\n", fleet.units.size(),
                  estimator.feature_names().size(), std::string(prog::to_string(estimator.model())).c_str(),
                  estimator.threshold());
-    for (const auto& m : estimator.selection_report().models)
-      std::fprintf(stderr, "[rul fit] leave-one-unit-out %-16s score %.3f coverage %.2f\n", m.model.c_str(), m.score,
+    const auto& report = estimator.selection_report();
+    for (std::size_t i = 0; i < report.models.size(); ++i) {
+      const auto& m = report.models[i];
+      std::fprintf(stderr, "[rul fit] leave-one-unit-out %-16s score %.3f coverage %.2f", m.model.c_str(), m.score,
                    m.coverage);
+      if (i < report.weights.size()) std::fprintf(stderr, " weight %.3f", report.weights[i]);
+      std::fprintf(stderr, "\n");
+    }
+    if (report.calibrated_coverage > 0)
+      std::fprintf(stderr, "[rul fit] calibrated intervals: offset %.4g, leave-one-unit-out coverage %.2f\n",
+                   report.calibration_offset, report.calibrated_coverage);
   }
   progress.stage_done("rul fit", clock.seconds());
 }
@@ -291,8 +310,18 @@ void setup_fit(CLI::App* cmd) {
                                          "failure time) and write it as JSON.");
   add_input_options(fit, f->input);
   fit->add_option("--out", f->out, "model JSON (written atomically)")->required();
-  fit->add_option("--model", f->model, "automatic (leave-one-unit-out choice), exponential, linear, particle_filter, "
-                                       "similarity or weibull")->capture_default_str();
+  fit->add_option("--model", f->model, "automatic (leave-one-unit-out choice), ensemble (stacked mixture of all "
+                                       "five), exponential, linear, particle_filter, similarity or weibull")
+      ->capture_default_str();
+  fit->add_option("--loo-folds", f->loo_folds, "model evaluation: 0 = leave one unit out, K >= 2 = K folds")
+      ->capture_default_str();
+  fit->add_option("--loo-random-cuts", f->loo_random_cuts, "model evaluation: cut each held-out unit at N random "
+                                                           "life fractions in [0.3, 0.9] (0: at 0.3, 0.5, 0.7, 0.9)")
+      ->capture_default_str();
+  fit->add_option("--selection-metric", f->selection_metric, "model evaluation score: phm2012 or rmse")
+      ->capture_default_str();
+  fit->add_option("--calibration", f->calibration, "interval calibration from the evaluation's residuals (split "
+                                                   "conformal): none, additive or log")->capture_default_str();
   fit->add_option("--indicator", f->indicator, "fused, mahalanobis, gmm_nll or feature")->capture_default_str();
   fit->add_option("--indicator-feature", f->indicator_feature, "the feature of --indicator feature");
   fit->add_option("--limit", f->limit, "physical failure limit on a raw feature, FEATURE=VALUE (e.g. c5_peak=20 "

@@ -5,6 +5,7 @@
 #define PHM_PROGNOSTICS_HPP
 
 #include <phm/prognostics/degradation.hpp>
+#include <phm/prognostics/ensemble.hpp>
 #include <phm/prognostics/fleet.hpp>
 #include <phm/prognostics/indicator.hpp>
 #include <phm/prognostics/metrics.hpp>

@@ -33,6 +33,18 @@ RulDistribution summarize_rul_samples(std::vector<double> samples, double age, c
             settings.point_quantile);
   d.median = quantile_with_infinity(samples, 0.5);
   d.point = quantile_with_infinity(samples, settings.point_quantile);
+  if (settings.quantile_grid > 0) {
+    std::sort(samples.begin(), samples.end());  // one sort for the whole grid (same interpolation as above)
+    const double last = static_cast<double>(samples.size() - 1);
+    for (Index k = 0; k < settings.quantile_grid; ++k) {
+      const double pos = (static_cast<double>(k) + 0.5) / static_cast<double>(settings.quantile_grid) * last;
+      const auto lo = static_cast<std::size_t>(std::floor(pos));
+      const std::size_t hi = std::min(lo + 1, samples.size() - 1);
+      const double frac = pos - static_cast<double>(lo);
+      const bool inf = std::isinf(samples[lo]) || (std::isinf(samples[hi]) && frac > 0);
+      d.quantiles.push_back(inf ? infinity : samples[lo] + frac * (samples[hi] - samples[lo]));
+    }
+  }
   if (std::isinf(d.point)) d.point = std::isfinite(settings.horizon) ? std::max(0.0, settings.horizon - age) : infinity;
   if (std::isinf(d.median)) {
     d.status = RulStatus::beyond_horizon;

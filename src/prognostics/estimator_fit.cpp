@@ -132,7 +132,8 @@ AnyModel fit_model(ModelKind kind, const std::vector<DegradationTrack>& tracks, 
       return ParticleFilterModel::fit(tracks, {.particles = std::max<Index>(100, options.samples / 2), .seed = options.seed});
     case ModelKind::similarity: return SimilarityModel::fit(tracks);
     case ModelKind::weibull: return WeibullModel::fit(tracks);
-    case ModelKind::automatic: break;
+    case ModelKind::automatic:
+    case ModelKind::ensemble: break;
   }
   ::phm::detail::raise<invalid_argument>(fit_where, ": 'automatic' is not a model");
 }

@@ -65,7 +65,8 @@ AnyModel model_from_json(ModelKind kind, const json& j) {
     case ModelKind::particle_filter: return ParticleFilterModel::from_json(j);
     case ModelKind::similarity: return SimilarityModel::from_json(j);
     case ModelKind::weibull: return WeibullModel::from_json(j);
-    case ModelKind::automatic: break;
+    case ModelKind::automatic:
+    case ModelKind::ensemble: break;
   }
   ::phm::detail::raise<invalid_argument>(where, ": model.kind 'automatic' is not a fitted model");
 }
@@ -84,7 +85,13 @@ json report_to_json(const LooReport& r) {
                       {"cut_time", numbers_to_json(m.cut_time)}, {"true_rul", numbers_to_json(m.true_rul)},
                       {"predicted_rul", numbers_to_json(m.predicted_rul)}, {"lower", numbers_to_json(m.lower)},
                       {"upper", numbers_to_json(m.upper)}});
-  return {{"chosen", r.chosen}, {"models", models}};
+  json out{{"chosen", r.chosen}, {"models", models}};
+  if (!r.weights.empty()) out["weights"] = r.weights;
+  if (r.calibrated_coverage > 0) {
+    out["calibration_offset"] = number_to_json(r.calibration_offset);
+    out["calibrated_coverage"] = r.calibrated_coverage;
+  }
+  return out;
 }
 
 LooReport report_from_json(const json& j) {
@@ -104,7 +111,54 @@ LooReport report_from_json(const json& j) {
     s.upper = to_std(read_vector(m, "upper", where));
     r.models.push_back(std::move(s));
   }
+  if (j.contains("weights")) r.weights = to_std(read_vector(j, "weights", where));
+  if (j.contains("calibrated_coverage")) {
+    r.calibration_offset = read_number(j, "calibration_offset", where);
+    r.calibrated_coverage = read_number(j, "calibrated_coverage", where);
+  }
   return r;
+}
+
+json model_to_json(const RulEstimatorState& s) {
+  if (s.kind != ModelKind::ensemble)
+    return {{"kind", to_string(s.kind)}, {"parameters", std::visit([](const auto& m) { return m.to_json(); }, s.model)}};
+  auto members = json::array();
+  for (std::size_t m = 0; m < s.members.size(); ++m)
+    members.push_back({{"kind", to_string(s.member_kinds[m])},
+                       {"weight", s.weights[m]},
+                       {"parameters", std::visit([](const auto& x) { return x.to_json(); }, s.members[m])}});
+  return {{"kind", "ensemble"}, {"parameters", {{"members", members}}}};
+}
+
+void model_from_json(RulEstimatorState& s, const json& m) {
+  s.kind = model_kind_from_string(member(m, "kind", where).get<std::string>());
+  s.options.model = s.kind;
+  const auto& parameters = member(m, "parameters", where);
+  if (s.kind != ModelKind::ensemble) {
+    s.model = model_from_json(s.kind, parameters);
+    return;
+  }
+  for (const auto& e : member(parameters, "members", where)) {
+    s.member_kinds.push_back(model_kind_from_string(member(e, "kind", where).get<std::string>()));
+    s.weights.push_back(read_number(e, "weight", where));
+    PHM_CHECK(s.weights.back() >= 0, where, "model.parameters.members: a weight is negative");
+    s.members.push_back(model_from_json(s.member_kinds.back(), member(e, "parameters", where)));
+  }
+  PHM_CHECK(!s.members.empty(), where, "model.parameters.members is empty");
+  s.model = s.members.front();
+}
+
+json calibration_to_json(const IntervalCalibration& c) {
+  return {{"kind", to_string(c.kind)}, {"offset", number_to_json(c.offset)}, {"shift", c.shift}};
+}
+
+IntervalCalibration calibration_from_json(const json& j) {
+  IntervalCalibration c;
+  c.kind = calibration_kind_from_string(member(j, "kind", where).get<std::string>());
+  c.offset = read_number(j, "offset", where);
+  c.shift = read_number(j, "shift", where);
+  PHM_CHECK(c.kind != CalibrationKind::log || c.shift > 0, where, "calibration.shift must be > 0 on the log scale");
+  return c;
 }
 
 }  // namespace
@@ -124,7 +178,8 @@ json state_to_json(const RulEstimatorState& s) {
           {"indicator", indicator_to_json(s.indicator)},
           {"threshold", {{"value", s.threshold}, {"samples", s.threshold_samples}, {"learned", o.threshold.learned}}},
           {"horizon", s.horizon},
-          {"model", {{"kind", to_string(s.kind)}, {"parameters", std::visit([](const auto& m) { return m.to_json(); }, s.model)}}},
+          {"model", model_to_json(s)},
+          {"calibration", calibration_to_json(s.calibration)},
           {"lifetime", s.lifetime.to_json()},
           {"selection", report_to_json(s.report)}};
 }
@@ -157,10 +212,9 @@ RulEstimatorState state_from_json(const json& doc) {
   PHM_CHECK(!s.threshold_samples.empty(), where, "threshold.samples is empty");
   s.options.threshold.learned = member(t, "learned", where).get<bool>();
   s.horizon = read_number(doc, "horizon", where);
-  const auto& m = member(doc, "model", where);
-  s.kind = model_kind_from_string(member(m, "kind", where).get<std::string>());
-  s.options.model = s.kind;
-  s.model = model_from_json(s.kind, member(m, "parameters", where));
+  model_from_json(s, member(doc, "model", where));
+  if (doc.contains("calibration")) s.calibration = calibration_from_json(doc.at("calibration"));  // absent: none
+  s.options.calibration = s.calibration.kind;
   s.lifetime = WeibullModel::from_json(member(doc, "lifetime", where));
   s.report = report_from_json(member(doc, "selection", where));
   return s;

@@ -4,6 +4,7 @@
 
 #include <phm/health/indicator.hpp>
 #include <phm/prognostics/degradation.hpp>
+#include <phm/prognostics/ensemble.hpp>
 #include <phm/prognostics/indicator.hpp>
 #include <phm/prognostics/particle_filter.hpp>
 #include <phm/prognostics/rul_estimator.hpp>
@@ -44,7 +45,11 @@ struct RulEstimatorState {
   std::vector<double> threshold_samples;
   double horizon = 0;
   ModelKind kind = ModelKind::exponential;
-  AnyModel model;
+  AnyModel model;                       // the model (kind != ensemble)
+  std::vector<ModelKind> member_kinds;  // kind == ensemble: the members, their fits and stacking weights
+  std::vector<AnyModel> members;
+  std::vector<double> weights;
+  IntervalCalibration calibration;      // applied to every reported interval
   WeibullModel lifetime;  // the fallback for histories shorter than the baseline
   LooReport report;
 };
@@ -56,12 +61,22 @@ struct RulEstimatorState {
                                  const RulEstimatorOptions& options);
 /// Smoothed indicator tracks of the training units.
 [[nodiscard]] std::vector<DegradationTrack> training_tracks(const IndicatorState& indicator, const Fleet& training);
+/// Atoms per member in the ensemble's mixture (and in the stacking densities).
+inline constexpr Index ensemble_grid = 200;
+
 /// Predictions at the given rows (ascending) of one unit, each using only rows up to it.
+/// `grids` (optional): per row the model's RUL quantile grid (ensemble_grid entries) where the model
+/// predicted, empty where the lifetime model or the failed status answered. Intervals are calibrated.
 [[nodiscard]] std::vector<RulPrediction> predict_rows(const RulEstimatorState& state, const UnitHistory& unit,
-                                                      const std::vector<Index>& rows, double level);
-/// Leave-one-unit-out evaluation of `candidates` on the training fleet.
+                                                      const std::vector<Index>& rows, double level,
+                                                      std::vector<std::vector<double>>* grids = nullptr);
+/// Leave-one-unit-out (or K-fold) evaluation of `candidates` on the training fleet; with `ensemble`, a
+/// last entry for the stacked mixture of the candidates (LooReport::weights).
 [[nodiscard]] LooReport leave_one_unit_out(const Fleet& training, const RulEstimatorOptions& options,
-                                           const std::vector<ModelKind>& candidates, const ProgressCallback& progress);
+                                           const std::vector<ModelKind>& candidates, bool ensemble,
+                                           const ProgressCallback& progress);
+/// Bandwidth of the stacking densities: 5 % of the median training life.
+[[nodiscard]] double stacking_bandwidth(const Fleet& training);
 
 [[nodiscard]] nlohmann::json state_to_json(const RulEstimatorState& state);
 [[nodiscard]] RulEstimatorState state_from_json(const nlohmann::json& doc);

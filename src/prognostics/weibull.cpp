@@ -104,6 +104,8 @@ RulDistribution WeibullModel::predict(const PredictSettings& settings) const {
   d.median = capped(rul_quantile(0.5));
   d.point = capped(rul_quantile(settings.point_quantile));
   if (std::isinf(d.point)) d.point = std::max(0.0, beyond);
+  for (Index k = 0; k < settings.quantile_grid; ++k)
+    d.quantiles.push_back(capped(rul_quantile((static_cast<double>(k) + 0.5) / static_cast<double>(settings.quantile_grid))));
   // Mean of the conditional law by the midpoint rule on 2000 quantiles (deterministic).
   double sum = 0;
   constexpr int grid = 2000;

@@ -37,6 +37,9 @@ struct PredictSettings {
   /// RulDistribution::point is this quantile of the RUL distribution (0.5 = the median). Below 0.5 when
   /// a late prediction costs more than an early one (docs/prognostics.md §Point estimate).
   double point_quantile = 0.5;
+  /// > 0: RulDistribution::quantiles holds the RUL quantiles at the probabilities (k + ½)/quantile_grid,
+  /// k = 0 … quantile_grid − 1 (the mixture of the ensemble is built from them). 0: not computed.
+  Index quantile_grid = 0;
 };
 
 /// Summary of RUL samples (+inf: no crossing before the horizon) at `age`: quantiles by linear

@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <string_view>
+#include <vector>
 
 namespace phm::prognostics {
 
@@ -35,6 +36,9 @@ struct RulDistribution {
   double level = 0.9;
   double probability_beyond_horizon = 0;  ///< share of the distribution that never crosses within the horizon
   RulStatus status = RulStatus::ok;
+  /// RUL quantiles at (k + ½)/K, k = 0 … K − 1, when PredictSettings::quantile_grid = K > 0 (+inf where
+  /// the quantile does not cross within the horizon); empty otherwise.
+  std::vector<double> quantiles;
 };
 
 inline constexpr double infinity = std::numeric_limits<double>::infinity();

@@ -73,8 +73,22 @@ struct SmoothingOptions {
   double ewma_alpha = 0.2;  ///< s_i = α x_i + (1 − α) s_{i−1}
 };
 
-/// Degradation / reliability models.
-enum class ModelKind { automatic, exponential, linear, particle_filter, similarity, weibull };
+/// Degradation / reliability models. `ensemble`: a mixture of the candidates' predictive RUL
+/// distributions with stacking weights from the leave-one-unit-out log score (docs/prognostics.md §Ensemble).
+enum class ModelKind { automatic, exponential, linear, particle_filter, similarity, weibull, ensemble };
+
+/// What the leave-one-unit-out selection scores a model's point predictions by.
+enum class SelectionMetric {
+  phm2012,  ///< the PHM 2012 challenge score (mean accuracy of the percent errors; higher is better)
+  rmse,     ///< 1 − RMSE / mean true RUL (a normalised root-mean-square error; higher is better)
+};
+
+/// Interval calibration from the leave-one-unit-out residuals (split conformal, docs/prognostics.md §Calibration).
+enum class CalibrationKind {
+  none,      ///< the models' own intervals
+  additive,  ///< [l − q, u + q] in time units (conformalised quantile regression, Romano et al. 2019)
+  log,       ///< the same on g(r) = log(r + c), c = 1 % of the median training life: widths scale with the RUL
+};
 
 /// Where the failure threshold comes from.
 struct ThresholdOptions {
@@ -113,6 +127,16 @@ struct RulEstimatorOptions {
   double onset_z = 0;
   /// Life fractions at which each held-out unit is cut in the leave-one-unit-out evaluation.
   std::vector<double> loo_cut_fractions{0.3, 0.5, 0.7, 0.9};
+  /// > 0: instead of the fixed fractions, each held-out unit is cut at this many life fractions drawn
+  /// uniformly between the smallest and the largest loo_cut_fractions (seeded per unit), like test units
+  /// that were stopped at random ages.
+  Index loo_random_cuts = 0;
+  /// 0: leave one unit out; K >= 2: K folds, unit i held out in fold i mod K (cheaper on large fleets).
+  Index loo_folds = 0;
+  SelectionMetric selection_metric = SelectionMetric::phm2012;
+  /// Interval calibration on the leave-one-unit-out rows of the chosen model (needs the evaluation,
+  /// which runs also for a fixed model when this is not `none`).
+  CalibrationKind calibration = CalibrationKind::none;
   double horizon_factor = 2.0;  ///< horizon = factor × the longest training life
   Index samples = 2000;         ///< Monte-Carlo samples / particles
   std::uint64_t seed = default_seed;
@@ -122,7 +146,7 @@ struct RulEstimatorOptions {
 /// One model's leave-one-unit-out result.
 struct LooModelScore {
   std::string model;
-  double score = 0;      ///< PHM 2012 score: mean accuracy A_i over every (unit, cut)
+  double score = 0;      ///< selection_metric over every (unit, cut): PHM 2012 score or 1 − RMSE/mean RUL
   double coverage = 0;   ///< fraction of (unit, cut) whose true RUL lies in [lower, upper]
   double criterion = 0;  ///< score − max(0, level − coverage): what the selection maximises
   std::vector<std::string> units;  ///< per (unit, cut) row
@@ -133,6 +157,13 @@ struct LooModelScore {
 struct LooReport {
   std::vector<LooModelScore> models;
   std::string chosen;
+  /// model == ensemble: the stacking weights of the candidates (in the order of `models`, whose last
+  /// entry is then the ensemble itself).
+  std::vector<double> weights;
+  /// calibration != none: the conformal offset q on the calibration scale and the coverage of the
+  /// calibrated leave-one-unit-out intervals (the uncalibrated one is the chosen model's `coverage`).
+  double calibration_offset = 0;
+  double calibrated_coverage = 0;
 };
 
 namespace detail {
@@ -178,6 +209,12 @@ class RulEstimator {
 /// "fused", "mahalanobis", "gmm_nll", "feature".
 [[nodiscard]] std::string_view to_string(IndicatorKind kind) noexcept;
 [[nodiscard]] IndicatorKind indicator_kind_from_string(std::string_view text);
+/// "phm2012", "rmse".
+[[nodiscard]] std::string_view to_string(SelectionMetric metric) noexcept;
+[[nodiscard]] SelectionMetric selection_metric_from_string(std::string_view text);
+/// "none", "additive", "log".
+[[nodiscard]] std::string_view to_string(CalibrationKind kind) noexcept;
+[[nodiscard]] CalibrationKind calibration_kind_from_string(std::string_view text);
 /// "none", "moving_median", "ewma".
 [[nodiscard]] std::string_view to_string(SmoothingKind kind) noexcept;
 [[nodiscard]] SmoothingKind smoothing_kind_from_string(std::string_view text);
