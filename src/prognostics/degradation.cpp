@@ -241,25 +241,21 @@ ExponentialDegradationModel ExponentialDegradationModel::fit(const std::vector<D
 
 double ExponentialDegradationModel::transform(double y) const noexcept { return std::log(std::max(y - phi_, floor_)); }
 
-void ExponentialDegradationModel::update(double t, double y) {
-  // Observation y gives log(y − φ) = log θ + β t + ε − σ²/2; regress on log(y − φ) + σ²/2.
-  line_.update(t, transform(y) + line_.noise_var() / 2);
-  age_ = t;
+template <class Derived>
+void ConjugateLineModel<Derived>::read_line_json(const nlohmann::json& j, const char* where) {
+  age_ = detail::read_number(j, "age", where);
+  line_ = BayesianLine::from_json(detail::member(j, "line", where), where);
 }
 
-void ExponentialDegradationModel::reset() {
-  line_.reset();
-  age_ = 0;
-}
-
-RulDistribution ExponentialDegradationModel::predict(const PredictSettings& settings) const {
-  std::vector<double> levels;
-  for (const double d : settings.thresholds) levels.push_back(transform(d));
-  return summarize_rul_samples(line_crossing_rul(line_, levels, age_, settings), age_, settings);
-}
+template class ConjugateLineModel<ExponentialDegradationModel>;
+template class ConjugateLineModel<LinearDegradationModel>;
 
 nlohmann::json ExponentialDegradationModel::to_json() const {
-  return {{"model", name()}, {"phi", phi_}, {"floor", floor_}, {"age", age_}, {"line", line_.to_json()}};
+  auto j = line_json();
+  j["model"] = name();
+  j["phi"] = phi_;
+  j["floor"] = floor_;
+  return j;
 }
 
 ExponentialDegradationModel ExponentialDegradationModel::from_json(const nlohmann::json& j) {
@@ -267,8 +263,7 @@ ExponentialDegradationModel ExponentialDegradationModel::from_json(const nlohman
   ExponentialDegradationModel m;
   m.phi_ = detail::read_number(j, "phi", where);
   m.floor_ = detail::read_number(j, "floor", where);
-  m.age_ = detail::read_number(j, "age", where);
-  m.line_ = BayesianLine::from_json(detail::member(j, "line", where), where);
+  m.read_line_json(j, where);
   return m;
 }
 
@@ -286,29 +281,16 @@ LinearDegradationModel LinearDegradationModel::fit(const std::vector<Degradation
   return m;
 }
 
-void LinearDegradationModel::update(double t, double y) {
-  line_.update(t, y);
-  age_ = t;
-}
-
-void LinearDegradationModel::reset() {
-  line_.reset();
-  age_ = 0;
-}
-
-RulDistribution LinearDegradationModel::predict(const PredictSettings& settings) const {
-  return summarize_rul_samples(line_crossing_rul(line_, settings.thresholds, age_, settings), age_, settings);
-}
-
 nlohmann::json LinearDegradationModel::to_json() const {
-  return {{"model", name()}, {"age", age_}, {"line", line_.to_json()}};
+  auto j = line_json();
+  j["model"] = name();
+  return j;
 }
 
 LinearDegradationModel LinearDegradationModel::from_json(const nlohmann::json& j) {
   constexpr const char* where = "phm::prognostics::LinearDegradationModel::from_json";
   LinearDegradationModel m;
-  m.age_ = detail::read_number(j, "age", where);
-  m.line_ = BayesianLine::from_json(detail::member(j, "line", where), where);
+  m.read_line_json(j, where);
   return m;
 }
 

@@ -96,6 +96,50 @@ class BayesianLine {
   double n_ = 0, su_ = 0, suu_ = 0, sy_ = 0, suy_ = 0;
 };
 
+/// Sample of (a, b) ~ N(mean, cov) crossing times of a + b u = level (u in time_scale units),
+/// shared by the two line models: t* = time_scale·(level − a)/b for b > 0, +inf otherwise.
+[[nodiscard]] std::vector<double> line_crossing_rul(const BayesianLine& line, const std::vector<double>& levels,
+                                                    double age, const PredictSettings& settings);
+
+/**
+ * @brief What the exponential and the linear degradation model share (CRTP base): a BayesianLine on a
+ *        transformed observation g(y) = a + b t + ε, online updates, reset, and the RUL distribution of the
+ *        line's crossing of the transformed thresholds h(D). `Derived` supplies
+ *        `double observation(double y) const` (g, the regression target) and
+ *        `double level(double threshold) const` (h, the crossing level of the mean path).
+ *        Linear: g = h = identity. Exponential: g(y) = log(y − φ) + σ²/2, h(D) = log(D − φ).
+ */
+template <class Derived>
+class ConjugateLineModel {
+ public:
+  void update(double t, double y) {
+    line_.update(t, self().observation(y));
+    age_ = t;
+  }
+  void reset() {
+    line_.reset();
+    age_ = 0;
+  }
+  [[nodiscard]] double age() const noexcept { return age_; }
+  [[nodiscard]] const BayesianLine& line() const noexcept { return line_; }
+  [[nodiscard]] RulDistribution predict(const PredictSettings& settings) const {
+    std::vector<double> levels;
+    for (const double d : settings.thresholds) levels.push_back(self().level(d));
+    return summarize_rul_samples(line_crossing_rul(line_, levels, age_, settings), age_, settings);
+  }
+
+ protected:
+  ConjugateLineModel() = default;
+  /// {"age", "line"} of the document; the derived model adds its own keys.
+  [[nodiscard]] nlohmann::json line_json() const { return {{"age", age_}, {"line", line_.to_json()}}; }
+  void read_line_json(const nlohmann::json& j, const char* where);
+  BayesianLine line_;
+  double age_ = 0;
+
+ private:
+  [[nodiscard]] const Derived& self() const noexcept { return static_cast<const Derived&>(*this); }
+};
+
 /// Options of ExponentialDegradationModel::fit().
 struct ExponentialOptions {
   double phi = std::numeric_limits<double>::quiet_NaN();  ///< NaN: maximum profile likelihood (see fit)
@@ -111,26 +155,24 @@ struct ExponentialOptions {
  *        at t* = (log(D − φ) − log θ)/β (β > 0; never otherwise). The RUL distribution samples
  *        (log θ, β) from the posterior and D from the thresholds.
  */
-class ExponentialDegradationModel {
+class ExponentialDegradationModel : public ConjugateLineModel<ExponentialDegradationModel> {
  public:
   using Options = ExponentialOptions;
   [[nodiscard]] static ExponentialDegradationModel fit(const std::vector<DegradationTrack>& tracks,
                                                        const Options& options = {});
-  void update(double t, double y);
-  void reset();
-  [[nodiscard]] double age() const noexcept { return age_; }
-  [[nodiscard]] RulDistribution predict(const PredictSettings& settings) const;
   [[nodiscard]] nlohmann::json to_json() const;
   [[nodiscard]] static ExponentialDegradationModel from_json(const nlohmann::json& j);
   [[nodiscard]] static constexpr std::string_view name() noexcept { return "exponential"; }
   [[nodiscard]] double phi() const noexcept { return phi_; }
-  [[nodiscard]] const BayesianLine& line() const noexcept { return line_; }
   /// log(max(y − φ, floor)): the transformed observation.
   [[nodiscard]] double transform(double y) const noexcept;
+  /// The regression target of update(): log(y − φ) + σ²/2 (E log(S − φ) = log θ + βt − σ²/2).
+  [[nodiscard]] double observation(double y) const noexcept { return transform(y) + line_.noise_var() / 2; }
+  /// The crossing level of the mean path φ + θe^{βt} = D on the line log θ + βt.
+  [[nodiscard]] double level(double threshold) const noexcept { return transform(threshold); }
 
  private:
-  BayesianLine line_;
-  double phi_ = 0, floor_ = 1e-9, age_ = 0;
+  double phi_ = 0, floor_ = 1e-9;
 };
 
 /// Options of LinearDegradationModel::fit().
@@ -142,29 +184,17 @@ struct LinearOptions {
  * @brief Linear degradation model S(t) = φ + θ t + ε, ε ~ N(0, σ²) (MATLAB
  *        `linearDegradationModel`), conjugate normal update of (φ, θ); crossing t* = (D − φ)/θ for θ > 0.
  */
-class LinearDegradationModel {
+class LinearDegradationModel : public ConjugateLineModel<LinearDegradationModel> {
  public:
   using Options = LinearOptions;
   [[nodiscard]] static LinearDegradationModel fit(const std::vector<DegradationTrack>& tracks,
                                                   const Options& options = {});
-  void update(double t, double y);
-  void reset();
-  [[nodiscard]] double age() const noexcept { return age_; }
-  [[nodiscard]] RulDistribution predict(const PredictSettings& settings) const;
   [[nodiscard]] nlohmann::json to_json() const;
   [[nodiscard]] static LinearDegradationModel from_json(const nlohmann::json& j);
   [[nodiscard]] static constexpr std::string_view name() noexcept { return "linear"; }
-  [[nodiscard]] const BayesianLine& line() const noexcept { return line_; }
-
- private:
-  BayesianLine line_;
-  double age_ = 0;
+  [[nodiscard]] double observation(double y) const noexcept { return y; }
+  [[nodiscard]] double level(double threshold) const noexcept { return threshold; }
 };
-
-/// Sample of (a, b) ~ N(mean, cov) crossing times of a + b u = level (u in time_scale units),
-/// shared by the two line models: t* = time_scale·(level − a)/b for b > 0, +inf otherwise.
-[[nodiscard]] std::vector<double> line_crossing_rul(const BayesianLine& line, const std::vector<double>& levels,
-                                                    double age, const PredictSettings& settings);
 
 }  // namespace phm::prognostics
 
