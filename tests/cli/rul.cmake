@@ -73,6 +73,26 @@ phm_ok(predict_table rul predict --model tmodel.json --in ${table} --unit-column
 check_rul_csv(trul.csv 4)
 phm_ok(fit_table_cols rul fit --in ${table} --unit-column unit --time-column cycle --columns wear,temperature
        --model linear --out cmodel.json --quiet)
+# the stacked ensemble with K-fold random-cut evaluation and log-calibrated intervals, round trip
+phm_ok(fit_ensemble rul fit --in ${table} --unit-column unit --time-column cycle --model ensemble --loo-folds 2
+       --loo-random-cuts 3 --selection-metric rmse --calibration log --samples 200 --out emodel.json)
+if(NOT err MATCHES "weight" OR NOT err MATCHES "calibrated intervals")
+  message(FATAL_ERROR "phm rul fit --model ensemble: no weights or calibration on stderr: ${err}")
+endif()
+file(READ "${dir}/emodel.json" emodel)
+foreach(key "\"kind\": \"ensemble\"" "\"members\"" "\"calibration\"" "\"weights\"")
+  string(FIND "${emodel}" "${key}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "emodel.json lacks ${key}")
+  endif()
+endforeach()
+phm_ok(predict_ensemble rul predict --model emodel.json --in ${table} --unit-column unit --time-column cycle
+       --out erul.csv --quiet)
+check_rul_csv(erul.csv 4)
+phm_fails(bad_calibration "unknown calibration 'wide'" bad.json rul fit --in ${table} --unit-column unit
+          --time-column cycle --calibration wide --out bad.json --quiet)
+phm_fails(bad_folds "loo_folds" bad.json rul fit --in ${table} --unit-column unit --time-column cycle --loo-folds 1
+          --out bad.json --quiet)
 
 # --- bad input: one line, the culprit named, no output file ---
 file(MAKE_DIRECTORY "${dir}/empty")
