@@ -10,6 +10,7 @@
   cmapss.py constant --train train.csv --cuts N --seed S
                                               the constant-guess baseline chosen on the training units
                                               only: the mean true RUL of N random cuts per unit
+                                              at life fractions uniform in [0.3, 0.9] (the RMSE-optimal constant)
 
 The data files are the ones published by NASA's Prognostics Center of Excellence (Saxena et al.
 2008, "Damage propagation modeling for aircraft engine run-to-failure simulation"); they are not part
@@ -111,7 +112,7 @@ def constant(args):
         lives[r["unit"]] = max(lives.get(r["unit"], 0.0), float(r["cycle"]))
     ruls = []
     for life in lives.values():
-        cut = rng.uniform(0.1, 0.9, size=args.cuts) * life
+        cut = rng.uniform(0.3, 0.9, size=args.cuts) * life  # the cuts of --loo-random-cuts
         ruls.extend(life - cut)
     print(f"{float(np.mean(ruls)):.1f}")
 
