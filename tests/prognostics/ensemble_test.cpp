@@ -202,3 +202,41 @@ TEST_CASE("RulEstimator calibration: leave-one-unit-out coverage reaches the lev
   const auto u = test.units.front().prefix(50);
   CHECK(back.predict(u, 0.9).upper == est.predict(u, 0.9).upper);
 }
+
+TEST_CASE("RulEstimator evaluation: K folds and random cuts, same rows for any thread count", "[prognostics][ensemble]") {
+  const auto fleet = synthetic::exponential_fleet(7, 0.05, 11);
+  pr::RulEstimatorOptions o;
+  o.samples = 200;
+  o.baseline.fleet_scale = true;
+  o.candidates = {pr::ModelKind::linear, pr::ModelKind::similarity};
+  o.loo_folds = 3;
+  o.loo_random_cuts = 4;
+  o.selection_metric = pr::SelectionMetric::rmse;
+  o.threads = 1;
+  const auto one = pr::RulEstimator::fit(fleet, o);
+  o.threads = 2;
+  const auto two = pr::RulEstimator::fit(fleet, o);
+  const auto& a = one.selection_report().models, &b = two.selection_report().models;
+  REQUIRE(a.size() == 2);
+  REQUIRE(a[0].true_rul.size() == 7u * 4u);  // every unit held out once, 4 cuts each
+  CHECK(a[0].predicted_rul == b[0].predicted_rul);
+  CHECK(a[1].upper == b[1].upper);
+  // Fold 0 holds out units 0, 3, 6 (i mod 3): the first rows belong to unit 0, then unit 3.
+  CHECK(a[0].units[0] == fleet.units[0].name);
+  CHECK(a[0].units[4] == fleet.units[3].name);
+  // Random cuts lie in [0.3, 0.9] of the life (to one row), and the score is 1 − RMSE / mean RUL.
+  double sq = 0, mean = 0;
+  for (std::size_t i = 0; i < a[0].true_rul.size(); ++i) {
+    const auto& unit = *std::find_if(fleet.units.begin(), fleet.units.end(), [&](const auto& u) { return u.name == a[0].units[i]; });
+    const double f = a[0].cut_time[i] / unit.last_time();
+    CHECK(f >= 0.3 - 1e-12);
+    CHECK(f <= 0.9 + 5.0 / unit.last_time());
+    sq += (a[0].predicted_rul[i] - a[0].true_rul[i]) * (a[0].predicted_rul[i] - a[0].true_rul[i]);
+    mean += a[0].true_rul[i];
+  }
+  const double n = static_cast<double>(a[0].true_rul.size());
+  CHECK(std::abs(a[0].score - (1 - std::sqrt(sq / n) / (mean / n))) <= 1e-12);
+  pr::RulEstimatorOptions bad = o;
+  bad.loo_folds = 1;
+  CHECK_THROWS_AS(pr::RulEstimator::fit(fleet, bad), phm::invalid_argument);
+}
