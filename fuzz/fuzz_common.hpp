@@ -9,7 +9,17 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string_view>
+
+// phm's resource limits (core/limits.hpp) are checked against PHM_MEMORY_LIMIT: 500 MB keeps every
+// request phm accepts well inside libFuzzer's -rss_limit_mb=2048 (scripts/fuzz), so a request
+// that is too big must be refused by phm's own checks, never reach the fuzzer's out-of-memory
+// detector. Each target includes this header from its single source file.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  ::setenv("PHM_MEMORY_LIMIT", "500000000", 1);
+  return 0;
+}
 
 namespace phm::fuzz {
 
