@@ -241,10 +241,12 @@ void run_predict(PredictArgs a) {
   using namespace phm;
   const json doc = io::read_json(a.model);
   io::check_format(doc, "phm.rul.cli", 1, "phm rul predict: " + a.model);
-  const json& input = doc.at("input");
-  check_same_input(input, a.input);
-  if (!a.input.units.empty() && a.input.columns.empty()) a.input.columns = input.at("columns").get<std::vector<std::string>>();
-  const auto estimator = prog::RulEstimator::from_json(doc.at("estimator"));
+  // Every type error of the model names the file and the key (io::in_json_file).
+  const json& input = *io::in_json_file(a.model, [&]() -> const json* { return &doc.at("input"); });
+  io::in_json_file(a.model, [&] { return (check_same_input(input, a.input), 0); });
+  if (!a.input.units.empty() && a.input.columns.empty())
+    a.input.columns = io::in_json_file(a.model, [&] { return input.at("columns").get<std::vector<std::string>>(); });
+  const auto estimator = io::in_json_file(a.model, [&] { return prog::RulEstimator::from_json(doc.at("estimator")); });
   const std::string source = a.input.units.empty() ? a.input.in : "the unit folders";
   prog::Fleet fleet = model_features(read_fleet(a.input, "phm rul predict"), estimator.feature_names(), source);
   for (auto& unit : fleet.units) unit.complete = false;  // histories cut short: the RUL is unknown

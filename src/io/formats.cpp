@@ -132,6 +132,11 @@ Variable mat_variable(mat_t* mat, const std::string& name, std::string_view wher
   Variable out;
   out.name = name;
   std::size_t r = v->dims[0], c = v->dims[1];
+  // The dimensions come from the file: the data matio read must hold r x c items of its type.
+  const std::size_t item = Mat_SizeOf(v->data_type);
+  if (item == 0 || (c != 0 && r > v->nbytes / c) || r * c > v->nbytes / item)
+    detail::raise<invalid_argument>(where, ": variable '", name, "' is corrupt (", r, " x ", c, " items in ",
+                                    v->nbytes, " bytes)");
   const std::size_t n = r * c;
   switch (v->data_type) {
     case MAT_T_DOUBLE: convert<double>(v->data, n, out.values); break;
@@ -236,7 +241,12 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   const int rank = H5Sget_simple_extent_ndims(space.id);
   if (rank < 1 || rank > 2) detail::raise<invalid_argument>(where, ": dataset '", path, "' must be 1-D or 2-D, it is ", rank, "-D");
   hsize_t dims[2] = {1, 1};
-  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  if (H5Sget_simple_extent_dims(space.id, dims, nullptr) < 0)
+    detail::raise<invalid_argument>(where, ": cannot read the shape of dataset '", path, "'");
+  // A dataspace may declare far more elements than the file stores (chunks never written read as
+  // the fill value): the size is checked before the allocation, as a table of doubles (two copies).
+  check_memory(16.0 * static_cast<double>(dims[0]) * static_cast<double>(dims[1]),
+               std::string(where) + ": dataset '" + path + "'", "read a smaller dataset");
   std::vector<double> rowmajor(static_cast<std::size_t>(dims[0] * dims[1]));
   if (H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data()) < 0)
     detail::raise<invalid_argument>(where, ": cannot read dataset '", path, "' (corrupt or truncated file)");
@@ -299,11 +309,27 @@ Recording read_sound(const std::filesystem::path& path) {
     ~Closer() { sf_close(f); }
   } closer{f};
   const auto channels = static_cast<std::size_t>(info.channels);
-  const auto frames = static_cast<std::size_t>(info.frames);
-  std::vector<double> interleaved(frames * channels);
-  const sf_count_t got = sf_readf_double(f, interleaved.data(), info.frames);
+  if (channels == 0 || info.frames < 0)
+    detail::raise<invalid_argument>(path.string(), ": sound file header with ", info.channels, " channels and ",
+                                    info.frames, " frames");
+  // The header's frame count is not trusted for the allocation (a FLAC header may claim 2^36
+  // frames in a few bytes, and compressed frames expand): read in blocks, checking the memory the
+  // decoded samples need (as a table of doubles) before each block.
+  std::vector<double> interleaved;
+  constexpr sf_count_t block = 1 << 16;
+  sf_count_t got = 0;
+  for (;;) {
+    const double bytes = 8.0 * static_cast<double>(got + block) * static_cast<double>(channels);
+    check_memory(2.0 * bytes, path.string() + ": the decoded sound", "use a shorter recording");
+    interleaved.resize(static_cast<std::size_t>(got + block) * channels);
+    const sf_count_t n = sf_readf_double(f, interleaved.data() + static_cast<std::size_t>(got) * channels, block);
+    if (n <= 0) break;
+    got += n;
+  }
+  interleaved.resize(static_cast<std::size_t>(got) * channels);
   if (got != info.frames)
     detail::raise<invalid_argument>(path.string(), ": truncated sound file (", got, " of ", info.frames, " frames read)");
+  const auto frames = static_cast<std::size_t>(got);
   Recording r;
   Vector column(static_cast<Index>(frames));
   for (std::size_t c = 0; c < channels; ++c) {

@@ -5,6 +5,7 @@
 #include <phm/io.hpp>
 #include <phm/io/npy.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cstdint>
@@ -431,6 +432,13 @@ std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::pa
     if (zip_stat_index(archive, index, 0, &st) != 0) continue;
     std::string name = st.name;
     const std::string where = path.string() + ":" + name;
+    // The sizes come from the archive's directory: bounded before anything is allocated. Deflate
+    // expands at most 1032:1 (RFC 1951: 258 bytes per 2-bit code), so a larger claim is corrupt.
+    if ((st.valid & ZIP_STAT_SIZE) == 0 || (st.valid & ZIP_STAT_COMP_SIZE) == 0)
+      detail::raise<invalid_argument>(where, ": entry without a size in the zip directory");
+    if ((st.size - std::min<zip_uint64_t>(st.size, 1024)) / 1032 > st.comp_size)
+      detail::raise<invalid_argument>(where, ": corrupt entry (", st.size, " bytes from ", st.comp_size, " compressed)");
+    check_memory(2.0 * static_cast<double>(st.size), where + ": the entry", "use a smaller archive");
     zip_file_t* file = zip_fopen_index(archive, index, 0);
     if (file == nullptr) detail::raise<invalid_argument>(where, ": cannot read the entry: ", zip_strerror(archive));
     std::string bytes(static_cast<std::size_t>(st.size), '\0');

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <sys/stat.h>
@@ -260,29 +261,78 @@ fs::path OutputSet::add_folder(const fs::path& shown) {
 
 namespace {
 
-void commit_folder(const OutputSet::Impl::Entry& e) {
-  std::error_code ec;
-  if (!fs::exists(e.target, ec)) {
-    if (::rename(e.temp.c_str(), e.target.c_str()) != 0)
-      detail::raise<runtime_error>("cannot move the finished folder into place at '", e.shown.string(), "': ", os_reason());
-    return;
+std::function<bool(const fs::path&)>& rename_fault() {
+  static std::function<bool(const fs::path&)> hook;
+  return hook;
+}
+
+// rename(2), or the failure the test hook injects for `to` (errno EIO).
+int checked_rename(const fs::path& from, const fs::path& to) {
+  if (rename_fault() && rename_fault()(to)) {
+    errno = EIO;
+    return -1;
   }
-  // Swap old and new atomically; the old content then sits at the temporary name.
+  return ::rename(from.c_str(), to.c_str());
+}
+
+// Swap `a` and `b` atomically when the file system can (renameat2 RENAME_EXCHANGE); false if it
+// cannot (the caller falls back to a link or a two-step rename).
+bool exchange(const fs::path& a, const fs::path& b) {
 #ifdef RENAME_EXCHANGE
-  if (::renameat2(AT_FDCWD, e.temp.c_str(), AT_FDCWD, e.target.c_str(), RENAME_EXCHANGE) == 0) {
-    fs::remove_all(e.temp, ec);
-    return;
+  if (rename_fault() && rename_fault()(b)) {
+    errno = EIO;
+    return false;
   }
+  return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
+#else
+  (void)a;
+  (void)b;
+  return false;
 #endif
-  const fs::path old = temp_name(e.target);
-  if (::rename(e.target.c_str(), old.c_str()) != 0)
-    detail::raise<runtime_error>("cannot replace the folder '", e.shown.string(), "': ", os_reason());
-  if (::rename(e.temp.c_str(), e.target.c_str()) != 0) {
-    const std::string reason = os_reason();
-    (void)::rename(old.c_str(), e.target.c_str());
-    detail::raise<runtime_error>("cannot move the finished folder into place at '", e.shown.string(), "': ", reason);
+}
+
+[[noreturn]] void raise_move(const OutputSet::Impl::Entry& e, const std::string& reason) {
+  const bool folder = e.kind == OutputSet::Impl::Kind::folder;
+  detail::raise<runtime_error>("cannot move the finished ", folder ? "folder" : "file", " into place at '",
+                               e.shown.string(), "': ", reason);
+}
+
+// Move one staged file or folder into place. The previous version (if any) is kept at
+// `previous` until the whole commit succeeds, so that a later failure can put it back.
+// Returns whether a previous version was kept.
+bool move_into_place(const OutputSet::Impl::Entry& e, const fs::path& previous) {
+  std::error_code ec;
+  const bool existed = fs::symlink_status(e.target, ec).type() != fs::file_type::not_found;
+  if (!existed) {
+    if (checked_rename(e.temp, e.target) != 0) raise_move(e, os_reason());
+    return false;
   }
-  fs::remove_all(old, ec);
+  // Old and new swap names atomically; the old version then sits at the temporary name.
+  if (exchange(e.temp, e.target)) {
+    if (checked_rename(e.temp, previous) != 0) {  // same folder: cannot fail short of I/O errors
+      const std::string reason = os_reason();
+      (void)exchange(e.temp, e.target);
+      raise_move(e, reason);
+    }
+    return true;
+  }
+  if (errno == EIO) raise_move(e, os_reason());
+  // No RENAME_EXCHANGE (e.g. an old kernel or file system): keep the old version under
+  // `previous` (a hard link for a file, a rename for a folder), then rename the new one in.
+  const bool folder = e.kind == OutputSet::Impl::Kind::folder;
+  const bool kept = folder ? ::rename(e.target.c_str(), previous.c_str()) == 0
+                           : ::link(e.target.c_str(), previous.c_str()) == 0 ||
+                                 fs::copy_file(e.target, previous, ec);  // no hard links here: a copy
+  if (!kept)
+    detail::raise<runtime_error>("cannot keep the previous version of '", e.shown.string(), "': ",
+                                 ec ? ec.message() : os_reason());
+  if (checked_rename(e.temp, e.target) != 0) {
+    const std::string reason = os_reason();
+    if (folder) (void)::rename(previous.c_str(), e.target.c_str());
+    else (void)::unlink(previous.c_str());
+    raise_move(e, reason);
+  }
+  return true;
 }
 
 void write_direct(const OutputSet::Impl::Entry& e) {
@@ -301,6 +351,36 @@ void write_direct(const OutputSet::Impl::Entry& e) {
   ::close(fd);
 }
 
+// One output already moved into place by a commit in progress.
+struct Placed {
+  fs::path target;
+  fs::path previous;  // empty: there was nothing at target before
+  bool folder = false;
+};
+
+// Undo the renames of a failed commit, newest first: every output gets its previous version
+// back (or disappears if it did not exist). Best effort: it runs while an error is propagating.
+void roll_back(const std::vector<Placed>& placed) noexcept {
+  for (auto it = placed.rbegin(); it != placed.rend(); ++it) {
+    std::error_code ec;
+    if (it->previous.empty()) {
+      if (it->folder) fs::remove_all(it->target, ec);
+      else fs::remove(it->target, ec);
+      continue;
+    }
+    if (it->folder) {
+      // The new folder moves aside first: a folder cannot be renamed over a non-empty one.
+      const fs::path aside = temp_name(it->target);
+      if (::rename(it->target.c_str(), aside.c_str()) == 0) {
+        (void)::rename(it->previous.c_str(), it->target.c_str());
+        fs::remove_all(aside, ec);
+      }
+    } else {
+      (void)::rename(it->previous.c_str(), it->target.c_str());
+    }
+  }
+}
+
 }  // namespace
 
 void OutputSet::commit() {
@@ -312,18 +392,29 @@ void OutputSet::commit() {
     else if (e.kind == Impl::Kind::folder) impl_->check_no_input_inside(e.shown, e.target);
   for (const auto& e : entries)
     if (e.kind == Impl::Kind::direct || e.kind == Impl::Kind::standard_output) write_direct(e);
-  for (auto& e : entries) {
-    if (e.kind == Impl::Kind::file) {
-      if (::rename(e.temp.c_str(), e.target.c_str()) != 0)
-        detail::raise<runtime_error>("cannot move the finished file into place at '", e.shown.string(), "': ", os_reason());
-      e.kind = Impl::Kind::direct;  // done: nothing left to remove
-    } else if (e.kind == Impl::Kind::folder) {
-      commit_folder(e);
-      e.kind = Impl::Kind::direct;
+  // Renames last, all or nothing: a failing rename restores the outputs already moved.
+  std::vector<Placed> placed;
+  try {
+    for (auto& e : entries) {
+      if (e.kind != Impl::Kind::file && e.kind != Impl::Kind::folder) continue;
+      const fs::path previous = temp_name(e.target);
+      const bool folder = e.kind == Impl::Kind::folder;
+      const bool kept = move_into_place(e, previous);
+      placed.push_back({e.target, kept ? previous : fs::path(), folder});
+      e.kind = Impl::Kind::direct;  // moved: nothing left to remove with the set
     }
+  } catch (...) {
+    roll_back(placed);
+    throw;
+  }
+  for (const auto& p : placed) {
+    std::error_code ignored;
+    if (!p.previous.empty()) fs::remove_all(p.previous, ignored);
   }
   entries.clear();
 }
+
+void set_rename_fault_for_tests(std::function<bool(const std::filesystem::path&)> fail) { rename_fault() = std::move(fail); }
 
 OutputSet::Scope::Scope(OutputSet& set) : previous_(current_set.exchange(&set)) {}
 OutputSet::Scope::~Scope() { current_set.store(previous_); }

@@ -2,6 +2,8 @@
 #include "estimator_state.hpp"
 #include "json_util.hpp"
 
+#include <phm/io.hpp>
+
 namespace phm::prognostics::detail {
 
 namespace {
@@ -28,11 +30,11 @@ json indicator_to_json(const IndicatorState& ind) {
 IndicatorState indicator_from_json(const json& j, const std::vector<std::string>& features) {
   IndicatorState ind;
   ind.kind = indicator_kind_from_string(member(j, "kind", where).get<std::string>());
-  ind.baseline_rows = static_cast<Index>(read_number(j, "baseline_rows", where));
+  ind.baseline_rows = read_count(j, "baseline_rows", where, 1, std::numeric_limits<std::int32_t>::max());
   PHM_CHECK(ind.baseline_rows >= 1, where, "indicator.baseline_rows must be >= 1");
   const auto& sm = member(j, "smoothing", where);
   ind.smoothing.kind = smoothing_kind_from_string(member(sm, "kind", where).get<std::string>());
-  ind.smoothing.window = static_cast<Index>(read_number(sm, "window", where));
+  ind.smoothing.window = read_count(sm, "window", where, 0, std::numeric_limits<std::int32_t>::max());
   ind.smoothing.ewma_alpha = read_number(sm, "ewma_alpha", where);
   const auto& q = member(j, "quality", where);
   ind.quality.monotonicity = read_number(q, "monotonicity", where);
@@ -130,14 +132,14 @@ json state_to_json(const RulEstimatorState& s) {
 }
 
 RulEstimatorState state_from_json(const json& doc) {
-  PHM_CHECK(doc.is_object() && doc.value("format", "") == "phm.rul", where, "expected \"format\": \"phm.rul\"");
-  PHM_CHECK(doc.value("version", 0) == 1, where, "unsupported version ", doc.value("version", 0), " (expected 1)");
+  (void)io::check_format(doc, "phm.rul", 1, where);  // types checked, version compared in 64 bits
   RulEstimatorState s;
   s.feature_names = member(doc, "feature_names", where).get<std::vector<std::string>>();
   PHM_CHECK(!s.feature_names.empty(), where, "feature_names is empty");
   const auto& o = member(doc, "options", where);
   s.options.level = read_number(o, "level", where);
-  s.options.samples = static_cast<Index>(read_number(o, "samples", where));
+  // The Monte-Carlo sample count sizes every prediction's working set: bounded like a fit's option.
+  s.options.samples = read_count(o, "samples", where, 10, max_monte_carlo_samples);
   PHM_CHECK(s.options.samples >= 10, where, "options.samples must be >= 10");
   s.options.seed = member(o, "seed", where).get<std::uint64_t>();
   s.options.horizon_factor = read_number(o, "horizon_factor", where);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -51,6 +52,18 @@ inline Vector read_vector(const nlohmann::json& j, const char* key, const char* 
   Vector v(static_cast<Index>(a.size()));
   for (std::size_t i = 0; i < a.size(); ++i) v[static_cast<Index>(i)] = number_from_json(a[i], key, where);
   return v;
+}
+
+// Upper bound of Monte-Carlo sample and particle counts read from a model file: a prediction holds
+// a few vectors of that many doubles, so 10^7 (a few hundred MB) is the most a file may ask for.
+inline constexpr Index max_monte_carlo_samples = 10'000'000;
+
+// An integer count in [lo, hi], checked before the conversion (a double such as 1e300 has no Index).
+inline Index read_count(const nlohmann::json& j, const char* key, const char* where, Index lo, Index hi) {
+  const double x = read_number(j, key, where);
+  if (!(x >= static_cast<double>(lo) && x <= static_cast<double>(hi)) || x != std::floor(x))
+    ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be an integer in [", lo, ", ", hi, "], got ", x);
+  return static_cast<Index>(x);
 }
 
 inline std::vector<double> to_std(const Eigen::Ref<const Vector>& v) { return {v.data(), v.data() + v.size()}; }

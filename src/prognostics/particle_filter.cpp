@@ -124,7 +124,7 @@ ParticleFilterModel ParticleFilterModel::from_json(const nlohmann::json& j) {
   constexpr const char* where = "phm::prognostics::ParticleFilterModel::from_json";
   using detail::read_number;
   Options o;
-  o.particles = static_cast<Index>(read_number(j, "particles", where));
+  o.particles = detail::read_count(j, "particles", where, 1, detail::max_monte_carlo_samples);
   PHM_CHECK(o.particles >= 1, where, "particles must be >= 1");
   o.level_diffusion = read_number(j, "level_diffusion", where);
   o.rate_diffusion = read_number(j, "rate_diffusion", where);

@@ -138,3 +138,97 @@ TEST_CASE("check_memory refuses with the estimate", "[core][limits]") {
                     Catch::Contains("a huge thing would need 100 EB but this machine has") && Catch::Contains("use less"));
   CHECK(phm::format_bytes(15.2e9) == "15.2 GB");
 }
+
+namespace {
+
+std::size_t entries_in(const fs::path& d) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++n;
+  return n;
+}
+
+// Removes the fault hook however the test ends.
+struct RenameFault {
+  explicit RenameFault(std::function<bool(const fs::path&)> fail) {
+    phm::io::set_rename_fault_for_tests(std::move(fail));
+  }
+  ~RenameFault() { phm::io::set_rename_fault_for_tests({}); }
+  RenameFault(const RenameFault&) = delete;
+  RenameFault& operator=(const RenameFault&) = delete;
+};
+
+}  // namespace
+
+TEST_CASE("OutputSet: a rename failing in the middle of a commit restores the outputs already moved",
+          "[io][output]") {
+  const auto d = fresh_dir("rollback");
+  phm::io::write_file_atomic(d / "a.txt", "old a");
+  phm::io::write_file_atomic(d / "c.txt", "old c");
+  {
+    phm::io::OutputSet previous;
+    const fs::path staging = previous.add_folder(d / "report");
+    phm::io::write_file_atomic(staging / "r.md", "old report");
+    previous.commit();
+  }
+  ::chmod((d / "a.txt").c_str(), 0640);
+  // Outputs in order: a.txt (replaced), report/ (replaced), new.txt (created), c.txt (fails).
+  for (const char* failing : {"c.txt", "new.txt", "report", "a.txt"}) {
+    CAPTURE(failing);
+    {
+      const RenameFault fault([&](const fs::path& target) { return target.filename() == failing; });
+      phm::io::OutputSet set;
+      set.add(d / "a.txt", "new a");
+      const fs::path staging = set.add_folder(d / "report");
+      phm::io::write_file_atomic(staging / "r.md", "new report");
+      set.add(d / "new.txt", "new");
+      set.add(d / "c.txt", "new c");
+      CHECK_THROWS_WITH(set.commit(), Catch::Contains("cannot move the finished") && Catch::Contains(failing) &&
+                                          Catch::Contains("Input/output error"));
+    }
+    CHECK(phm::io::read_file(d / "a.txt") == "old a");
+    CHECK(phm::io::read_file(d / "c.txt") == "old c");
+    CHECK(phm::io::read_file(d / "report" / "r.md") == "old report");
+    CHECK_FALSE(fs::exists(d / "new.txt"));
+    struct stat st {};
+    REQUIRE(::stat((d / "a.txt").c_str(), &st) == 0);
+    CHECK((st.st_mode & 07777) == 0640);
+    CHECK(entries_in(d) == 3);  // a.txt, c.txt, report: no temporary or previous version left
+    CHECK(entries_in(d / "report") == 2);  // r.md and the marker
+  }
+  // Without a fault the same commit goes through and leaves nothing else behind.
+  phm::io::OutputSet set;
+  set.add(d / "a.txt", "new a");
+  const fs::path staging = set.add_folder(d / "report");
+  phm::io::write_file_atomic(staging / "r.md", "new report");
+  set.add(d / "new.txt", "new");
+  set.commit();
+  CHECK(phm::io::read_file(d / "a.txt") == "new a");
+  CHECK(phm::io::read_file(d / "report" / "r.md") == "new report");
+  CHECK(phm::io::read_file(d / "new.txt") == "new");
+  CHECK(entries_in(d) == 4);
+  fs::remove_all(d);
+}
+
+TEST_CASE("OutputSet: an unwritable target is refused with the reason and nothing changes", "[io][output]") {
+  // Root ignores permission bits, so the unwritable place is a path whose parent is a regular
+  // file: no process, root included, can create a file there (ENOTDIR).
+  const auto d = fresh_dir("unwritable");
+  phm::io::write_file_atomic(d / "keep.txt", "kept");
+  phm::io::write_file_atomic(d / "plain", "a regular file");
+  {
+    phm::io::OutputSet set;
+    set.add(d / "keep.txt", "new");
+    CHECK_THROWS_WITH(set.add(d / "plain" / "out.csv", "x"),
+                      Catch::Contains("plain/out.csv") && Catch::Contains("is not a folder"));
+  }
+  CHECK(phm::io::read_file(d / "keep.txt") == "kept");
+  CHECK(entries_in(d) == 2);
+  if (::geteuid() != 0) {  // a read-only folder as well, where permissions apply
+    fs::create_directories(d / "ro");
+    ::chmod((d / "ro").c_str(), 0555);
+    phm::io::OutputSet set;
+    CHECK_THROWS_WITH(set.add(d / "ro" / "out.csv", "x"), Catch::Contains("Permission denied"));
+    ::chmod((d / "ro").c_str(), 0755);
+  }
+  fs::remove_all(d);
+}

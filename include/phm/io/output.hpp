@@ -20,6 +20,7 @@
 #define PHM_IO_OUTPUT_HPP
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -50,7 +51,9 @@ class OutputSet {
   [[nodiscard]] bool inside_staged_folder(const std::filesystem::path& path) const;
 
   /// Move every staged output into place. Outputs that can fail late (devices, stdout) are
-  /// written first, the renames last. @throws as add(); nothing is replaced on failure.
+  /// written first, the renames last; the previous version of each replaced file or folder is
+  /// kept until every rename has succeeded, and a failing rename puts back the outputs already
+  /// moved. @throws as add(); no file or folder output is changed on failure.
   void commit();
   /// Remove every staged temporary (also done by the destructor).
   void discard() noexcept;
@@ -84,6 +87,10 @@ void discard_all_outputs() noexcept;
 /// letters, digits and . _ + - are kept, every other byte becomes '_', a leading '.' becomes '_'
 /// (no "..", no hidden files), empty becomes "_", at most 100 bytes. Never contains a separator.
 [[nodiscard]] std::string safe_file_name(std::string_view label);
+
+/// Fault injection for tests: while set, every rename of a commit onto a target for which
+/// `fail(target)` is true fails with EIO. An empty function removes the hook.
+void set_rename_fault_for_tests(std::function<bool(const std::filesystem::path&)> fail);
 
 }  // namespace phm::io
 
