@@ -37,10 +37,6 @@ target_link_libraries(phm_phm
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE FFTW3::fftw3 FFTW3::fftw3f ${phm_optional_io_libs})
 target_compile_definitions(phm_phm PRIVATE ${phm_optional_io_defs})
-# nlohmann exceptions carry the JSON pointer of the offending value ("(/gmm/weights_/0) type must be
-# number"), which io::json_error_message turns into the key path of every reader's type errors
-# (docs/error_handling.md). PUBLIC: it changes nlohmann's ABI, so every user must see the same value.
-target_compile_definitions(phm_phm PUBLIC JSON_DIAGNOSTICS=1)
 phm_set_warnings(phm_phm)
 
 # ---- The command line tool --------------------------------------------------------

@@ -136,43 +136,10 @@ nlohmann::json parse_json(std::string_view text, std::string_view source) {
   }
 }
 
-namespace {
-
-// "/gmm/weights_/0" (a JSON pointer, RFC 6901) -> "gmm.weights_[0]".
-std::string key_path(std::string_view pointer) {
-  std::string out;
-  while (!pointer.empty() && pointer.front() == '/') {
-    pointer.remove_prefix(1);
-    const std::size_t end = std::min(pointer.find('/'), pointer.size());
-    std::string token;
-    for (std::size_t i = 0; i < end; ++i) {
-      if (pointer[i] == '~' && i + 1 < end && (pointer[i + 1] == '0' || pointer[i + 1] == '1')) {
-        token.push_back(pointer[++i] == '0' ? '~' : '/');
-      } else {
-        token.push_back(pointer[i]);
-      }
-    }
-    pointer.remove_prefix(end);
-    const bool index = !token.empty() && token.find_first_not_of("0123456789") == std::string::npos;
-    if (index) out += "[" + token + "]";
-    else out += (out.empty() ? "" : ".") + shorten(token, 40);
-    if (out.size() > 200) return out.substr(0, 200) + "...";
-  }
-  return out;
-}
-
-}  // namespace
-
 std::string json_error_message(const nlohmann::json::exception& e) {
   std::string_view s = e.what();
   if (s.rfind("[json.exception.", 0) == 0)
     if (const auto close = s.find("] "); close != std::string_view::npos) s.remove_prefix(close + 2);
-  // JSON_DIAGNOSTICS (CMakeLists.txt) puts the pointer of the value first: "(/a/0) type must be ...".
-  if (s.size() > 2 && s.front() == '(' && s[1] == '/')
-    if (const auto close = s.find(") "); close != std::string_view::npos) {
-      const std::string key = key_path(s.substr(1, close - 1));
-      return "key '" + key + "': " + shorten(s.substr(close + 2), 160);
-    }
   return shorten(s, 200);
 }
 

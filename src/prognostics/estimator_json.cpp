@@ -29,11 +29,11 @@ json indicator_to_json(const IndicatorState& ind) {
 
 IndicatorState indicator_from_json(const json& j, const std::vector<std::string>& features) {
   IndicatorState ind;
-  ind.kind = indicator_kind_from_string(member(j, "kind", where).get<std::string>());
+  ind.kind = indicator_kind_from_string(read_text(j, "kind", where));
   ind.baseline_rows = read_count(j, "baseline_rows", where, 1, std::numeric_limits<std::int32_t>::max());
   PHM_CHECK(ind.baseline_rows >= 1, where, "indicator.baseline_rows must be >= 1");
   const auto& sm = member(j, "smoothing", where);
-  ind.smoothing.kind = smoothing_kind_from_string(member(sm, "kind", where).get<std::string>());
+  ind.smoothing.kind = smoothing_kind_from_string(read_text(sm, "kind", where));
   ind.smoothing.window = read_count(sm, "window", where, 0, std::numeric_limits<std::int32_t>::max());
   ind.smoothing.ewma_alpha = read_number(sm, "ewma_alpha", where);
   const auto& q = member(j, "quality", where);
@@ -50,7 +50,7 @@ IndicatorState indicator_from_json(const json& j, const std::vector<std::string>
     PHM_CHECK(ind.weights.size() == static_cast<Index>(features.size()), where, "indicator.weights has ",
               ind.weights.size(), " entries for ", features.size(), " features");
   } else if (ind.kind == IndicatorKind::feature) {
-    ind.feature_name = member(j, "feature", where).get<std::string>();
+    ind.feature_name = read_text(j, "feature", where);
     ind.feature_column = match_features({ind.feature_name}, features, where).front();
   } else {
     ind.health = health::indicator_from_json(member(j, "health", where));
@@ -91,14 +91,14 @@ json report_to_json(const LooReport& r) {
 
 LooReport report_from_json(const json& j) {
   LooReport r;
-  r.chosen = member(j, "chosen", where).get<std::string>();
+  r.chosen = read_text(j, "chosen", where);
   for (const auto& m : member(j, "models", where)) {
     LooModelScore s;
-    s.model = member(m, "model", where).get<std::string>();
+    s.model = read_text(m, "model", where);
     s.score = read_number(m, "score", where);
     s.coverage = read_number(m, "coverage", where);
     s.criterion = read_number(m, "criterion", where);
-    s.units = member(m, "unit", where).get<std::vector<std::string>>();
+    s.units = read_texts(m, "unit", where);
     s.cut_time = to_std(read_vector(m, "cut_time", where));
     s.true_rul = to_std(read_vector(m, "true_rul", where));
     s.predicted_rul = to_std(read_vector(m, "predicted_rul", where));
@@ -134,14 +134,14 @@ json state_to_json(const RulEstimatorState& s) {
 RulEstimatorState state_from_json(const json& doc) {
   (void)io::check_format(doc, "phm.rul", 1, where);  // types checked, version compared in 64 bits
   RulEstimatorState s;
-  s.feature_names = member(doc, "feature_names", where).get<std::vector<std::string>>();
+  s.feature_names = read_texts(doc, "feature_names", where);
   PHM_CHECK(!s.feature_names.empty(), where, "feature_names is empty");
   const auto& o = member(doc, "options", where);
   s.options.level = read_number(o, "level", where);
   // The Monte-Carlo sample count sizes every prediction's working set: bounded like a fit's option.
   s.options.samples = read_count(o, "samples", where, 10, max_monte_carlo_samples);
   PHM_CHECK(s.options.samples >= 10, where, "options.samples must be >= 10");
-  s.options.seed = member(o, "seed", where).get<std::uint64_t>();
+  s.options.seed = read_unsigned(o, "seed", where);
   s.options.horizon_factor = read_number(o, "horizon_factor", where);
   // Absent in documents written before the option existed: those reported the median.
   s.options.point_quantile = o.contains("point_quantile") ? read_number(o, "point_quantile", where) : 0.5;
@@ -157,10 +157,10 @@ RulEstimatorState state_from_json(const json& doc) {
   s.threshold = read_number(t, "value", where);
   s.threshold_samples = to_std(read_vector(t, "samples", where));
   PHM_CHECK(!s.threshold_samples.empty(), where, "threshold.samples is empty");
-  s.options.threshold.learned = member(t, "learned", where).get<bool>();
+  s.options.threshold.learned = read_bool(t, "learned", where);
   s.horizon = read_number(doc, "horizon", where);
   const auto& m = member(doc, "model", where);
-  s.kind = model_kind_from_string(member(m, "kind", where).get<std::string>());
+  s.kind = model_kind_from_string(read_text(m, "kind", where));
   s.options.model = s.kind;
   s.model = model_from_json(s.kind, member(m, "parameters", where));
   s.lifetime = WeibullModel::from_json(member(doc, "lifetime", where));

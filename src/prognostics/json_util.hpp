@@ -38,7 +38,8 @@ inline double number_from_json(const nlohmann::json& v, const char* key, const c
     if (s == "inf") return std::numeric_limits<double>::infinity();
     if (s == "-inf") return -std::numeric_limits<double>::infinity();
   }
-  if (!v.is_number()) ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be a number, got ", v.dump());
+  if (!v.is_number()) ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be a number, got ",
+                                                     v.is_structured() ? std::string(v.type_name()) : v.dump());
   return v.get<double>();
 }
 
@@ -64,6 +65,39 @@ inline Index read_count(const nlohmann::json& j, const char* key, const char* wh
   if (!(x >= static_cast<double>(lo) && x <= static_cast<double>(hi)) || x != std::floor(x))
     ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be an integer in [", lo, ", ", hi, "], got ", x);
   return static_cast<Index>(x);
+}
+
+// Checked reads of the other JSON types: a wrong type names the key, never a bare nlohmann message.
+inline std::string read_text(const nlohmann::json& j, const char* key, const char* where) {
+  const auto& v = member(j, key, where);
+  if (!v.is_string()) ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be a string, got ", v.type_name());
+  return v.get<std::string>();
+}
+
+inline bool read_bool(const nlohmann::json& j, const char* key, const char* where) {
+  const auto& v = member(j, key, where);
+  if (!v.is_boolean()) ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be true or false, got ", v.type_name());
+  return v.get<bool>();
+}
+
+// A seed or a step counter: a non-negative integer that fits 64 bits.
+inline std::uint64_t read_unsigned(const nlohmann::json& j, const char* key, const char* where) {
+  const auto& v = member(j, key, where);
+  if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0))
+    ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be a non-negative integer, got ", v.type_name());
+  return v.get<std::uint64_t>();
+}
+
+inline std::vector<std::string> read_texts(const nlohmann::json& j, const char* key, const char* where) {
+  const auto& a = member(j, key, where);
+  if (!a.is_array()) ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\" must be an array of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_string())
+      ::phm::detail::raise<invalid_argument>(where, ": \"", key, "\"[", i, "] must be a string, got ", a[i].type_name());
+    out.push_back(a[i].get<std::string>());
+  }
+  return out;
 }
 
 inline std::vector<double> to_std(const Eigen::Ref<const Vector>& v) { return {v.data(), v.data() + v.size()}; }

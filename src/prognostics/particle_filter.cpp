@@ -128,7 +128,7 @@ ParticleFilterModel ParticleFilterModel::from_json(const nlohmann::json& j) {
   PHM_CHECK(o.particles >= 1, where, "particles must be >= 1");
   o.level_diffusion = read_number(j, "level_diffusion", where);
   o.rate_diffusion = read_number(j, "rate_diffusion", where);
-  o.seed = detail::member(j, "seed", where).get<std::uint64_t>();
+  o.seed = detail::read_unsigned(j, "seed", where);
   DegradationStateSpace m;
   const Vector mean = detail::read_vector(j, "prior_mean", where), lower = detail::read_vector(j, "prior_cov_lower", where);
   PHM_CHECK(mean.size() == 2 && lower.size() == 3, where, "prior_mean needs 2 and prior_cov_lower 3 entries");
@@ -145,11 +145,12 @@ ParticleFilterModel ParticleFilterModel::from_json(const nlohmann::json& j) {
   model.age_ = read_number(s, "age", where);
   std::vector<Eigen::Vector2d> particles;
   for (const auto& p : detail::member(s, "particles", where)) {
-    PHM_CHECK(p.is_array() && p.size() == 2, where, "each particle needs 2 numbers");
+    PHM_CHECK(p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number(), where,
+              "\"state.particles\": each particle needs 2 numbers");
     particles.emplace_back(p[0].get<double>(), p[1].get<double>());
   }
   const Vector weights = detail::read_vector(s, "weights", where);
-  model.filter_.restore(std::move(particles), detail::to_std(weights), detail::member(s, "steps", where).get<std::uint64_t>());
+  model.filter_.restore(std::move(particles), detail::to_std(weights), detail::read_unsigned(s, "steps", where));
   return model;
 }
 

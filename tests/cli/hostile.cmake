@@ -62,6 +62,22 @@ endif()
 file(WRITE "${dir}/huge.json" "{\"format\": \"phm.gmm\", \"version\": 1, \"weights_\": [1e400]}")
 fails(number_out_of_range 1 "huge.json: number 1e400 at line 1, column [0-9]+ \\(key 'weights_\\[0\\]'\\) is outside the range"
       gmm score --model huge.json --in f.csv --out n.csv)
+# every reader names the file and the key of a value of the wrong type (here the RUL model)
+set(fleet "${CMAKE_CURRENT_LIST_DIR}/../data/fleet/fleet_table.csv")
+phm_ok(rul_fit rul fit --in "${fleet}" --time-column cycle --model linear --samples 200 --quiet --out rul.json)
+file(READ "${dir}/rul.json" rul_model)
+string(JSON rul_bad SET "${rul_model}" estimator options seed "\"x\"")
+file(WRITE "${dir}/rul_seed.json" "${rul_bad}")
+fails(rul_seed_type 1 "rul_seed.json: .*\"seed\" must be a non-negative integer, got string"
+      rul predict --model rul_seed.json --in "${fleet}" --time-column cycle --quiet --out p.csv)
+string(JSON rul_bad SET "${rul_model}" estimator feature_names 0 "7")
+file(WRITE "${dir}/rul_names.json" "${rul_bad}")
+fails(rul_names_type 1 "rul_names.json: .*\"feature_names\"\\[0\\] must be a string, got number"
+      rul predict --model rul_names.json --in "${fleet}" --time-column cycle --quiet --out p.csv)
+string(JSON rul_bad SET "${rul_model}" estimator options samples "1e15")
+file(WRITE "${dir}/rul_samples.json" "${rul_bad}")
+fails(rul_samples_limit 1 "rul_samples.json: .*\"samples\" must be an integer in \\[10, 10000000\\]"
+      rul predict --model rul_samples.json --in "${fleet}" --time-column cycle --quiet --out p.csv)
 # ---- #14 version without truncation ----------------------------------------------------------
 string(JSON v_big SET "${model}" version "4294967297")
 file(WRITE "${dir}/m_version.json" "${v_big}")
@@ -125,6 +141,13 @@ file(WRITE "${dir}/d/M0.csv" "previous\n")
 fails(out_dir_target_is_folder 1 "is a folder" simulate --all --duration 2 --quiet --out-dir d)
 expect_content(out_dir_target_is_folder d/M0.csv "previous\n")
 no_temporaries(multi_output)
+
+# an unwritable target (a path whose parent is a regular file: refused for root as well, which
+# ignores permission bits) fails before anything is replaced
+file(WRITE "${dir}/b.csv" "previous\n")
+fails(unwritable_target 1 "plain.txt/s.json.*is not a folder" simulate --mode M0 --duration 2 --quiet --out b.csv --stats plain.txt/s.json)
+expect_content(unwritable_target b.csv "previous\n")
+no_temporaries(unwritable_target)
 
 # ---- #8 #15 usage errors: one line, exit 2, no clamping ----------------------------------------
 fails(window_not_integer 2 "--window" features --in sim.csv --window 1.5 --out u.csv)
