@@ -232,3 +232,87 @@ TEST_CASE("OutputSet: an unwritable target is refused with the reason and nothin
   }
   fs::remove_all(d);
 }
+
+// "Every refusal of an oversized request allocates nothing large": with the address space capped
+// at what the process already maps + 256 MB, the requests below must still be refused with phm's
+// own message. Had a reader allocated first and checked later, the allocation would fail
+// (std::bad_alloc) instead. Not under AddressSanitizer, whose shadow memory needs terabytes of
+// address space.
+#if defined(__SANITIZE_ADDRESS__)
+#define PHM_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PHM_TEST_ASAN 1
+#endif
+#endif
+
+#include <fstream>
+#include <phm/lstm.hpp>
+#include <phm/prognostics.hpp>
+#include <sys/resource.h>
+
+namespace {
+
+// Current virtual size of the process in bytes (/proc/self/statm, first field in pages).
+std::uint64_t mapped_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::uint64_t pages = 0;
+  statm >> pages;
+  return pages * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+}
+
+class AddressSpaceCap {
+ public:
+  explicit AddressSpaceCap(std::uint64_t extra) {
+    ::getrlimit(RLIMIT_AS, &saved_);
+    rlimit capped = saved_;
+    capped.rlim_cur = static_cast<rlim_t>(mapped_bytes() + extra);
+    ok_ = ::setrlimit(RLIMIT_AS, &capped) == 0;
+  }
+  ~AddressSpaceCap() { ::setrlimit(RLIMIT_AS, &saved_); }
+  AddressSpaceCap(const AddressSpaceCap&) = delete;
+  AddressSpaceCap& operator=(const AddressSpaceCap&) = delete;
+  [[nodiscard]] bool ok() const { return ok_; }
+
+ private:
+  rlimit saved_{};
+  bool ok_ = false;
+};
+
+}  // namespace
+
+TEST_CASE("Refusals of oversized requests allocate nothing large", "[io][limits]") {
+#ifdef PHM_TEST_ASAN
+  SKIP("AddressSanitizer reserves more address space than any cap allows");
+#else
+  const auto layers = phm::io::parse_json(
+      R"({"format": "phm.lstm", "version": 1, "config": {"input_size": 1, "hidden_size": 1,
+          "num_layers": 10000000, "output_activation": "sigmoid"}, "state_dict": {}})",
+      "layers.json");
+  const auto rul = phm::io::parse_json(
+      R"({"format": "phm.rul", "version": 1, "feature_names": ["a"], "options": {"level": 0.9, "samples": 1e15}})",
+      "rul.json");
+  const std::string deep = std::string(500000, '[') + std::string(500000, ']');
+  std::string lstm_message, rul_message, deep_message;
+  {
+    const AddressSpaceCap cap(256u << 20);
+    REQUIRE(cap.ok());
+    const auto refusal = [](const std::function<void()>& f) -> std::string {
+      try {
+        f();
+      } catch (const phm::invalid_argument& e) {
+        return e.what();
+      } catch (const std::bad_alloc&) {
+        return "std::bad_alloc";
+      }
+      return "accepted";
+    };
+    lstm_message = refusal([&] { (void)phm::lstm::model_from_json<double>(layers); });
+    rul_message = refusal([&] { (void)phm::prognostics::RulEstimator::from_json(rul); });
+    deep_message = refusal([&] { (void)phm::io::parse_json(deep, "deep.json"); });
+  }
+  CHECK_THAT(lstm_message, Catch::Contains("num_layers"));
+  CHECK_THAT(rul_message, Catch::Contains("\"samples\" must be an integer in [10, 10000000]"));
+  CHECK_THAT(deep_message, Catch::Contains("deep.json: JSON nested deeper than 256 levels"));
+#endif
+}
