@@ -316,3 +316,37 @@ TEST_CASE("Refusals of oversized requests allocate nothing large", "[io][limits]
   CHECK_THAT(deep_message, Catch::Contains("deep.json: JSON nested deeper than 256 levels"));
 #endif
 }
+
+// Sizes a binary file states are not trusted for an allocation (docs/error_handling.md, "Limits").
+TEST_CASE("Binary readers: a size claimed by the file is checked before anything is allocated", "[io][limits]") {
+  const auto d = fresh_dir("claimed_sizes");
+  const auto patched = [&](const fs::path& from, const fs::path& to, const std::function<void(std::string&)>& patch) {
+    std::string bytes = phm::io::read_file(from);
+    patch(bytes);
+    phm::io::write_file_atomic(to, bytes);
+    return to;
+  };
+  // .npz: the central directory claims 2 GB for a stored entry of 640 bytes.
+  const fs::path npz = patched(fs::path(PHM_TEST_DATA_DIR) / "io" / "arrays.npz", d / "claims.npz", [](std::string& b) {
+    const auto at = b.find("PK\x01\x02");
+    REQUIRE(at != std::string::npos);
+    const char size[4] = {'\xf0', '\xff', '\xff', '\x7f'};  // uncompressed size 0x7ffffff0, little-endian
+    b.replace(at + 24, 4, size, 4);
+  });
+  phm::io::ReadOptions npz_options;
+  npz_options.format = phm::io::Format::npz;
+  CHECK_THROWS_WITH(phm::io::read_recording(npz, npz_options),
+                    Catch::Contains("claims.npz:x.npy: corrupt entry (2147483632 bytes from 640 compressed)"));
+  // FLAC: STREAMINFO claims 2^36 - 1 frames for a stream of 32 (the fuzzing seed, written by libsndfile).
+  const fs::path flac_seed = fs::path(PHM_TEST_DATA_DIR) / ".." / ".." / "fuzz" / "corpus" / "sound" / "stereo_i16.flac";
+  const fs::path flac = patched(flac_seed, d / "claims.flac", [](std::string& b) {
+    REQUIRE(b.substr(0, 4) == "fLaC");
+    b[21] = static_cast<char>(static_cast<unsigned char>(b[21]) | 0x0F);  // the top 4 of 36 bits of the total
+    b.replace(22, 4, "\xff\xff\xff\xff");
+  });
+  phm::io::ReadOptions flac_options;
+  flac_options.format = phm::io::Format::flac;
+  CHECK_THROWS_WITH(phm::io::read_recording(flac, flac_options),
+                    Catch::Contains("claims.flac: truncated sound file (32 of 68719476735 frames read)"));
+  fs::remove_all(d);
+}
