@@ -2,6 +2,8 @@
 #include "estimator_state.hpp"
 #include "json_util.hpp"
 
+#include <phm/io.hpp>
+
 namespace phm::prognostics::detail {
 
 namespace {
@@ -27,12 +29,12 @@ json indicator_to_json(const IndicatorState& ind) {
 
 IndicatorState indicator_from_json(const json& j, const std::vector<std::string>& features) {
   IndicatorState ind;
-  ind.kind = indicator_kind_from_string(member(j, "kind", where).get<std::string>());
-  ind.baseline_rows = static_cast<Index>(read_number(j, "baseline_rows", where));
+  ind.kind = indicator_kind_from_string(read_text(j, "kind", where));
+  ind.baseline_rows = read_count(j, "baseline_rows", where, 1, std::numeric_limits<std::int32_t>::max());
   PHM_CHECK(ind.baseline_rows >= 1, where, "indicator.baseline_rows must be >= 1");
   const auto& sm = member(j, "smoothing", where);
-  ind.smoothing.kind = smoothing_kind_from_string(member(sm, "kind", where).get<std::string>());
-  ind.smoothing.window = static_cast<Index>(read_number(sm, "window", where));
+  ind.smoothing.kind = smoothing_kind_from_string(read_text(sm, "kind", where));
+  ind.smoothing.window = read_count(sm, "window", where, 0, std::numeric_limits<std::int32_t>::max());
   ind.smoothing.ewma_alpha = read_number(sm, "ewma_alpha", where);
   const auto& q = member(j, "quality", where);
   ind.quality.monotonicity = read_number(q, "monotonicity", where);
@@ -48,7 +50,7 @@ IndicatorState indicator_from_json(const json& j, const std::vector<std::string>
     PHM_CHECK(ind.weights.size() == static_cast<Index>(features.size()), where, "indicator.weights has ",
               ind.weights.size(), " entries for ", features.size(), " features");
   } else if (ind.kind == IndicatorKind::feature) {
-    ind.feature_name = member(j, "feature", where).get<std::string>();
+    ind.feature_name = read_text(j, "feature", where);
     ind.feature_column = match_features({ind.feature_name}, features, where).front();
   } else {
     ind.health = health::indicator_from_json(member(j, "health", where));
@@ -96,14 +98,14 @@ json report_to_json(const LooReport& r) {
 
 LooReport report_from_json(const json& j) {
   LooReport r;
-  r.chosen = member(j, "chosen", where).get<std::string>();
+  r.chosen = read_text(j, "chosen", where);
   for (const auto& m : member(j, "models", where)) {
     LooModelScore s;
-    s.model = member(m, "model", where).get<std::string>();
+    s.model = read_text(m, "model", where);
     s.score = read_number(m, "score", where);
     s.coverage = read_number(m, "coverage", where);
     s.criterion = read_number(m, "criterion", where);
-    s.units = member(m, "unit", where).get<std::vector<std::string>>();
+    s.units = read_texts(m, "unit", where);
     s.cut_time = to_std(read_vector(m, "cut_time", where));
     s.true_rul = to_std(read_vector(m, "true_rul", where));
     s.predicted_rul = to_std(read_vector(m, "predicted_rul", where));
@@ -131,7 +133,7 @@ json model_to_json(const RulEstimatorState& s) {
 }
 
 void model_from_json(RulEstimatorState& s, const json& m) {
-  s.kind = model_kind_from_string(member(m, "kind", where).get<std::string>());
+  s.kind = model_kind_from_string(read_text(m, "kind", where));
   s.options.model = s.kind;
   const auto& parameters = member(m, "parameters", where);
   if (s.kind != ModelKind::ensemble) {
@@ -139,7 +141,7 @@ void model_from_json(RulEstimatorState& s, const json& m) {
     return;
   }
   for (const auto& e : member(parameters, "members", where)) {
-    s.member_kinds.push_back(model_kind_from_string(member(e, "kind", where).get<std::string>()));
+    s.member_kinds.push_back(model_kind_from_string(read_text(e, "kind", where)));
     s.weights.push_back(read_number(e, "weight", where));
     PHM_CHECK(s.weights.back() >= 0, where, "model.parameters.members: a weight is negative");
     s.members.push_back(model_from_json(s.member_kinds.back(), member(e, "parameters", where)));
@@ -154,7 +156,7 @@ json calibration_to_json(const IntervalCalibration& c) {
 
 IntervalCalibration calibration_from_json(const json& j) {
   IntervalCalibration c;
-  c.kind = calibration_kind_from_string(member(j, "kind", where).get<std::string>());
+  c.kind = calibration_kind_from_string(read_text(j, "kind", where));
   c.offset = read_number(j, "offset", where);
   c.shift = read_number(j, "shift", where);
   PHM_CHECK(c.kind != CalibrationKind::log || c.shift > 0, where, "calibration.shift must be > 0 on the log scale");
@@ -185,16 +187,16 @@ json state_to_json(const RulEstimatorState& s) {
 }
 
 RulEstimatorState state_from_json(const json& doc) {
-  PHM_CHECK(doc.is_object() && doc.value("format", "") == "phm.rul", where, "expected \"format\": \"phm.rul\"");
-  PHM_CHECK(doc.value("version", 0) == 1, where, "unsupported version ", doc.value("version", 0), " (expected 1)");
+  (void)io::check_format(doc, "phm.rul", 1, where);  // types checked, version compared in 64 bits
   RulEstimatorState s;
-  s.feature_names = member(doc, "feature_names", where).get<std::vector<std::string>>();
+  s.feature_names = read_texts(doc, "feature_names", where);
   PHM_CHECK(!s.feature_names.empty(), where, "feature_names is empty");
   const auto& o = member(doc, "options", where);
   s.options.level = read_number(o, "level", where);
-  s.options.samples = static_cast<Index>(read_number(o, "samples", where));
+  // The Monte-Carlo sample count sizes every prediction's working set: bounded like a fit's option.
+  s.options.samples = read_count(o, "samples", where, 10, max_monte_carlo_samples);
   PHM_CHECK(s.options.samples >= 10, where, "options.samples must be >= 10");
-  s.options.seed = member(o, "seed", where).get<std::uint64_t>();
+  s.options.seed = read_unsigned(o, "seed", where);
   s.options.horizon_factor = read_number(o, "horizon_factor", where);
   // Absent in documents written before the option existed: those reported the median.
   s.options.point_quantile = o.contains("point_quantile") ? read_number(o, "point_quantile", where) : 0.5;
@@ -210,7 +212,7 @@ RulEstimatorState state_from_json(const json& doc) {
   s.threshold = read_number(t, "value", where);
   s.threshold_samples = to_std(read_vector(t, "samples", where));
   PHM_CHECK(!s.threshold_samples.empty(), where, "threshold.samples is empty");
-  s.options.threshold.learned = member(t, "learned", where).get<bool>();
+  s.options.threshold.learned = read_bool(t, "learned", where);
   s.horizon = read_number(doc, "horizon", where);
   model_from_json(s, member(doc, "model", where));
   if (doc.contains("calibration")) s.calibration = calibration_from_json(doc.at("calibration"));  // absent: none
