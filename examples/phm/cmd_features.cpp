@@ -30,6 +30,11 @@ struct FeaturesArgs {
   std::string remainder = "drop";
   bool extended = false;
   std::vector<double> bands;
+  std::vector<std::string> features;  ///< --features: names (extract_named); empty: the FeatureSet path
+  std::vector<double> bearing;        ///< --bearing n,d,D[,angle]
+  double shaft_hz = 0.0;
+  int harmonics = 3;
+  double half_width = 0.0;
   bool quiet = false;
   phm::cli::InputOptions input;
 };
@@ -41,13 +46,83 @@ phm::features::Remainder parse_remainder(const std::string& s) {
   throw phm::invalid_argument("phm features: --remainder must be drop, keep or reject, got '" + s + "'");
 }
 
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = s.find(',', start);
+    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (out.back().empty()) throw phm::invalid_argument("phm features: --column has an empty name in '" + s + "'");
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+/// What is computed: the FeatureSet of --extended (one channel, no --features), or named
+/// features (extract_channels) for --features, several channels or a bearing.
+struct Selection {
+  bool named = false;
+  std::vector<std::string> names;    ///< features per channel
+  std::vector<std::string> columns;  ///< output columns (channel-prefixed with several channels)
+  phm::features::SpectralOptions spectral;
+};
+
+Selection select_features(const FeaturesArgs& a, const phm::features::FeatureSet& set, double fs,
+                          const std::vector<std::string>& channels) {
+  using namespace phm;
+  Selection s;
+  s.named = !a.features.empty() || channels.size() > 1 || !a.bearing.empty();
+  s.names = a.features.empty() ? set.names() : a.features;
+  s.spectral.sampling_rate = fs;
+  s.spectral.band_edges = a.extended ? set.band_edges : a.bands;
+  s.spectral.harmonics = a.harmonics;
+  s.spectral.half_width_hz = a.half_width;
+  if (!a.bearing.empty()) {
+    if (a.bearing.size() != 3 && a.bearing.size() != 4)
+      throw invalid_argument("phm features: --bearing takes balls,ball_diameter,pitch_diameter[,contact_angle_deg], got " +
+                             std::to_string(a.bearing.size()) + " numbers");
+    if (a.bearing[0] != std::round(a.bearing[0]) || a.bearing[0] < 1 || a.bearing[0] > 1000)
+      throw invalid_argument("phm features: --bearing: the ball count must be a whole number in 1..1000, got " +
+                             io::format_number(a.bearing[0]));
+    s.spectral.bearing = features::BearingGeometry{static_cast<int>(a.bearing[0]), a.bearing[1], a.bearing[2],
+                                                   a.bearing.size() == 4 ? a.bearing[3] : 0.0};
+    if (!(a.shaft_hz > 0.0)) throw invalid_argument("phm features: --bearing needs --shaft-hz (shaft speed [Hz])");
+    s.spectral.shaft_hz = a.shaft_hz;
+    s.spectral.validate("phm features: --bearing");
+  } else if (a.shaft_hz > 0.0) {
+    throw invalid_argument("phm features: --shaft-hz needs --bearing");
+  }
+  if (!s.named) {
+    s.columns = s.names;
+    return s;
+  }
+  // Unknown names fail here, before any work, listing the known ones.
+  const auto known = features::known_feature_names(s.spectral);
+  for (const auto& n : s.names)
+    if (std::find(known.begin(), known.end(), n) == known.end()) {
+      std::string all;
+      for (const auto& k : known) all += (all.empty() ? "" : ", ") + k;
+      throw invalid_argument("phm features: --features: unknown feature '" + n + "'" +
+                             (n.ends_with("_energy") ? " (bearing energies need --bearing and --shaft-hz)" : "") +
+                             (n.starts_with("band_power_") ? " (band powers need --bands)" : "") +
+                             "; the known features are: " + all);
+    }
+  for (const auto& ch : channels)
+    for (const auto& n : s.names) s.columns.push_back(channels.size() > 1 ? ch + "_" + n : n);
+  return s;
+}
+
 void run(const FeaturesArgs& a) {
   using namespace phm;
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
-  const io::Recording recording = cli::read_input(a.in, a.input, {a.column});
+  const std::vector<std::string> selectors = split_list(a.column);
+  const io::Recording recording = cli::read_input(a.in, a.input, selectors);
   const io::Table& table = recording.table;
-  const Vector signal = table.column(io::resolve_column(table, a.column, "phm features: --column"));
+  std::vector<std::string> channels;
+  for (const auto& sel : selectors) channels.push_back(io::resolve_column(table, sel, "phm features: --column"));
+  const Matrix signals = table.matrix(channels);
+  const auto signal = signals.col(0);
 
   // --fs, else the file's own rate, else a uniform time column; never a silent default.
   const bool has_time = table.has(a.time_column);
@@ -68,10 +143,11 @@ void run(const FeaturesArgs& a) {
   options.validate("phm features");
   features::FeatureSet set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
   if (!a.bands.empty()) {
-    if (!a.extended) throw invalid_argument("phm features: --bands needs --extended");
+    if (!a.extended && a.features.empty()) throw invalid_argument("phm features: --bands needs --extended or --features");
     set.band_edges = a.bands;
-    set.validate("phm features: --bands");
+    if (a.extended) set.validate("phm features: --bands");
   }
+  const Selection selection = select_features(a, set, fs, channels);
 
   // Runs of equal labels are separate signals: windows never straddle two modes, and the
   // offset (including --skip-seconds) applies from the start of every run.
@@ -83,13 +159,16 @@ void run(const FeaturesArgs& a) {
   std::vector<std::string> out_labels;
   std::vector<double> starts;
   std::vector<double> times;
-  Matrix values(0, set.size());
+  Matrix values(0, static_cast<Index>(selection.columns.size()));
   const Vector time = has_time ? table.column(a.time_column) : Vector();
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const LabelRun& run = runs[r];
     features::FeatureMatrix fm;
     try {
-      fm = features::extract(signal.segment(run.begin, run.end - run.begin), options, set);
+      const Index n = run.end - run.begin;
+      fm = selection.named ? features::extract_channels(signals.middleRows(run.begin, n), channels, options,
+                                                        selection.names, selection.spectral)
+                           : features::extract(signal.segment(run.begin, n), options, set);
     } catch (const invalid_argument& e) {
       throw invalid_argument(std::string(e.what()) +
                              (labels.empty() ? "" : " (label '" + labels[static_cast<std::size_t>(run.begin)] + "')"));
@@ -109,7 +188,7 @@ void run(const FeaturesArgs& a) {
   if (!labels.empty()) out.add_column(a.label_column, out_labels);
   out.add_column("window_start", Eigen::Map<const Vector>(starts.data(), static_cast<Index>(starts.size())));
   if (has_time) out.add_column(a.time_column, Eigen::Map<const Vector>(times.data(), static_cast<Index>(times.size())));
-  out.add_columns(set.names(), values);
+  out.add_columns(selection.columns, values);
   io::write_table(a.out, out);
   progress.stage_done("features", clock.seconds());
 }
@@ -122,7 +201,9 @@ void setup_features(CLI::App& app) {
                                  "features (mean, rms, std, var, peak_to_peak, max, min, crest_factor [, extended]).");
   cmd->add_option("--in", args->in, "input recording (.csv, .npy, .npz, .mat, .h5, .wav, .flac)")->required();
   cmd->add_option("--out", args->out, "output table, .csv or .npy (written atomically)")->required();
-  cmd->add_option("--column", args->column, "signal column, .mat variable or HDF5 dataset (name or suffix)")
+  cmd->add_option("--column", args->column,
+                  "signal column, .mat variable or HDF5 dataset (name or suffix); several, comma-separated, give "
+                  "channel-prefixed features <channel>_<feature>")
       ->capture_default_str();
   phm::cli::add_input_options(cmd, args->input);
   cmd->add_option("--window", args->window, "window length [samples]")->capture_default_str();
@@ -146,6 +227,20 @@ void setup_features(CLI::App& app) {
                 "add skewness, kurtosis, shape/impulse/clearance factors, spectral centroid and band powers");
   cmd->add_option("--bands", args->bands, "with --extended: band edges [Hz], increasing, e.g. 0,1000,3000,6000")
       ->delimiter(',');
+  cmd->add_option("--features", args->features,
+                  "features by name, comma-separated, in this order (e.g. rms,kurtosis,spectral_centroid,"
+                  "envelope_rms,bpfo_energy); an unknown name lists the known ones")
+      ->delimiter(',');
+  cmd->add_option("--bearing", args->bearing,
+                  "bearing geometry for the ftf/bpfo/bpfi/bsf_energy features: balls,ball_diameter,pitch_diameter"
+                  "[,contact_angle_deg]")
+      ->delimiter(',');
+  cmd->add_option("--shaft-hz", args->shaft_hz, "shaft speed [Hz] for the bearing energies")
+      ->check(phm::cli::positive_number());
+  cmd->add_option("--harmonics", args->harmonics, "bearing energies: harmonics h = 1..N of each frequency")
+      ->capture_default_str();
+  cmd->add_option("--half-width", args->half_width,
+                  "bearing energies: half width of each band [Hz] (default 0: one bin, fs/window)");
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   cmd->callback([args] { run(*args); });
 }

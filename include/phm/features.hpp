@@ -16,6 +16,7 @@
 #include <phm/features/mahalanobis.hpp>
 #include <phm/features/multimodality.hpp>
 #include <phm/features/pca.hpp>
+#include <phm/features/spectral.hpp>
 #include <phm/features/standardizer.hpp>
 #include <phm/features/time_domain.hpp>
 #include <phm/features/windowing.hpp>
