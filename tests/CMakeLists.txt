@@ -80,3 +80,11 @@ if(PHM_BUILD_TOOLS)
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/rul.cmake")
   set_tests_properties("cli: rul fit/predict round trips, errors as one line, no partial files" PROPERTIES LABELS cli)
 endif()
+
+# `phm features` on a CWRU-style MAT-file: named, envelope and bearing features, several channels.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: features from a CWRU-style .mat, by name, several channels"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/features_io_work
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/features_io.cmake")
+  set_tests_properties("cli: features from a CWRU-style .mat, by name, several channels" PROPERTIES LABELS cli)
+endif()
