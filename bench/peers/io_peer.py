@@ -50,6 +50,45 @@ def child_cpu(cmd, repeats=3):
     return min(times)
 
 
+def femto_features(folder):
+    """The peer of BM_femto_read_and_features: numpy.loadtxt per snapshot, then the same 22
+    features per 2,560-sample snapshot and channel, vectorised over snapshots (numpy.fft.rfft,
+    scipy.signal.hilbert)."""
+    import scipy.signal
+    files = sorted(f for f in os.listdir(folder) if f.startswith("acc_"))
+    snaps = np.stack([np.loadtxt(os.path.join(folder, f), delimiter=",")[:, 4:6] for f in files])
+    fs, n = 25600.0, snaps.shape[1]
+    f = np.arange(n // 2 + 1) * fs / n
+    c = np.full(len(f), 2.0)
+    c[0] = c[-1] = 1.0
+    r = 3.5 / 25.6
+    centres = [15 * (1 - r), 13 * 15 * (1 - r), 13 * 15 * (1 + r), 25.6 / 7.0 * 30 * (1 - r * r)]
+    masks = [np.any([np.abs(f - h * fc) <= fs / n for h in (1, 2, 3)], axis=0) for fc in centres]
+    out = []
+    for ch in range(2):
+        w = snaps[:, :, ch]
+        mu = w.mean(1, keepdims=True)
+        d = w - mu
+        var = (d ** 2).mean(1)
+        rms = np.sqrt((w ** 2).mean(1))
+        peak = np.abs(w).max(1)
+        am = np.abs(w).mean(1)
+        p = c * np.abs(np.fft.rfft(d, axis=1)) ** 2 / n ** 2
+        tot = p.sum(1)
+        cen = (f * p).sum(1) / tot
+        dev = f[None, :] - cen[:, None]
+        spread = np.sqrt((dev ** 2 * p).sum(1) / tot)
+        env = np.abs(scipy.signal.hilbert(d, axis=1))
+        ep = c * np.abs(np.fft.rfft(env - env.mean(1, keepdims=True), axis=1)) ** 2 / n ** 2
+        cols = [mu[:, 0], rms, np.sqrt(var), var, w.max(1) - w.min(1), w.max(1), w.min(1), peak / rms,
+                (d ** 3).mean(1) / var ** 1.5, (d ** 4).mean(1) / var ** 2, rms / am, peak / am,
+                peak / np.sqrt(np.abs(w)).mean(1) ** 2, cen, spread,
+                (dev ** 4 * p).sum(1) / tot / spread ** 4, np.sqrt((env ** 2).mean(1)),
+                f[1 + np.argmax(ep[:, 1:], axis=1)]] + [ep[:, m].sum(1) for m in masks]
+        out.append(np.column_stack(cols))
+    return np.hstack(out)
+
+
 def main():
     bench, phm = sys.argv[1], sys.argv[2]
     femto = sys.argv[3] if len(sys.argv) > 3 else ""
@@ -121,6 +160,12 @@ def main():
         t_f = best(load_all, 1)
         rows.append((f"FEMTO folder read, {len(files)} acc files: numpy.loadtxt vs read_delimited",
                      f"{t_f:.2f} s", f"{ours['BM_read_femto_folder']:.2f} s", t_f / ours["BM_read_femto_folder"]))
+
+    if femto and "BM_femto_read_and_features" in ours:
+        t_p = best(lambda: femto_features(femto), 1)
+        rows.append(("FEMTO Bearing1_1 read + 22 features x 2 channels (spectral, envelope, bearing)",
+                     f"{t_p:.2f} s", f"{ours['BM_femto_read_and_features']:.2f} s",
+                     t_p / ours["BM_femto_read_and_features"]))
 
     print(f"{'case':<78} {'peer':>12} {'phm':>14} {'ratio':>7}")
     for case, peer, mine, ratio in rows:
