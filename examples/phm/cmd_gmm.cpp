@@ -223,14 +223,17 @@ void run_fit(const FitArgs& a) {
   progress.stage_done("gmm fit", clock.seconds());
 }
 
-void run_score(const ScoreArgs& a) {
+/// Columns scored and columns passed through, fixed by the first chunk of the input.
+struct ScoreLayout {
+  std::vector<std::string> names;  ///< the model's feature columns
+  std::vector<std::string> keep;   ///< passed through, in order
+};
+
+ScoreLayout score_layout(const ScoreArgs& a, const nlohmann::json& doc, const phm::health::GmmNllIndicator& indicator,
+                         const phm::io::Table& table) {
   using namespace phm;
-  const cli::Stopwatch clock;
-  const cli::Progress progress(a.quiet);
-  const nlohmann::json doc = io::read_json(a.model);
-  const auto indicator = io::in_json_file(a.model, [&] { return health::GmmNllIndicator::from_json(doc); });  // also older phm.gmm files
-  const io::Table table = cli::read_input(a.in, a.input, {}).table;
-  std::vector<std::string> names;
+  ScoreLayout l;
+  std::vector<std::string>& names = l.names;
   if (doc.contains("columns")) {
     names = io::in_json_file(a.model, [&] { return doc["columns"].get<std::vector<std::string>>(); });
   } else {
@@ -240,21 +243,101 @@ void run_score(const ScoreArgs& a) {
                              std::to_string(names.size()) + " numeric columns for " +
                              std::to_string(indicator.n_features()) + " features");
   }
-  const Vector nll = indicator.evaluate(table.matrix(names), a.threads);
-  io::Table out;
-  std::vector<std::string> keep = a.keep;
-  if (keep.empty())
+  l.keep = a.keep;
+  if (l.keep.empty())
     for (std::size_t j = 0; j < table.cols(); ++j) {
       const std::string& n = table.names()[j];
-      if (!table.is_numeric(j) || n == "window_start" || n == "t" || n == "time") keep.push_back(n);
+      if (!table.is_numeric(j) || n == "window_start" || n == "t" || n == "time") l.keep.push_back(n);
     }
-  for (const auto& k : keep) {
-    if (k == "nll") continue;
-    if (table.is_numeric(table.index(k))) out.add_column(k, table.column(k));
-    else out.add_column(k, table.text(k));
+  l.keep.erase(std::remove(l.keep.begin(), l.keep.end(), "nll"), l.keep.end());
+  for (const auto& k : l.keep) (void)table.index(k);  // a missing --keep column lists the columns
+  return l;
+}
+
+/// The output rows of one chunk: the kept columns, then nll.
+phm::io::Table score_chunk(const ScoreArgs& a, const ScoreLayout& l, const phm::health::GmmNllIndicator& indicator,
+                           const phm::io::Table& chunk) {
+  using namespace phm;
+  if (a.keep.empty())  // the default pass-through is fixed by the first chunk; say so if a later one disagrees
+    for (std::size_t j = 0; j < chunk.cols(); ++j) {
+      const std::string& n = chunk.names()[j];
+      if (!chunk.is_numeric(j) && std::find(l.keep.begin(), l.keep.end(), n) == l.keep.end() &&
+          std::find(l.names.begin(), l.names.end(), n) == l.names.end())
+        throw invalid_argument("phm gmm score: column '" + n + "' is numeric in the first rows of " + a.in +
+                               " and text further on; name the columns to pass through with --keep");
+    }
+  const Vector nll = indicator.evaluate(chunk.matrix(l.names), a.threads);
+  io::Table out;
+  for (const auto& k : l.keep) {
+    if (chunk.is_numeric(chunk.index(k))) out.add_column(k, chunk.column(k));
+    else out.add_column(k, chunk.text(k));
   }
   out.add_column("nll", nll);
-  io::write_table(a.out, out);
+  return out;
+}
+
+/// Rows of several chunks as one table (a column is numeric if it is in every chunk).
+phm::io::Table concatenate(const std::vector<phm::io::Table>& parts) {
+  using namespace phm;
+  io::Table out;
+  if (parts.empty()) return out;
+  for (std::size_t j = 0; j < parts.front().cols(); ++j) {
+    const std::string& n = parts.front().names()[j];
+    bool numeric = true;
+    for (const auto& p : parts) numeric = numeric && p.is_numeric(j);
+    if (numeric) {
+      std::vector<double> v;
+      for (const auto& p : parts) {
+        const Vector c = p.column(n);
+        v.insert(v.end(), c.data(), c.data() + c.size());
+      }
+      out.add_numeric_column(n, std::move(v));
+    } else {
+      std::vector<std::string> cells;
+      for (const auto& p : parts)
+        for (auto& c : p.text(n)) cells.push_back(std::move(c));
+      out.add_column(n, std::move(cells));
+    }
+  }
+  return out;
+}
+
+/// Scores the input chunk by chunk (io::ChunkReader), writing each chunk's rows as they come, so
+/// memory stays bounded. A .npy output with a text column is gathered and written at the end.
+void run_score(const ScoreArgs& a) {
+  using namespace phm;
+  const cli::Stopwatch clock;
+  const cli::Progress progress(a.quiet);
+  const nlohmann::json doc = io::read_json(a.model);
+  const auto indicator = io::in_json_file(a.model, [&] { return health::GmmNllIndicator::from_json(doc); });  // also older phm.gmm files
+  if (const io::Format f = io::format_of(a.out); f != io::Format::csv && f != io::Format::npy)
+    throw invalid_argument(a.out + ": phm writes tables as .csv or .npy, not " + std::string(io::to_string(f)));
+  io::ChunkReader reader(a.in, cli::input_read_options(a.in, a.input, {}));
+  io::Table chunk;
+  if (!reader.next(chunk)) {  // no rows: the whole-file rules give the (empty) output or the error
+    const ScoreLayout l = score_layout(a, doc, indicator, cli::read_input(a.in, a.input, {}).table);
+    io::Table out = score_chunk(a, l, indicator, cli::read_input(a.in, a.input, {}).table);
+    io::write_table(a.out, out);
+    return;
+  }
+  const ScoreLayout l = score_layout(a, doc, indicator, chunk);
+  io::Table first = score_chunk(a, l, indicator, chunk);
+  bool text = false;
+  for (std::size_t j = 0; j < first.cols(); ++j) text = text || !first.is_numeric(j);
+  if (text && io::format_of(a.out) == io::Format::npy) {
+    // A text column's .npy width is known only at the end: gather the rows, write them once.
+    std::vector<io::Table> parts;
+    parts.push_back(std::move(first));
+    while (reader.next(chunk)) parts.push_back(score_chunk(a, l, indicator, chunk));
+    io::write_table(a.out, concatenate(parts));
+  } else {
+    io::write_file_streamed(a.out, [&](io::OutputStream& stream) {
+      io::ChunkWriter writer(stream, io::format_of(a.out));
+      writer.write(first);
+      while (reader.next(chunk)) writer.write(score_chunk(a, l, indicator, chunk));
+      writer.finish();
+    });
+  }
   progress.stage_done("gmm score", clock.seconds());
 }
 

@@ -13,6 +13,11 @@ void add_input_options(CLI::App* cmd, InputOptions& o) {
 }
 
 io::Recording read_input(const std::string& path, const InputOptions& o, const std::vector<std::string>& variables) {
+  return io::read_recording(path, input_read_options(path, o, variables));
+}
+
+io::ReadOptions input_read_options(const std::string& path, const InputOptions& o,
+                                   const std::vector<std::string>& variables) {
   io::ReadOptions r;
   r.format = io::parse_format(o.format);
   if (o.header && o.no_header) throw invalid_argument("give at most one of --header and --no-header");
@@ -27,7 +32,7 @@ io::Recording read_input(const std::string& path, const InputOptions& o, const s
   if (!o.comment.empty()) r.text.comment = o.comment[0];
   const io::Format f = io::format_of(path, r.format);
   if (f == io::Format::mat || f == io::Format::npz || f == io::Format::hdf5 || f == io::Format::npy) r.variables = variables;
-  return io::read_recording(path, r);
+  return r;
 }
 
 }  // namespace phm::cli

@@ -25,6 +25,9 @@ void add_input_options(CLI::App* cmd, InputOptions& options);
 
 /// Reads `path`. For .mat / .npz / HDF5 the `variables` (a command's --column) choose what
 /// is read; other formats read every column.
+/// The io::ReadOptions read_input() uses (for io::ChunkReader).
+[[nodiscard]] io::ReadOptions input_read_options(const std::string& path, const InputOptions& options,
+                                                 const std::vector<std::string>& variables);
 [[nodiscard]] io::Recording read_input(const std::string& path, const InputOptions& options,
                                        const std::vector<std::string>& variables);
 

@@ -52,6 +52,8 @@ class Table {
   /// Append a column. The first column fixes the row count; later ones must match it.
   void add_column(std::string name, const Eigen::Ref<const Vector>& values);
   void add_column(std::string name, std::vector<std::string> cells);
+  /// Append a numeric column, taking `values` without a copy.
+  void add_numeric_column(std::string name, std::vector<double>&& values);
   /// Append every column of `values`, named by `names`.
   void add_columns(const std::vector<std::string>& names, const Eigen::Ref<const Matrix>& values);
 
@@ -64,7 +66,8 @@ class Table {
     std::string first_text;          // when text: where it stopped being numeric (for messages)
   };
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
-  friend Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source);
+  friend Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source,
+                               std::size_t first_line);
   void check_new_column(const std::string& name, std::size_t length) const;
   const Column& get(std::string_view name) const;
 
@@ -79,7 +82,10 @@ class Table {
 };
 
 /// parse_csv on text the table may keep (no copy).
-[[nodiscard]] Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source);
+/// `first_line` is the line number of the header (> 1 when `text` is a header followed by a block
+/// of a larger file, so that messages give the file's own line numbers).
+[[nodiscard]] Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source,
+                                    std::size_t first_line = 1);
 
 /// Parse CSV text. `source` names the input in error messages (a path or "<stdin>").
 /// Numbers follow the grammar of docs/file_formats.md (parse_number); a column is numeric
@@ -146,5 +152,6 @@ int check_format(const nlohmann::json& doc, std::string_view format, int max_ver
 
 #include <phm/io/formats.hpp>
 #include <phm/io/npy.hpp>
+#include <phm/io/stream.hpp>
 
 #endif  // PHM_IO_HPP

@@ -407,11 +407,7 @@ Format format_of(const std::filesystem::path& path, Format given) {
 
 Recording read_recording(const std::filesystem::path& path, const ReadOptions& o) {
   switch (format_of(path, o.format)) {
-    case Format::npy: {
-      const NpyArray a = read_npy(path);
-      const std::string name = o.variables.empty() ? "" : o.variables.front();
-      return Recording{table_from_npy(a, a.shape.size() == 1 ? name : "", path.string()), std::nullopt, ""};
-    }
+    case Format::npy: return Recording{read_npy_table(path, o.variables.empty() ? "" : o.variables.front()), std::nullopt, ""};
     case Format::npz: return Recording{read_npz_table(path, o), std::nullopt, ""};
     case Format::mat: return Recording{read_mat(path, o), std::nullopt, ""};
     case Format::hdf5: return read_hdf5(path, o);

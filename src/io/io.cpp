@@ -169,6 +169,15 @@ void Table::add_column(std::string name, const Eigen::Ref<const Vector>& values)
   columns_.push_back(std::move(c));
 }
 
+void Table::add_numeric_column(std::string name, std::vector<double>&& values) {
+  check_new_column(name, values.size());
+  Column c;
+  c.values = std::move(values);
+  rows_ = c.values.size();
+  names_.push_back(std::move(name));
+  columns_.push_back(std::move(c));
+}
+
 void Table::add_column(std::string name, std::vector<std::string> cells) {
   check_new_column(name, cells.size());
   Column c;
@@ -285,12 +294,12 @@ std::vector<std::string> read_header(std::string_view text, std::size_t& pos, st
 
 }  // namespace
 
-Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view source) {
+Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view source, std::size_t first_line) {
   PHM_CHECK(owned != nullptr, "phm::io::parse_csv_owned", "text must not be null");
   const std::string_view all(*owned);
   const std::string_view text = detail::strip_bom(all);
   const std::size_t bom = all.size() - text.size();
-  std::size_t pos = 0, line = 1;
+  std::size_t pos = 0, line = first_line;
   const std::vector<std::string> header = read_header(text, pos, line, source);
   const std::size_t n_cols = header.size();
   const std::size_t data_offset = pos, data_line = line;

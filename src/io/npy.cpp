@@ -187,13 +187,7 @@ std::string item_text(const NpyField& f, const unsigned char* p) {
   return out;
 }
 
-struct Header {
-  std::vector<NpyField> fields;
-  std::vector<std::size_t> shape;
-  bool fortran = false;
-  std::size_t data_offset = 0;
-  std::size_t itemsize = 0;
-};
+using Header = NpyHeader;
 
 std::vector<NpyField> parse_fields(HeaderParser& p, std::string_view source) {
   std::vector<NpyField> fields;
@@ -358,7 +352,45 @@ void fill_plain(NpyArray& a, const Header& h, const unsigned char* data, std::si
   }
 }
 
+/// Structured records -> field-major values (and text). A little-endian '<f8' field on a
+/// little-endian host is a strided 8-byte copy, the common case (numpy.save of a table).
+void decode_fields(NpyArray& a, const Header& h, const unsigned char* data, std::size_t count) {
+  a.values.resize(h.fields.size() * count);
+  a.text.resize(h.fields.size());
+  for (std::size_t j = 0; j < h.fields.size(); ++j) {
+    const NpyField& f = h.fields[j];
+    double* out = a.values.data() + j * count;
+    const unsigned char* in = data + f.offset;
+    if (f.kind == 'U') {
+      a.text[j].reserve(count);
+      for (std::size_t k = 0; k < count; ++k) a.text[j].push_back(item_text(f, in + k * h.itemsize));
+    } else if (f.kind == 'f' && f.size == 8 && !f.big_endian && std::endian::native == std::endian::little) {
+      for (std::size_t k = 0; k < count; ++k) std::memcpy(out + k, in + k * h.itemsize, 8);
+    } else {
+      for (std::size_t k = 0; k < count; ++k) out[k] = item_value(f, in + k * h.itemsize);
+    }
+  }
+}
+
 }  // namespace
+
+NpyHeader parse_npy_header(std::string_view bytes, std::string_view source) { return parse_header(bytes, source); }
+
+NpyArray decode_npy_records(const NpyHeader& h, const unsigned char* data, std::size_t records, std::string_view source) {
+  NpyArray a;
+  a.shape = h.shape;
+  if (!a.shape.empty()) a.shape[0] = records;
+  a.fields = h.fields;
+  a.fortran_order = h.fortran;
+  const std::size_t per_record = a.shape.size() > 1 ? checked_count({a.shape.begin() + 1, a.shape.end()}, 1, source) : 1;
+  if (h.fields.front().name.empty()) {
+    if (h.fields.front().kind == 'U') detail::raise<invalid_argument>(source, ": a .npy array of text has no numbers");
+    fill_plain(a, h, data, records * per_record);
+  } else {
+    decode_fields(a, h, data, records);
+  }
+  return a;
+}
 
 std::size_t NpyArray::records() const noexcept {
   std::size_t n = 1;
@@ -390,17 +422,7 @@ NpyArray parse_npy(std::string_view bytes, std::string_view source) {
   }
   if (h.fortran && h.shape.size() > 1)
     detail::raise<invalid_argument>(source, ": multi-dimensional Fortran-order structured arrays are not supported");
-  a.values.resize(h.fields.size() * count);
-  a.text.resize(h.fields.size());
-  for (std::size_t j = 0; j < h.fields.size(); ++j) {
-    const NpyField& f = h.fields[j];
-    if (f.kind == 'U') {
-      a.text[j].reserve(count);
-      for (std::size_t k = 0; k < count; ++k) a.text[j].push_back(item_text(f, data + k * h.itemsize + f.offset));
-    } else {
-      for (std::size_t k = 0; k < count; ++k) a.values[j * count + k] = item_value(f, data + k * h.itemsize + f.offset);
-    }
-  }
+  decode_fields(a, h, data, count);
   return a;
 }
 
@@ -509,6 +531,35 @@ std::string format_npy(const Table& table) {
       p += width[j];
     }
   return out;
+}
+
+std::string format_npy_f8_header(const std::vector<std::string>& names, std::size_t rows, std::size_t total_size) {
+  bool utf8 = false;
+  std::string descr = "[";
+  for (const auto& n : names) {
+    for (const char c : n) utf8 = utf8 || static_cast<unsigned char>(c) >= 0x80;
+    descr.append("(").append(python_string(n)).append(", '<f8'), ");
+  }
+  descr += "]";
+  const std::string dict = "{'descr': " + descr + ", 'fortran_order': False, 'shape': (" + std::to_string(rows) + ",), }";
+  const std::size_t fixed = utf8 ? 12 : 10;
+  // Room for a 20-digit row count, so that the header written first can be rewritten in place.
+  const std::size_t total = total_size ? total_size : (fixed + dict.size() + 21 + 1 + 63) / 64 * 64;
+  PHM_CHECK(total >= fixed + dict.size() + 1, "phm::io::format_npy_f8_header", "header does not fit in ", total, " bytes");
+  std::string header = dict;
+  header.append(total - fixed - dict.size() - 1, ' ');
+  header.push_back('\n');
+  std::string out(magic);
+  out.push_back(static_cast<char>(utf8 ? 3 : 1));
+  out.push_back(0);
+  const std::size_t n = header.size();
+  out.push_back(static_cast<char>(n & 0xFF));
+  out.push_back(static_cast<char>((n >> 8) & 0xFF));
+  if (utf8) {
+    out.push_back(static_cast<char>((n >> 16) & 0xFF));
+    out.push_back(static_cast<char>((n >> 24) & 0xFF));
+  }
+  return out + header;
 }
 
 void write_npy(const std::filesystem::path& path, const Table& table) { write_file_atomic(path, format_npy(table)); }

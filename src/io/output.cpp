@@ -161,13 +161,71 @@ bool OutputSet::inside_staged_folder(const fs::path& path) const {
 }
 
 void OutputSet::add(const fs::path& shown, std::string_view content) {
+  add_streamed(shown, [&](OutputStream& out) { out.write(content); });
+}
+
+namespace {
+
+/// Bytes kept for a commit-time write (standard output, devices).
+class BufferStream final : public OutputStream {
+ public:
+  void write(std::string_view bytes) override { buffer.append(bytes); }
+  void overwrite(std::size_t offset, std::string_view bytes) override {
+    PHM_CHECK(offset + bytes.size() <= buffer.size(), "phm::io::OutputStream::overwrite", "past the end");
+    buffer.replace(offset, bytes.size(), bytes);
+  }
+  [[nodiscard]] std::size_t size() const noexcept override { return buffer.size(); }
+  std::string buffer;
+};
+
+/// Bytes written through to the staged temporary file, in blocks of 1 MiB.
+class FileStream final : public OutputStream {
+ public:
+  FileStream(int fd, std::string shown) : fd_(fd), shown_(std::move(shown)) {}
+  void write(std::string_view bytes) override {
+    size_ += bytes.size();
+    if (pending_.size() + bytes.size() < block) {
+      pending_.append(bytes);
+      return;
+    }
+    flush();
+    write_all(fd_, bytes, shown_);
+  }
+  void overwrite(std::size_t offset, std::string_view bytes) override {
+    flush();
+    PHM_CHECK(offset + bytes.size() <= size_, "phm::io::OutputStream::overwrite", "past the end");
+    if (::pwrite(fd_, bytes.data(), bytes.size(), static_cast<off_t>(offset)) != static_cast<ssize_t>(bytes.size()))
+      detail::raise<runtime_error>("cannot write '", shown_, "': ", os_reason());
+  }
+  [[nodiscard]] std::size_t size() const noexcept override { return size_; }
+  void flush() {
+    write_all(fd_, pending_, shown_);
+    pending_.clear();
+  }
+
+ private:
+  static constexpr std::size_t block = std::size_t{1} << 20;
+  int fd_;
+  std::string shown_;
+  std::string pending_;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
+void OutputSet::add_streamed(const fs::path& shown, const std::function<void(OutputStream&)>& produce) {
   if (shown.empty()) detail::raise<invalid_argument>("output path is empty");
   if (shown == "-") {
-    const std::lock_guard lock(registry_mutex());
-    for (const auto& e : impl_->entries)
-      if (e.kind == Impl::Kind::standard_output)
-        detail::raise<invalid_argument>("only one output can go to standard output ('-')");
-    impl_->entries.push_back({Impl::Kind::standard_output, shown, shown, {}, std::string(content)});
+    {
+      const std::lock_guard lock(registry_mutex());
+      for (const auto& e : impl_->entries)
+        if (e.kind == Impl::Kind::standard_output)
+          detail::raise<invalid_argument>("only one output can go to standard output ('-')");
+    }
+    BufferStream buffer;
+    produce(buffer);
+    const std::lock_guard relock(registry_mutex());
+    impl_->entries.push_back({Impl::Kind::standard_output, shown, shown, {}, std::move(buffer.buffer)});
     return;
   }
   const fs::path target = resolve_links(shown);
@@ -184,9 +242,15 @@ void OutputSet::add(const fs::path& shown, std::string_view content) {
       detail::raise<runtime_error>("cannot write '", shown.string(), "': '", parent.string(), "' is not a folder");
   }
   if (exists && !S_ISREG(st.st_mode)) {  // device node, FIFO, socket: written as they are, at commit
+    {
+      const std::lock_guard lock(registry_mutex());
+      impl_->check_new_target(shown, target);
+    }
+    BufferStream buffer;
+    produce(buffer);
     const std::lock_guard lock(registry_mutex());
     impl_->check_new_target(shown, target);
-    impl_->entries.push_back({Impl::Kind::direct, shown, target, {}, std::string(content)});
+    impl_->entries.push_back({Impl::Kind::direct, shown, target, {}, std::move(buffer.buffer)});
     return;
   }
   int fd = -1;
@@ -208,7 +272,9 @@ void OutputSet::add(const fs::path& shown, std::string_view content) {
         detail::raise<runtime_error>("cannot set the permissions of '", temp.string(), "': ", os_reason());
       [[maybe_unused]] const int ignored = ::fchown(fd, st.st_uid, st.st_gid);
     }
-    write_all(fd, content, shown.string());
+    FileStream stream(fd, shown.string());
+    produce(stream);
+    stream.flush();
     if (::close(fd) != 0) {
       fd = -1;
       detail::raise<runtime_error>("cannot write '", shown.string(), "': ", os_reason());
@@ -328,6 +394,17 @@ void OutputSet::commit() {
 OutputSet::Scope::Scope(OutputSet& set) : previous_(current_set.exchange(&set)) {}
 OutputSet::Scope::~Scope() { current_set.store(previous_); }
 OutputSet* OutputSet::current() noexcept { return current_set.load(); }
+
+void write_file_streamed(const fs::path& path, const std::function<void(OutputStream&)>& produce) {
+  OutputSet* outputs = OutputSet::current();
+  if (outputs && !outputs->inside_staged_folder(path)) {
+    outputs->add_streamed(path, produce);
+    return;
+  }
+  OutputSet single;
+  single.add_streamed(path, produce);
+  single.commit();
+}
 
 void discard_all_outputs() noexcept {
   const std::lock_guard lock(registry_mutex());

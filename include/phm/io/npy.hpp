@@ -38,6 +38,24 @@ struct NpyArray {
   [[nodiscard]] std::size_t records() const noexcept;
 };
 
+/// The header of a .npy file: the dtype's fields, the shape, the order and where the data start.
+struct NpyHeader {
+  std::vector<NpyField> fields;
+  std::vector<std::size_t> shape;
+  bool fortran = false;
+  std::size_t data_offset = 0;  ///< bytes before the first item
+  std::size_t itemsize = 0;     ///< bytes per record (all fields)
+};
+
+/// Parse the header from the first bytes of a .npy file (data may follow or not).
+/// @throws phm::invalid_argument as parse_npy for a bad magic or header.
+[[nodiscard]] NpyHeader parse_npy_header(std::string_view bytes, std::string_view source);
+/// Decode `records` consecutive records (rows along the first axis, C order) that start at
+/// `data`: the array a file of `records` rows would give (used to read a file in chunks).
+/// Fortran order is only valid for the whole array (1-D or records = shape[0]).
+[[nodiscard]] NpyArray decode_npy_records(const NpyHeader& header, const unsigned char* data, std::size_t records,
+                                          std::string_view source);
+
 /// Parse .npy bytes. @throws phm::invalid_argument naming `source` for a bad magic, a
 /// header that is not a NumPy dict, an unsupported dtype (object, complex, ...), or data
 /// shorter or longer than the shape says.
@@ -54,6 +72,11 @@ struct NpyArray {
 /// '<U n' (n = longest cell), field names = column names. numpy.load(f)["rms"] reads a column.
 [[nodiscard]] std::string format_npy(const Table& table);
 void write_npy(const std::filesystem::path& path, const Table& table);
+/// The header of a structured array of '<f8' fields `names` with `rows` records, padded to
+/// `total_size` bytes (0: a multiple of 64 with room for a 20-digit row count, so that a header
+/// written before the rows are counted can be rewritten in place with the same size).
+[[nodiscard]] std::string format_npy_f8_header(const std::vector<std::string>& names, std::size_t rows,
+                                               std::size_t total_size = 0);
 
 /// Columns of an array as a table: structured fields by name; a plain 1-D array is one
 /// column named `name`; a plain 2-D array (N x C) gives columns "name:1".."name:C", or

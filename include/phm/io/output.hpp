@@ -19,12 +19,27 @@
 #ifndef PHM_IO_OUTPUT_HPP
 #define PHM_IO_OUTPUT_HPP
 
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 
 namespace phm::io {
+
+/// Where a streamed output's bytes go (OutputSet::add_streamed): the staged temporary file, or a
+/// memory buffer for outputs written only at commit (standard output, devices).
+class OutputStream {
+ public:
+  virtual ~OutputStream() = default;
+  /// Append bytes. @throws phm::runtime_error with the OS reason.
+  virtual void write(std::string_view bytes) = 0;
+  /// Replace bytes already written at `offset` (e.g. a header whose counts are known at the end).
+  virtual void overwrite(std::size_t offset, std::string_view bytes) = 0;
+  /// Bytes written so far.
+  [[nodiscard]] virtual std::size_t size() const noexcept = 0;
+};
 
 /// File inside every folder made by OutputSet::add_folder(); only such folders are ever replaced.
 inline constexpr const char* folder_marker = ".phm-output";
@@ -40,6 +55,10 @@ class OutputSet {
   /// this returns. @throws phm::invalid_argument for a folder, a missing parent folder, an output
   /// given twice or one that is an input; phm::runtime_error (with the OS reason) on I/O errors.
   void add(const std::filesystem::path& target, std::string_view content);
+  /// As add(), with the content written piece by piece by `produce` into the staged temporary
+  /// (memory stays bounded whatever the output length; standard output and devices are still
+  /// buffered until commit). If `produce` throws, the temporary is removed with the set.
+  void add_streamed(const std::filesystem::path& target, const std::function<void(OutputStream&)>& produce);
   /// Stage a folder output: returns an empty folder (with the marker file) next to `target`, to be
   /// filled by the caller and swapped into place by commit(). An existing `target` must be an
   /// empty folder or a folder phm made; a user's folder or file is refused.
@@ -75,6 +94,9 @@ class OutputSet {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+/// write_file_atomic() for streamed content: joins the current OutputSet, or commits at once.
+void write_file_streamed(const std::filesystem::path& path, const std::function<void(OutputStream&)>& produce);
 
 /// Remove the temporaries of every live OutputSet and refuse further staging or commits. Safe to
 /// call from another thread (the tool's signal thread) while a command is running.
