@@ -36,6 +36,7 @@ struct FeaturesArgs {
   int harmonics = 3;
   double half_width = 0.0;
   bool quiet = false;
+  long chunk_rows = 65536;
   phm::cli::InputOptions input;
 };
 
@@ -71,7 +72,11 @@ Selection select_features(const FeaturesArgs& a, const phm::features::FeatureSet
                           const std::vector<std::string>& channels) {
   using namespace phm;
   Selection s;
-  s.named = !a.features.empty() || channels.size() > 1 || !a.bearing.empty();
+  // Always through extract_named(): its time-domain values are those of extract() bit for bit, and
+  // its spectra are one planned FFT per window, so a window's values never depend on how windows
+  // are batched (FFTW may vectorise a batch of transforms differently) — streamed output is then
+  // the whole-file output.
+  s.named = true;
   s.names = a.features.empty() ? set.names() : a.features;
   s.spectral.sampling_rate = fs;
   s.spectral.band_edges = a.extended ? set.band_edges : a.bands;
@@ -112,8 +117,227 @@ Selection select_features(const FeaturesArgs& a, const phm::features::FeatureSet
   return s;
 }
 
+/// What run() and run_streamed() share once the rate is known: windows, feature set and selection.
+struct Plan {
+  phm::features::WindowOptions options;
+  phm::features::FeatureSet set;
+  Selection selection;
+  double skip_samples = 0.0;
+};
+
+Plan make_plan(const FeaturesArgs& a, double fs, const std::vector<std::string>& channels) {
+  using namespace phm;
+  Plan p;
+  p.options.length = a.window;
+  p.options.hop = a.hop;
+  p.options.remainder = parse_remainder(a.remainder);
+  if (!std::isfinite(a.skip_seconds) || a.skip_seconds < 0.0)
+    throw invalid_argument("phm features: --skip-seconds must be >= 0, got " + std::to_string(a.skip_seconds));
+  p.skip_samples = std::round(a.skip_seconds * fs);  // compared as a double: 1e300 samples would overflow
+  p.options.offset = a.offset + (p.skip_samples < 1e15 ? static_cast<Index>(p.skip_samples) : 0);
+  p.options.validate("phm features");
+  p.set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
+  if (!a.bands.empty()) {
+    if (!a.extended && a.features.empty()) throw invalid_argument("phm features: --bands needs --extended or --features");
+    p.set.band_edges = a.bands;
+    if (a.extended) p.set.validate("phm features: --bands");
+  }
+  p.selection = select_features(a, p.set, fs, channels);
+  return p;
+}
+
+/**
+ * The windows of one label run, fed chunk by chunk: full windows are computed as soon as their
+ * samples are in, the samples before the next window start are dropped, so memory is bounded by
+ * one chunk plus one window. Each window sees exactly the samples, hence the values, of the
+ * whole-run computation (the features are per window); the tail policy is applied at the run's end.
+ */
+class RunWindows {
+ public:
+  RunWindows(const Plan& plan, const std::vector<std::string>& channels) : plan_(plan), channels_(channels) {}
+
+  // Sums over a window are SIMD reductions whose rounding depends on the window's address parity
+  // (2 doubles per packet): the buffer keeps global sample g at a position of g's parity, and a
+  // computed segment starts at the run's parity, so every window sees the whole-file addresses.
+  void start(std::string label, phm::Index begin) {
+    label_ = std::move(label);
+    run_begin_ = begin;
+    buffer_begin_ = begin - (begin & 1);
+    next_ = begin + plan_.options.offset;
+    covered_end_ = begin;
+    windows_ = 0;
+    buffer_ = phm::Matrix::Zero(begin - buffer_begin_, static_cast<phm::Index>(channels_.size()));
+    time_.assign(static_cast<std::size_t>(begin - buffer_begin_), 0.0);
+  }
+  /// Append rows [r0, r1) of the chunk's signals (and time).
+  void append(const phm::Matrix& signals, const phm::Vector& time, phm::Index r0, phm::Index r1) {
+    const phm::Index old = buffer_.rows();
+    buffer_.conservativeResize(old + (r1 - r0), Eigen::NoChange);
+    buffer_.bottomRows(r1 - r0) = signals.middleRows(r0, r1 - r0);
+    if (time.size() > 0) time_.insert(time_.end(), time.data() + r0, time.data() + r1);
+  }
+  /// Compute the full windows now in the buffer; their rows go to `emit`.
+  template <class Emit>
+  void process(Emit&& emit) {
+    const auto& o = plan_.options;
+    const phm::Index end = buffer_begin_ + buffer_.rows();
+    if (next_ < buffer_begin_ || next_ + o.length > end) return;
+    const phm::Index n = (end - next_ - o.length) / o.hop + 1;
+    phm::features::WindowOptions w = o;
+    w.remainder = phm::features::Remainder::drop;
+    emit(compute(next_, (n - 1) * o.hop + o.length, w), next_);
+    windows_ += n;
+    covered_end_ = next_ + (n - 1) * o.hop + o.length;
+    next_ += n * o.hop;
+    drop_before(std::min(next_, end) - 2);
+  }
+  /// The run ends at global sample `end`: the tail policy, or the whole-run error of a run without a full window.
+  template <class Emit>
+  void finish(phm::Index end, Emit&& emit) {
+    const auto& o = plan_.options;
+    if (windows_ == 0) {  // the buffer still holds the whole run: the whole-run rules and messages
+      if (end > run_begin_) emit(whole_run(end - run_begin_), run_begin_);
+      return;
+    }
+    const phm::Index left = end - std::max(next_, covered_end_);
+    if (left <= 0 || o.remainder == phm::features::Remainder::drop) return;
+    if (o.remainder == phm::features::Remainder::reject)
+      throw phm::invalid_argument(with_label("phm::features::window_layout: the signal has " + std::to_string(end - run_begin_) +
+                                             " samples; windows of " + std::to_string(o.length) + " with hop " +
+                                             std::to_string(o.hop) + " from offset " + std::to_string(o.offset) +
+                                             " leave " + std::to_string(left) + " samples over (Remainder::reject)"));
+    const phm::Index len = end - next_;
+    emit(compute(next_, len, {len, len, 0, phm::features::Remainder::drop}), next_);
+  }
+  [[nodiscard]] double time_at(phm::Index global) const {
+    return time_[static_cast<std::size_t>(global - buffer_begin_)];
+  }
+  [[nodiscard]] const std::string& label() const noexcept { return label_; }
+
+ private:
+  /// Windows `w` (offset ignored) over the samples [first, first + length), global indices; the
+  /// returned starts are relative to `first`.
+  phm::features::FeatureMatrix compute(phm::Index first, phm::Index length, phm::features::WindowOptions w) const {
+    const phm::Index shift = (first - run_begin_) & 1;  // start the segment at the run's parity
+    w.offset = shift;
+    auto fm = run_features(first - shift - buffer_begin_, length + shift, w);
+    for (auto& st : fm.starts) st -= shift;
+    return fm;
+  }
+  phm::features::FeatureMatrix whole_run(phm::Index length) const {
+    return run_features(run_begin_ - buffer_begin_, length, plan_.options);
+  }
+  phm::features::FeatureMatrix run_features(phm::Index begin, phm::Index length, const phm::features::WindowOptions& w) const {
+    const auto seg = buffer_.middleRows(begin, length);
+    try {
+      return plan_.selection.named
+                 ? phm::features::extract_channels(seg, channels_, w, plan_.selection.names, plan_.selection.spectral)
+                 : phm::features::extract(seg.col(0), w, plan_.set);
+    } catch (const phm::invalid_argument& e) {
+      throw phm::invalid_argument(with_label(e.what()));
+    }
+  }
+  [[nodiscard]] std::string with_label(const std::string& m) const {
+    return label_.empty() ? m : m + " (label '" + label_ + "')";
+  }
+  void drop_before(phm::Index global) {
+    global -= global & 1;  // keep the parity (see start())
+    const phm::Index k = global - buffer_begin_;
+    if (k <= 0) return;
+    const phm::Index rest = buffer_.rows() - k;
+    buffer_.topRows(rest) = buffer_.bottomRows(rest).eval();
+    buffer_.conservativeResize(rest, Eigen::NoChange);
+    if (!time_.empty()) time_.erase(time_.begin(), time_.begin() + static_cast<std::ptrdiff_t>(k));
+    buffer_begin_ = global;
+  }
+
+  const Plan& plan_;
+  const std::vector<std::string>& channels_;
+  std::string label_;
+  phm::Index run_begin_ = 0, buffer_begin_ = 0, next_ = 0, covered_end_ = 0, windows_ = 0;
+  phm::Matrix buffer_;
+  std::vector<double> time_;
+};
+
+/// `phm features` in chunks (io::ChunkReader) when the rate is given by --fs: bounded memory,
+/// the rows of the whole-file computation. Returns false (nothing done) where it does not apply.
+bool run_streamed(const FeaturesArgs& a) {
+  using namespace phm;
+  if (!(a.sampling_rate > 0.0) || a.chunk_rows == 0) return false;  // a rate from a time axis needs the whole axis
+  const bool npy_out = io::format_of(a.out) == io::Format::npy;
+  if (npy_out && !a.label_column.empty()) return false;  // a text column's .npy width is known at the end
+  const cli::Stopwatch clock;
+  const cli::Progress progress(a.quiet);
+  const std::vector<std::string> selectors = split_list(a.column);
+  io::ChunkReader reader(a.in, cli::input_read_options(a.in, a.input, selectors),
+                         static_cast<std::size_t>(std::max(1L, a.chunk_rows)));
+  if (!reader.streamed() || reader.sample_rate()) return false;
+  io::Table chunk;
+  if (!reader.next(chunk)) return false;
+  std::vector<std::string> channels;
+  for (const auto& sel : selectors) channels.push_back(io::resolve_column(chunk, sel, "phm features: --column"));
+  if (!a.label_column.empty()) (void)chunk.index(a.label_column);
+  const bool has_time = chunk.has(a.time_column);
+  const double fs = a.sampling_rate;
+  const Plan plan = make_plan(a, fs, channels);
+  RunWindows run(plan, channels);
+  Index total = 0;
+  bool started = false;
+  io::write_file_streamed(a.out, [&](io::OutputStream& stream) {
+    io::ChunkWriter writer(stream, io::format_of(a.out));
+    const auto emit = [&](const features::FeatureMatrix& fm, Index first) {
+      io::Table out;
+      const auto n = static_cast<std::size_t>(fm.rows());
+      if (!a.label_column.empty()) out.add_column(a.label_column, std::vector<std::string>(n, run.label()));
+      Vector starts(fm.rows()), times(fm.rows());
+      for (Index k = 0; k < fm.rows(); ++k) {
+        starts[k] = static_cast<double>(first + fm.starts[static_cast<std::size_t>(k)]);
+        if (has_time) times[k] = run.time_at(first + fm.starts[static_cast<std::size_t>(k)]);
+      }
+      out.add_column("window_start", starts);
+      if (has_time) out.add_column(a.time_column, times);
+      out.add_columns(plan.selection.columns, fm.values);
+      writer.write(out);
+    };
+    do {
+      const Matrix signals = chunk.matrix(channels);
+      const Vector time = has_time ? chunk.column(a.time_column) : Vector();
+      std::vector<std::string> labels;
+      if (!a.label_column.empty()) labels = chunk.text(a.label_column);
+      Index r0 = 0;
+      while (r0 < signals.rows()) {
+        Index r1 = signals.rows();
+        if (!labels.empty()) {
+          r1 = r0 + 1;
+          while (r1 < signals.rows() && labels[static_cast<std::size_t>(r1)] == labels[static_cast<std::size_t>(r0)]) ++r1;
+        }
+        const std::string label = labels.empty() ? "" : labels[static_cast<std::size_t>(r0)];
+        if (!started || label != run.label()) {
+          if (started) run.finish(total + r0, emit);
+          run.start(label, total + r0);
+          started = true;
+        }
+        run.append(signals, time, r0, r1);
+        run.process(emit);
+        r0 = r1;
+      }
+      total += signals.rows();
+      progress("features", reader.rows_read(), reader.rows_read());
+    } while (reader.next(chunk));
+    if (plan.skip_samples > static_cast<double>(total))
+      throw invalid_argument("phm features: --skip-seconds " + io::format_number(a.skip_seconds) +
+                             " is longer than the signal (" + std::to_string(total) + " samples at " +
+                             io::format_number(fs) + " Hz)");
+    run.finish(total, emit);
+    writer.finish();
+  });
+  progress.stage_done("features", clock.seconds());
+  return true;
+}
+
 void run(const FeaturesArgs& a) {
   using namespace phm;
+  if (run_streamed(a)) return;
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const std::vector<std::string> selectors = split_list(a.column);
@@ -241,6 +465,11 @@ void setup_features(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--half-width", args->half_width,
                   "bearing energies: half width of each band [Hz] (default 0: one bin, fs/window)");
+  cmd->add_option("--chunk-rows", args->chunk_rows,
+                  "rows read at a time when the input is streamed (.csv with a header or .npy, with --fs); 0: read "
+                  "the whole input at once")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   cmd->callback([args] { run(*args); });
 }

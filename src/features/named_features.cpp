@@ -250,7 +250,10 @@ FeatureMatrix extract_channels(const Eigen::Ref<const Matrix>& signals, const st
     const std::string& ch = channel_names[static_cast<std::size_t>(c)];
     FeatureMatrix one;
     try {
-      one = extract_named(signals.col(c), windows, names, options);
+      // A contiguous copy: the window sums (SIMD reductions) then depend on where a window lies in
+      // its channel only, not on the other channels' lengths.
+      const Vector channel = signals.col(c);
+      one = extract_named(channel, windows, names, options);
     } catch (const invalid_argument& e) {
       detail::raise<invalid_argument>(e.what(), " (channel '", ch, "')");
     }

@@ -48,3 +48,47 @@ phm_fails("bad bearing" "pitch_diameter" bad.csv
           --bearing 9,7.94,5 --shaft-hz 30 --out bad.csv)
 phm_fails("missing channel" "X105_DE_time" bad.csv
           features --in "${mat}" --column _DE_time,_BA_time --features rms ${common} --out bad.csv)
+
+# Streaming: the same bytes whatever the chunk size, 0 = the whole file at once (labels, a time
+# column passed through, overlapping windows, kept tails, two channels, spectral and envelope).
+set(csv "t,alpha,beta,mode\n")
+set(seed 12345)
+foreach(i RANGE 0 599)
+  math(EXPR seed "(${seed} * 1103515245 + 12345) % 2147483648")
+  math(EXPR a "${seed} % 20001 - 10000")
+  math(EXPR b "(${seed} / 7) % 2001")
+  if(i LESS 250)
+    set(mode healthy)
+  elseif(i LESS 430)
+    set(mode fault)
+  else()
+    set(mode healthy)
+  endif()
+  string(APPEND csv "${i}e-3,${a}e-4,${b}e-3,${mode}\n")
+endforeach()
+file(WRITE "${dir}/long.csv" "${csv}")
+foreach(variant "--window;64;--hop;40;--remainder;keep;--extended;--bands;0,100,250,500"
+                "--column;alpha,beta;--window;50;--hop;50;--offset;3;--features;rms,kurtosis,envelope_rms,spectral_centroid")
+  set(args ${variant})
+  if(NOT "${variant}" MATCHES "--column")
+    list(APPEND args --column alpha)
+  endif()
+  phm_ok("whole ${variant}" features --in long.csv --label-column mode --fs 1000 ${args} --chunk-rows 0 --quiet
+         --out whole.csv)
+  file(READ "${dir}/whole.csv" whole)
+  foreach(rows 1 7 64 1000)
+    phm_ok("chunks ${rows} ${variant}" features --in long.csv --label-column mode --fs 1000 ${args}
+           --chunk-rows ${rows} --quiet --out streamed.csv)
+    file(READ "${dir}/streamed.csv" streamed)
+    if(NOT streamed STREQUAL whole)
+      message(FATAL_ERROR "phm features ${variant} --chunk-rows ${rows}: output differs from the whole-file run")
+    endif()
+  endforeach()
+endforeach()
+string(REGEX MATCHALL "\n" whole_lines "${whole}")
+list(LENGTH whole_lines n)
+if(n LESS 10)
+  message(FATAL_ERROR "the streaming comparison has only ${n} lines")
+endif()
+phm_fails("streamed reject" "leave .* samples over" bad.csv features --in long.csv --column alpha --label-column mode
+          --fs 1000 --window 64 --remainder reject --chunk-rows 7 --quiet --out bad.csv)
