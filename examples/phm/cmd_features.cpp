@@ -30,7 +30,7 @@ struct FeaturesArgs {
   std::string remainder = "drop";
   bool extended = false;
   std::vector<double> bands;
-  std::vector<std::string> features;  ///< --features: names (extract_named); empty: the FeatureSet path
+  std::vector<std::string> features;  ///< --features: names (extract_named); empty: those of the FeatureSet
   std::vector<double> bearing;        ///< --bearing n,d,D[,angle]
   double shaft_hz = 0.0;
   int harmonics = 3;
@@ -59,10 +59,9 @@ std::vector<std::string> split_list(const std::string& s) {
   }
 }
 
-/// What is computed: the FeatureSet of --extended (one channel, no --features), or named
-/// features (extract_channels) for --features, several channels or a bearing.
+/// What is computed (features::extract_channels): the names of --features, else those of the
+/// --extended or paper FeatureSet; the output columns; the spectral options.
 struct Selection {
-  bool named = false;
   std::vector<std::string> names;    ///< features per channel
   std::vector<std::string> columns;  ///< output columns (channel-prefixed with several channels)
   phm::features::SpectralOptions spectral;
@@ -76,7 +75,6 @@ Selection select_features(const FeaturesArgs& a, const phm::features::FeatureSet
   // its spectra are one planned FFT per window, so a window's values never depend on how windows
   // are batched (FFTW may vectorise a batch of transforms differently) — streamed output is then
   // the whole-file output.
-  s.named = true;
   s.names = a.features.empty() ? set.names() : a.features;
   s.spectral.sampling_rate = fs;
   s.spectral.band_edges = a.extended ? set.band_edges : a.bands;
@@ -96,10 +94,6 @@ Selection select_features(const FeaturesArgs& a, const phm::features::FeatureSet
     s.spectral.validate("phm features: --bearing");
   } else if (a.shaft_hz > 0.0) {
     throw invalid_argument("phm features: --shaft-hz needs --bearing");
-  }
-  if (!s.named) {
-    s.columns = s.names;
-    return s;
   }
   // Unknown names fail here, before any work, listing the known ones.
   const auto known = features::known_feature_names(s.spectral);
@@ -230,9 +224,7 @@ class RunWindows {
   phm::features::FeatureMatrix run_features(phm::Index begin, phm::Index length, const phm::features::WindowOptions& w) const {
     const auto seg = buffer_.middleRows(begin, length);
     try {
-      return plan_.selection.named
-                 ? phm::features::extract_channels(seg, channels_, w, plan_.selection.names, plan_.selection.spectral)
-                 : phm::features::extract(seg.col(0), w, plan_.set);
+      return phm::features::extract_channels(seg, channels_, w, plan_.selection.names, plan_.selection.spectral);
     } catch (const phm::invalid_argument& e) {
       throw phm::invalid_argument(with_label(e.what()));
     }
@@ -352,26 +344,11 @@ void run(const FeaturesArgs& a) {
   const bool has_time = table.has(a.time_column);
   const double fs = io::sample_rate(recording, a.sampling_rate, a.time_column, "phm features");
 
-  features::WindowOptions options;
-  options.length = a.window;
-  options.hop = a.hop;
-  options.remainder = parse_remainder(a.remainder);
-  if (!std::isfinite(a.skip_seconds) || a.skip_seconds < 0.0)
-    throw invalid_argument("phm features: --skip-seconds must be >= 0, got " + std::to_string(a.skip_seconds));
-  // Compared as doubles first: llround of 1e300 samples would overflow.
-  const double skip_samples = std::round(a.skip_seconds * fs);
-  if (skip_samples > static_cast<double>(signal.size()))
+  const Plan plan = make_plan(a, fs, channels);
+  if (plan.skip_samples > static_cast<double>(signal.size()))
     throw invalid_argument("phm features: --skip-seconds " + io::format_number(a.skip_seconds) + " is longer than the signal (" +
                            std::to_string(signal.size()) + " samples at " + io::format_number(fs) + " Hz)");
-  options.offset = a.offset + static_cast<Index>(skip_samples);
-  options.validate("phm features");
-  features::FeatureSet set = a.extended ? features::FeatureSet::extended(fs) : features::FeatureSet::paper();
-  if (!a.bands.empty()) {
-    if (!a.extended && a.features.empty()) throw invalid_argument("phm features: --bands needs --extended or --features");
-    set.band_edges = a.bands;
-    if (a.extended) set.validate("phm features: --bands");
-  }
-  const Selection selection = select_features(a, set, fs, channels);
+  const Selection& selection = plan.selection;
 
   // Runs of equal labels are separate signals: windows never straddle two modes, and the
   // offset (including --skip-seconds) applies from the start of every run.
@@ -390,9 +367,8 @@ void run(const FeaturesArgs& a) {
     features::FeatureMatrix fm;
     try {
       const Index n = run.end - run.begin;
-      fm = selection.named ? features::extract_channels(signals.middleRows(run.begin, n), channels, options,
-                                                        selection.names, selection.spectral)
-                           : features::extract(signal.segment(run.begin, n), options, set);
+      fm = features::extract_channels(signals.middleRows(run.begin, n), channels, plan.options, selection.names,
+                                      selection.spectral);
     } catch (const invalid_argument& e) {
       throw invalid_argument(std::string(e.what()) +
                              (labels.empty() ? "" : " (label '" + labels[static_cast<std::size_t>(run.begin)] + "')"));

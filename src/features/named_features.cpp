@@ -255,6 +255,7 @@ FeatureMatrix extract_channels(const Eigen::Ref<const Matrix>& signals, const st
       const Vector channel = signals.col(c);
       one = extract_named(channel, windows, names, options);
     } catch (const invalid_argument& e) {
+      if (signals.cols() == 1) throw;
       detail::raise<invalid_argument>(e.what(), " (channel '", ch, "')");
     }
     if (c == 0) {
