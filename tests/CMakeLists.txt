@@ -88,3 +88,11 @@ if(PHM_BUILD_TOOLS)
       -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/model.cmake")
   set_tests_properties("cli: simulate --model runs a component model file, errors as one line" PROPERTIES LABELS cli)
 endif()
+
+# `phm features` on a CWRU-style MAT-file: named, envelope and bearing features, several channels.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: features from a CWRU-style .mat, by name, several channels"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/features_io_work
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/features_io.cmake")
+  set_tests_properties("cli: features from a CWRU-style .mat, by name, several channels" PROPERTIES LABELS cli)
+endif()
