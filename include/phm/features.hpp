@@ -13,6 +13,7 @@
 #include <phm/core.hpp>
 #include <phm/features/chi_square.hpp>
 #include <phm/features/diagnostics.hpp>
+#include <phm/features/feature.hpp>
 #include <phm/features/mahalanobis.hpp>
 #include <phm/features/multimodality.hpp>
 #include <phm/features/pca.hpp>

@@ -10,7 +10,9 @@
 #define PHM_LSTM_HPP
 
 #include <phm/lstm/adam.hpp>
+#include <phm/lstm/loss.hpp>
 #include <phm/lstm/model.hpp>
+#include <phm/lstm/optimizer.hpp>
 #include <phm/lstm/sequence_csv.hpp>
 #include <phm/lstm/sequence_set.hpp>
 #include <phm/lstm/state_dict.hpp>

@@ -31,52 +31,124 @@ int integer_order(double value, const char* what) {
 
 }  // namespace
 
-Wavelet::Wavelet(WaveletFamily family, double p1, double p2) : family_(family), p1_(p1), p2_(p2) {
-  const double pi = std::numbers::pi;
-  switch (family_) {
-    case WaveletFamily::morlet:
-      peak_ = p1_;
-      l2_peak_ = std::pow(pi, -0.25);
-      break;
-    case WaveletFamily::morse: {
-      const double gamma = p1_;
-      const double beta = p2_;
-      peak_ = std::pow(beta / gamma, 1.0 / gamma);
-      const double r = (2.0 * beta + 1.0) / gamma;
-      // a² = γ 2^r / Γ(r) makes ∫_0^∞ a² u^{2β} e^{-2u^γ} du = 1.
-      const double log_a = 0.5 * (std::log(gamma) + r * std::numbers::ln2 - std::lgamma(r));
-      l2_peak_ = std::exp(log_a + beta * std::log(peak_) - beta / gamma);
-      break;
+WaveletBand unimodal_band(const std::function<double(double)>& log_relative, double peak, double tolerance) {
+  PHM_CHECK(tolerance > 0.0 && tolerance < 1.0, "phm::cwt::Wavelet::band", "tolerance must be in (0, 1), got ",
+            tolerance);
+  const double target = std::log(tolerance);
+  // log_relative is unimodal on u > 0 with maximum 0 at the peak: bisect each side.
+  const auto bisect = [&](double below, double above) {  // f(below) >= target > f(above) or reverse
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (below + above);
+      if (log_relative(mid) >= target) below = mid;
+      else above = mid;
     }
-    case WaveletFamily::paul: {
-      const double m = p1_;
-      peak_ = m;
-      l2_peak_ = std::exp(m * std::numbers::ln2 - 0.5 * (std::log(m) + std::lgamma(2.0 * m)) + m * std::log(m) - m);
-      break;
-    }
-    case WaveletFamily::dog: {
-      const double m = p1_;
-      peak_ = std::sqrt(m);
-      l2_peak_ = std::exp(-0.5 * std::lgamma(m + 0.5) + 0.5 * m * std::log(m) - 0.5 * m);
-      break;
-    }
-  }
+    return 0.5 * (below + above);
+  };
+  double lo = 0.0;
+  const double tiny = peak * 1e-12;
+  if (log_relative(tiny) < target) lo = bisect(peak, tiny);
+  double hi = 2.0 * peak + 1.0;
+  while (log_relative(hi) >= target) hi *= 2.0;
+  hi = bisect(peak, hi);
+  return {lo, hi};
 }
 
-Wavelet Wavelet::morlet(double omega0) {
+namespace {
+
+// |ψ̂(u)|/max|ψ̂| of an analytic wavelet from its log form (zero for u <= 0).
+template <class W>
+double analytic_relative(const W& w, double u) {
+  if (!(u > 0.0)) return 0.0;
+  return std::exp(w.log_relative(u));
+}
+
+template <class W>
+WaveletBand band_of(const W& w, double tolerance) {
+  return unimodal_band([&w](double u) { return w.log_relative(u); }, w.peak_frequency(), tolerance);
+}
+
+}  // namespace
+
+// ---- Morlet -------------------------------------------------------------------------------
+
+Morlet::Morlet(double omega0) : omega0_(omega0) {
   PHM_CHECK(std::isfinite(omega0) && omega0 > 0.0, kWhere, "::morlet: omega0 must be finite and > 0, got ", omega0);
-  return {WaveletFamily::morlet, omega0, 0.0};
 }
+std::string Morlet::name() const { return "morlet:" + ::phm::detail::concat(omega0_); }
+double Morlet::relative_magnitude(double u) const { return analytic_relative(*this, u); }
+std::complex<double> Morlet::fourier(double u, Normalization norm) const {
+  const double scale = norm == Normalization::l2 ? std::pow(std::numbers::pi, -0.25) : 2.0;
+  return {scale * relative_magnitude(u), 0.0};
+}
+double Morlet::fourier_factor() const {
+  return 2.0 * (2.0 * std::numbers::pi) / (omega0_ + std::sqrt(2.0 + omega0_ * omega0_));
+}
+double Morlet::coi_factor() const { return std::numbers::sqrt2; }
+WaveletBand Morlet::band(double tolerance) const { return band_of(*this, tolerance); }
 
-Wavelet Wavelet::morse(double gamma, double beta) {
+// ---- Morse --------------------------------------------------------------------------------
+
+Morse::Morse(double gamma, double beta) : gamma_(gamma), beta_(beta) {
   PHM_CHECK(std::isfinite(gamma) && gamma > 0.0, kWhere, "::morse: gamma must be finite and > 0, got ", gamma);
   PHM_CHECK(std::isfinite(beta) && beta > 0.0, kWhere, "::morse: beta must be finite and > 0, got ", beta);
-  return {WaveletFamily::morse, gamma, beta};
+  peak_ = std::pow(beta / gamma, 1.0 / gamma);
+  const double r = (2.0 * beta + 1.0) / gamma;
+  // a² = γ 2^r / Γ(r) makes ∫_0^∞ a² u^{2β} e^{-2u^γ} du = 1.
+  const double log_a = 0.5 * (std::log(gamma) + r * std::numbers::ln2 - std::lgamma(r));
+  l2_peak_ = std::exp(log_a + beta * std::log(peak_) - beta / gamma);
 }
+std::string Morse::name() const { return "morse:" + ::phm::detail::concat(gamma_, ",", beta_); }
+double Morse::log_relative(double u) const { return beta_ * std::log(u / peak_) - (std::pow(u, gamma_) - beta_ / gamma_); }
+double Morse::relative_magnitude(double u) const { return analytic_relative(*this, u); }
+std::complex<double> Morse::fourier(double u, Normalization norm) const {
+  const double scale = norm == Normalization::l2 ? l2_peak_ : 2.0;
+  return {scale * relative_magnitude(u), 0.0};
+}
+double Morse::fourier_factor() const { return 2.0 * std::numbers::pi / std::pow((beta_ + 0.5) / gamma_, 1.0 / gamma_); }
+double Morse::coi_factor() const { return std::numbers::sqrt2 * std::sqrt(gamma_ * beta_) / peak_; }
+WaveletBand Morse::band(double tolerance) const { return band_of(*this, tolerance); }
 
-Wavelet Wavelet::paul(int m) { return {WaveletFamily::paul, static_cast<double>(integer_order(m, "::paul:")), 0.0}; }
+// ---- Paul ---------------------------------------------------------------------------------
 
-Wavelet Wavelet::dog(int m) { return {WaveletFamily::dog, static_cast<double>(integer_order(m, "::dog:")), 0.0}; }
+Paul::Paul(int m) : m_(static_cast<double>(integer_order(m, "::paul:"))) {
+  l2_peak_ = std::exp(m_ * std::numbers::ln2 - 0.5 * (std::log(m_) + std::lgamma(2.0 * m_)) + m_ * std::log(m_) - m_);
+}
+std::string Paul::name() const { return "paul:" + ::phm::detail::concat(m_); }
+double Paul::relative_magnitude(double u) const { return analytic_relative(*this, u); }
+std::complex<double> Paul::fourier(double u, Normalization norm) const {
+  const double scale = norm == Normalization::l2 ? l2_peak_ : 2.0;
+  return {scale * relative_magnitude(u), 0.0};
+}
+double Paul::fourier_factor() const { return 2.0 * (2.0 * std::numbers::pi) / (2.0 * m_ + 1.0); }
+double Paul::coi_factor() const { return 1.0 / std::numbers::sqrt2; }
+WaveletBand Paul::band(double tolerance) const { return band_of(*this, tolerance); }
+
+// ---- DOG ----------------------------------------------------------------------------------
+
+Dog::Dog(int m) : m_(static_cast<double>(integer_order(m, "::dog:"))) {
+  peak_ = std::sqrt(m_);
+  l2_peak_ = std::exp(-0.5 * std::lgamma(m_ + 0.5) + 0.5 * m_ * std::log(m_) - 0.5 * m_);
+}
+std::string Dog::name() const { return "dog:" + ::phm::detail::concat(m_); }
+double Dog::relative_magnitude(double u) const {
+  u = std::abs(u);
+  if (u == 0.0) return 0.0;
+  return std::exp(log_relative(u));
+}
+std::complex<double> Dog::fourier(double u, Normalization norm) const {
+  const double scale = norm == Normalization::l2 ? l2_peak_ : 1.0;
+  const double magnitude = scale * relative_magnitude(u);
+  // −i^m · u^m e^{-u²/2}; u^m carries sign(u)^m.
+  const int m = static_cast<int>(m_);
+  const double sign = (u < 0.0 && (m % 2 == 1)) ? -1.0 : 1.0;
+  static constexpr std::complex<double> i_pow[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  return -i_pow[m % 4] * (sign * magnitude);
+}
+double Dog::fourier_factor() const { return 2.0 * std::numbers::pi / std::sqrt(m_ + 0.5); }
+double Dog::coi_factor() const { return std::numbers::sqrt2; }
+WaveletBand Dog::band(double tolerance) const { return band_of(*this, tolerance); }
+
+// ---- parsing ------------------------------------------------------------------------------
 
 Wavelet Wavelet::parse(std::string_view text) {
   const auto colon = text.find(':');
@@ -120,94 +192,8 @@ Wavelet Wavelet::parse(std::string_view text) {
     need(0);
     return mexican_hat();
   }
-  detail::raise<invalid_argument>("phm::cwt::Wavelet::parse: unknown wavelet '", text,
+  ::phm::detail::raise<invalid_argument>("phm::cwt::Wavelet::parse: unknown wavelet '", text,
                                   "' (known: morlet[:w0], morse[:gamma,beta], paul[:m], dog[:m], mexh)");
-}
-
-std::string Wavelet::name() const {
-  switch (family_) {
-    case WaveletFamily::morlet: return "morlet:" + detail::concat(p1_);
-    case WaveletFamily::morse: return "morse:" + detail::concat(p1_, ",", p2_);
-    case WaveletFamily::paul: return "paul:" + detail::concat(p1_);
-    case WaveletFamily::dog: return "dog:" + detail::concat(p1_);
-  }
-  return {};
-}
-
-double Wavelet::log_relative(double u) const {
-  switch (family_) {
-    case WaveletFamily::morlet: return -0.5 * (u - p1_) * (u - p1_);
-    case WaveletFamily::morse: return p2_ * std::log(u / peak_) - (std::pow(u, p1_) - p2_ / p1_);
-    case WaveletFamily::paul: return p1_ * std::log(u / p1_) - (u - p1_);
-    case WaveletFamily::dog: return p1_ * std::log(u / peak_) - 0.5 * (u * u - p1_);
-  }
-  return 0.0;
-}
-
-double Wavelet::relative_magnitude(double u) const {
-  if (analytic()) {
-    if (!(u > 0.0)) return 0.0;
-  } else {
-    u = std::abs(u);
-    if (u == 0.0) return 0.0;
-  }
-  return std::exp(log_relative(u));
-}
-
-std::complex<double> Wavelet::fourier(double u, Normalization norm) const {
-  const double scale = norm == Normalization::l2 ? l2_peak_ : (analytic() ? 2.0 : 1.0);
-  const double magnitude = scale * relative_magnitude(u);
-  if (analytic()) return {magnitude, 0.0};
-  // DOG: −i^m · u^m e^{-u²/2}; u^m carries sign(u)^m.
-  const int m = static_cast<int>(p1_);
-  const double sign = (u < 0.0 && (m % 2 == 1)) ? -1.0 : 1.0;
-  static constexpr std::complex<double> i_pow[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
-  return -i_pow[m % 4] * (sign * magnitude);
-}
-
-double Wavelet::peak_frequency() const { return peak_; }
-
-double Wavelet::fourier_factor() const {
-  const double two_pi = 2.0 * std::numbers::pi;
-  switch (family_) {
-    case WaveletFamily::morlet: return 2.0 * two_pi / (p1_ + std::sqrt(2.0 + p1_ * p1_));
-    case WaveletFamily::morse: return two_pi / std::pow((p2_ + 0.5) / p1_, 1.0 / p1_);
-    case WaveletFamily::paul: return 2.0 * two_pi / (2.0 * p1_ + 1.0);
-    case WaveletFamily::dog: return two_pi / std::sqrt(p1_ + 0.5);
-  }
-  return 0.0;
-}
-
-double Wavelet::coi_factor() const {
-  switch (family_) {
-    case WaveletFamily::morlet: return std::numbers::sqrt2;
-    case WaveletFamily::morse: return std::numbers::sqrt2 * std::sqrt(p1_ * p2_) / peak_;
-    case WaveletFamily::paul: return 1.0 / std::numbers::sqrt2;
-    case WaveletFamily::dog: return std::numbers::sqrt2;
-  }
-  return 0.0;
-}
-
-Wavelet::Band Wavelet::band(double tolerance) const {
-  PHM_CHECK(tolerance > 0.0 && tolerance < 1.0, "phm::cwt::Wavelet::band", "tolerance must be in (0, 1), got ",
-            tolerance);
-  const double target = std::log(tolerance);
-  // log_relative is unimodal on u > 0 with maximum 0 at u_p: bisect each side.
-  const auto bisect = [&](double below, double above) {  // f(below) >= target > f(above) or reverse
-    for (int it = 0; it < 200; ++it) {
-      const double mid = 0.5 * (below + above);
-      if (log_relative(mid) >= target) below = mid;
-      else above = mid;
-    }
-    return 0.5 * (below + above);
-  };
-  double lo = 0.0;
-  const double tiny = peak_ * 1e-12;
-  if (log_relative(tiny) < target) lo = bisect(peak_, tiny);
-  double hi = 2.0 * peak_ + 1.0;
-  while (log_relative(hi) >= target) hi *= 2.0;
-  hi = bisect(peak_, hi);
-  return {lo, hi};
 }
 
 double frequency_to_scale(const Wavelet& wavelet, double frequency) {

@@ -1,6 +1,9 @@
 // phm::health indicators: GMM-NLL and Mahalanobis.
 #include <phm/health/indicator.hpp>
 
+#include <map>
+#include <mutex>
+
 #include <phm/io.hpp>
 
 #include <Eigen/Cholesky>
@@ -159,6 +162,34 @@ MahalanobisIndicator MahalanobisIndicator::from_json(const nlohmann::json& doc) 
   return MahalanobisIndicator(Eigen::Map<const Vector>(loc.data(), d), C, scaler_from(doc));
 }
 
+namespace {
+
+bool builtin_format(const std::string& format) {
+  return format == "phm.health.gmm_nll" || format == "phm.gmm" || format == "phm.health.mahalanobis";
+}
+
+struct FormatRegistry {
+  std::mutex mutex;
+  std::map<std::string, IndicatorReader, std::less<>> readers;
+};
+
+FormatRegistry& registry() {
+  static FormatRegistry r;
+  return r;
+}
+
+}  // namespace
+
+void register_indicator_format(const std::string& format, IndicatorReader reader) {
+  constexpr const char* where = "phm::health::register_indicator_format";
+  PHM_CHECK(!format.empty(), where, "format must not be empty");
+  PHM_CHECK(!builtin_format(format), where, "format \"", format, "\" is a built-in format");
+  PHM_CHECK(static_cast<bool>(reader), where, "the reader of format \"", format, "\" is empty");
+  auto& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.readers[format] = std::move(reader);
+}
+
 std::unique_ptr<HealthIndicator> indicator_from_json(const nlohmann::json& doc) {
   constexpr const char* where = "phm::health::indicator_from_json";
   PHM_CHECK(doc.is_object() && doc.contains("format") && doc["format"].is_string(), where,
@@ -167,8 +198,16 @@ std::unique_ptr<HealthIndicator> indicator_from_json(const nlohmann::json& doc) 
   if (format == "phm.health.gmm_nll" || format == "phm.gmm") return std::make_unique<GmmNllIndicator>(GmmNllIndicator::from_json(doc));
   if (format == "phm.health.mahalanobis")
     return std::make_unique<MahalanobisIndicator>(MahalanobisIndicator::from_json(doc));
+  IndicatorReader reader;
+  {
+    auto& r = registry();
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    if (const auto it = r.readers.find(format); it != r.readers.end()) reader = it->second;
+  }
+  if (reader) return reader(doc);
   phm::detail::raise<invalid_argument>(where, ": unknown format \"", format,
-                                       "\" (expected phm.health.gmm_nll, phm.gmm or phm.health.mahalanobis)");
+                                       "\" (expected phm.health.gmm_nll, phm.gmm, phm.health.mahalanobis or a "
+                                       "format given to register_indicator)");
 }
 
 }  // namespace phm::health

@@ -10,9 +10,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <concepts>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace phm::health {
 
@@ -129,9 +133,69 @@ class MahalanobisIndicator final : public HealthIndicator {
   features::MahalanobisModel model_;  // D² and χ² from phm::features, one implementation of §4's baseline
 };
 
-/// Either indicator from its JSON document (dispatch on "format").
+/**
+ * @brief What a health indicator is, as a value type: the extension point of phm::health.
+ *
+ * `H::fit(X_healthy)` fits on raw healthy feature rows; `h.evaluate(X)` returns HI per row (larger
+ * is less healthy); `h.n_features()` the expected column count; `h.to_json()` a document with a
+ * "format" string that `H::from_json(doc)` reads back to an indicator scoring the same bytes;
+ * `h.name()` a short label. GmmNllIndicator and MahalanobisIndicator satisfy it; the contract test
+ * tests/health/indicator_contract_test.cpp runs one suite over them and a user-defined indicator.
+ * A user type joins the library through make_indicator() (the HealthIndicator interface the
+ * pipeline, HealthReference and the metrics use) and register_indicator() (so that
+ * indicator_from_json() reloads its files).
+ */
+template <class H>
+concept IndicatorModel = std::copy_constructible<H> &&
+    requires(const H& h, const Eigen::Ref<const Matrix>& X, const nlohmann::json& doc) {
+      { H::fit(X) } -> std::same_as<H>;
+      { h.evaluate(X) } -> std::convertible_to<Vector>;
+      { h.n_features() } -> std::convertible_to<Index>;
+      { h.name() } -> std::convertible_to<std::string_view>;
+      { h.to_json() } -> std::convertible_to<nlohmann::json>;
+      { H::from_json(doc) } -> std::same_as<H>;
+    };
+
+/// Reads one registered "format" into an indicator.
+using IndicatorReader = std::function<std::unique_ptr<HealthIndicator>(const nlohmann::json&)>;
+
+/**
+ * @brief Teach indicator_from_json() a new "format" (thread-safe; a later registration of the same
+ *        format replaces the earlier one). The built-in formats cannot be replaced.
+ * @throws phm::invalid_argument on an empty format, a built-in format or an empty reader.
+ */
+void register_indicator_format(const std::string& format, IndicatorReader reader);
+
+/// A value-type indicator behind the HealthIndicator interface (validation of X as the built-ins:
+/// at least one row, the fitted column count, finite values, all checked before H sees X).
+template <IndicatorModel H>
+class IndicatorAdapter final : public HealthIndicator {
+ public:
+  explicit IndicatorAdapter(H indicator) : indicator_(std::move(indicator)) {}
+  [[nodiscard]] std::string_view name() const noexcept override { return name_; }
+  [[nodiscard]] Vector evaluate(const Eigen::Ref<const Matrix>& X) const override;
+  [[nodiscard]] Index n_features() const noexcept override { return static_cast<Index>(indicator_.n_features()); }
+  [[nodiscard]] nlohmann::json to_json() const override { return indicator_.to_json(); }
+  [[nodiscard]] const H& get() const noexcept { return indicator_; }
+
+ private:
+  H indicator_;
+  std::string name_{indicator_.name()};
+};
+
+/// `indicator` as a HealthIndicator (the built-ins are returned as themselves).
+template <IndicatorModel H>
+[[nodiscard]] std::unique_ptr<HealthIndicator> make_indicator(H indicator);
+
+/// Register H's to_json() format with indicator_from_json(), reading it with H::from_json.
+template <IndicatorModel H>
+void register_indicator(const std::string& format);
+
+/// An indicator from its JSON document (dispatch on "format": the built-ins, then the registered).
 [[nodiscard]] std::unique_ptr<HealthIndicator> indicator_from_json(const nlohmann::json& doc);
 
 }  // namespace phm::health
+
+#include <phm/health/indicator_impl.hpp>
 
 #endif  // PHM_HEALTH_INDICATOR_HPP

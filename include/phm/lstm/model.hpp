@@ -4,27 +4,52 @@
 #define PHM_LSTM_MODEL_HPP
 
 #include <phm/core.hpp>
+#include <phm/lstm/loss.hpp>
 #include <phm/lstm/sequence_set.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace phm::lstm {
 
-/// Activation of the dense output layer.
+/// Activation of the dense output layer, by name (the built-in OutputHead types of loss.hpp).
 enum class Activation {
-  identity,  ///< y = w·h + b
-  sigmoid,   ///< y = σ(w·h + b), in (0, 1): reference scenario default for the Normalized-RUL target
+  identity,  ///< IdentityHead: y = w·h + b
+  sigmoid,   ///< SigmoidHead: y = σ(w·h + b), in (0, 1): reference scenario default for the Normalized-RUL target
 };
 
-/// Regression loss, averaged over the batch (PyTorch reduction='mean').
+/// Regression loss by name (the built-in LossFunction types of loss.hpp), averaged over the batch
+/// (PyTorch reduction='mean').
 enum class Loss {
-  mse,    ///< mean (y − t)² (reference scenario default; torch.nn.functional.mse_loss)
-  mae,    ///< mean |y − t| (l1_loss; gradient sign(y − t), 0 at 0)
-  huber,  ///< mean of ½d² if |d| <= 1 else |d| − ½ (huber_loss / smooth_l1_loss with delta = beta = 1)
+  mse,    ///< MseLoss: mean (y − t)² (reference scenario default; torch.nn.functional.mse_loss)
+  mae,    ///< MaeLoss: mean |y − t| (l1_loss; gradient sign(y − t), 0 at 0)
+  huber,  ///< HuberLoss: mean of ½d² if |d| <= 1 else |d| − ½ (huber_loss / smooth_l1_loss with delta = beta = 1)
 };
+
+namespace detail {
+
+/// The output head a Model holds, type-erased so that the compiled Model accepts any OutputHead.
+template <class Scalar>
+struct AnyHeadBase {
+  virtual ~AnyHeadBase() = default;
+  [[nodiscard]] virtual std::string_view name() const = 0;
+  virtual void activate(VectorX<Scalar>& v) const = 0;
+  virtual void backpropagate(const VectorX<Scalar>& y, VectorX<Scalar>& g) const = 0;
+};
+
+template <class Scalar, class H>
+struct AnyHead final : AnyHeadBase<Scalar> {
+  explicit AnyHead(H h) : head(std::move(h)) {}
+  [[nodiscard]] std::string_view name() const override { return head.name(); }
+  void activate(VectorX<Scalar>& v) const override { head.activate(v); }
+  void backpropagate(const VectorX<Scalar>& y, VectorX<Scalar>& g) const override { head.backpropagate(y, g); }
+  H head;
+};
+
+}  // namespace detail
 
 /// Architecture (reference scenario defaults except input_size, which the data fix).
 struct ModelConfig {
@@ -117,12 +142,41 @@ class Model {
   /// Loss of the last forward() of `batch`, and its exact gradient w.r.t. every parameter,
   /// written (not accumulated) into `gradient` (resized to parameter_count()).
   Scalar backward(const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& gradient, Loss loss = Loss::mse) const;
+  /// backward() with any LossFunction (the enum overload calls this with MseLoss, MaeLoss, HuberLoss).
+  template <LossFunction<Scalar> L>
+  Scalar backward(const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& gradient, const L& loss) const {
+    check_forwarded(batch, ws);
+    const auto value = static_cast<Scalar>(loss.value(ws.output, batch.targets));
+    Vec dy = loss.gradient(ws.output, batch.targets);
+    backpropagate(batch, ws, dy, gradient);
+    return value;
+  }
+  /// BPTT from ∂L/∂y (`dy`, B entries; overwritten by ∂L/∂(head pre-activation)) of the last
+  /// forward() of `batch`: the exact gradient w.r.t. every parameter into `gradient`.
+  void backpropagate(const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& dy, Vec& gradient) const;
   /// forward() + backward().
   Scalar loss_and_gradient(const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& gradient,
                            Loss loss = Loss::mse) const {
     forward(batch, ws);
     return backward(batch, ws, gradient, loss);
   }
+  /// forward() + backward() with any LossFunction.
+  template <LossFunction<Scalar> L>
+  Scalar loss_and_gradient(const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& gradient, const L& loss) const {
+    forward(batch, ws);
+    return backward(batch, ws, gradient, loss);
+  }
+
+  /// Replace the output activation by any OutputHead (the constructor installs the built-in that
+  /// config().output_activation names). A user head is not part of the state_dict file and is not
+  /// carried by cast(): set it again after load() or cast().
+  template <OutputHead<Scalar> H>
+  void set_head(H head) {
+    head_ = std::make_shared<const detail::AnyHead<Scalar, H>>(std::move(head));
+    custom_head_ = true;
+  }
+  /// Name of the output head ("sigmoid", "identity" or the user head's name).
+  [[nodiscard]] std::string_view head_name() const { return head_ ? head_->name() : std::string_view{}; }
 
   /// Predictions for every sequence of `set`, in order, computed in batches of `batch_size`.
   /// @throws phm::invalid_argument on a feature-count mismatch or batch_size < 1.
@@ -133,6 +187,8 @@ class Model {
   /// The same model in another scalar type (parameters converted).
   template <class Other>
   [[nodiscard]] Model<Other> cast() const {
+    PHM_CHECK(!custom_head_, "phm::lstm::Model::cast", "the model has the user-defined head \"", head_name(),
+              "\", which cast() cannot convert: cast, then set_head() on the result");
     Model<Other> out(config_, 0);
     out.parameters() = params_.template cast<Other>();
     return out;
@@ -141,6 +197,13 @@ class Model {
  private:
   void layout();
   [[nodiscard]] const ParameterInfo& find(std::string_view name) const;
+  /// backward() needs the forward() of this batch: checks sizes and finite targets.
+  void check_forwarded(const Batch<Scalar>& batch, const Workspace<Scalar>& ws) const;
+  /// BPTT through layer l (top to bottom): gate gradients over all steps, then the layer's
+  /// parameter gradients and the gradient passed to the layer below.
+  void backward_layer(Index l, const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& gradient) const;
+  /// The time loop of backward_layer (Werbos 1990): ∂L/∂z_t for t = T−1 … 0 into layer.d_gates.
+  void backward_through_time(Index l, const Batch<Scalar>& batch, Workspace<Scalar>& ws) const;
   Eigen::Map<const Mat> tensor(std::size_t k) const {
     return Eigen::Map<const Mat>(params_.data() + info_[k].offset, info_[k].rows, info_[k].cols);
   }
@@ -148,6 +211,8 @@ class Model {
   ModelConfig config_{};
   std::vector<ParameterInfo> info_;
   Vec params_;
+  std::shared_ptr<const detail::AnyHeadBase<Scalar>> head_;
+  bool custom_head_ = false;
 };
 
 /// Loss value of predictions `y` against targets `t` (means over the entries).

@@ -38,6 +38,11 @@ Model<Scalar>::Model(const ModelConfig& config, std::uint64_t seed) : config_(co
                  "use fewer hidden units or layers");
   }
   layout();
+  if (config.output_activation == Activation::sigmoid) {
+    head_ = std::make_shared<const detail::AnyHead<Scalar, SigmoidHead>>(SigmoidHead{});
+  } else {
+    head_ = std::make_shared<const detail::AnyHead<Scalar, IdentityHead>>(IdentityHead{});
+  }
   // PyTorch: LSTM.reset_parameters draws U(-k, k), k = 1/sqrt(H), for every tensor; nn.Linear(H, 1)
   // draws weight and bias from U(-1/sqrt(fan_in), 1/sqrt(fan_in)) with fan_in = H: the same bound.
   Rng rng(seed);
@@ -189,130 +194,133 @@ void Model<Scalar>::forward(const Batch<Scalar>& batch, Workspace<Scalar>& ws) c
   ws.output.resize(B);
   ws.output.transpose().noalias() = w * ws.layers.back().hidden.rightCols(B);
   ws.output.array() += bias;
-  if (config_.output_activation == Activation::sigmoid) detail::sigmoid_in_place(ws.output.head(B));
+  head_->activate(ws.output);
 }
 
 template <class Scalar>
 Scalar loss_value(const VectorX<Scalar>& y, const VectorX<Scalar>& t, Loss loss) {
-  const auto d = (y - t).array();
   switch (loss) {
-    case Loss::mae:
-      return d.abs().mean();
-    case Loss::huber:
-      return (d.abs() <= Scalar(1)).select(Scalar(0.5) * d.square(), d.abs() - Scalar(0.5)).mean();
+    case Loss::mae: return MaeLoss{}.value(y, t);
+    case Loss::huber: return HuberLoss{}.value(y, t);
     case Loss::mse:
-    default:
-      return d.square().mean();
+    default: return MseLoss{}.value(y, t);
   }
 }
 
 template <class Scalar>
 Scalar Model<Scalar>::backward(const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& gradient, Loss loss) const {
-  constexpr const char* where = "phm::lstm::Model::backward";
-  const Index H = config_.hidden_size, T = batch.steps, B = batch.size, L = config_.num_layers;
-  PHM_CHECK(static_cast<Index>(ws.layers.size()) == L && ws.output.size() == B && batch.targets.size() == B, where,
-            "call forward() on this batch first (targets: ", batch.targets.size(), ", batch: ", B, ")");
-  check_all_finite(batch.targets, where, "targets");
-  gradient.resize(params_.size());
-
-  // Loss and dL/dy (mean over B entries, as torch's reduction='mean').
-  const Scalar value = loss_value<Scalar>(ws.output, batch.targets, loss);
-  const auto diff = (ws.output - batch.targets).array();
-  Vec dpre(B);
   switch (loss) {
-    case Loss::mae:
-      dpre = diff.sign() / static_cast<Scalar>(B);
-      break;
-    case Loss::huber:
-      dpre = diff.max(Scalar(-1)).min(Scalar(1)) / static_cast<Scalar>(B);
-      break;
+    case Loss::mae: return backward(batch, ws, gradient, MaeLoss{});
+    case Loss::huber: return backward(batch, ws, gradient, HuberLoss{});
     case Loss::mse:
-    default:
-      dpre = Scalar(2) * diff / static_cast<Scalar>(B);
+    default: return backward(batch, ws, gradient, MseLoss{});
   }
-  if (config_.output_activation == Activation::sigmoid)
-    dpre.array() *= ws.output.array() * (Scalar(1) - ws.output.array());
+}
+
+template <class Scalar>
+void Model<Scalar>::check_forwarded(const Batch<Scalar>& batch, const Workspace<Scalar>& ws) const {
+  constexpr const char* where = "phm::lstm::Model::backward";
+  const Index B = batch.size;
+  PHM_CHECK(static_cast<Index>(ws.layers.size()) == config_.num_layers && ws.output.size() == B &&
+                batch.targets.size() == B,
+            where, "call forward() on this batch first (targets: ", batch.targets.size(), ", batch: ", B, ")");
+  check_all_finite(batch.targets, where, "targets");
+}
+
+template <class Scalar>
+void Model<Scalar>::backpropagate(const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& dy, Vec& gradient) const {
+  const Index H = config_.hidden_size, T = batch.steps, B = batch.size, L = config_.num_layers;
+  PHM_CHECK(dy.size() == B, "phm::lstm::Model::backpropagate", "dy has ", dy.size(), " entries for a batch of ", B);
+  gradient.resize(params_.size());
+  head_->backpropagate(ws.output, dy);  // dy is now dL/d(pre-activation)
 
   // Head: y_pre = w h_last + b.
-  const auto& top = ws.layers.back();
-  const auto h_last = top.hidden.rightCols(B);
+  const auto h_last = ws.layers.back().hidden.rightCols(B);
   const auto& head_w = info_[static_cast<std::size_t>(4 * L)];
   const auto& head_b = info_[static_cast<std::size_t>(4 * L + 1)];
-  Eigen::Map<Mat>(gradient.data() + head_w.offset, 1, H).noalias() = dpre.transpose() * h_last.transpose();
-  gradient[head_b.offset] = dpre.sum();
+  Eigen::Map<Mat>(gradient.data() + head_w.offset, 1, H).noalias() = dy.transpose() * h_last.transpose();
+  gradient[head_b.offset] = dy.sum();
   const auto w = tensor(static_cast<std::size_t>(4 * L));
 
   ws.dh.resize(H, B);
   ws.dc.resize(H, B);
   ws.dh_next.resize(H, B);
   ws.dc_next.resize(H, B);
-  for (Index l = L - 1; l >= 0; --l) {
-    auto& layer = ws.layers[static_cast<std::size_t>(l)];
-    const auto k = static_cast<std::size_t>(4 * l);
-    const auto W_ih = tensor(k);
-    const auto W_hh = tensor(k + 1);
-    if (l == L - 1) {
-      layer.d_out.setZero(H, T * B);
-      layer.d_out.rightCols(B).noalias() = w.transpose() * dpre.transpose();
-    }
-    layer.d_gates.resize(4 * H, T * B);
-    ws.dh_next.setZero();
-    ws.dc_next.setZero();
-    for (Index t = T - 1; t >= 0; --t) {
-      const auto z = layer.gates.middleCols(t * B, B);
-      const auto i = z.topRows(H).array();
-      const auto f = z.middleRows(H, H).array();
-      const auto g = z.middleRows(2 * H, H).array();
-      const auto o = z.bottomRows(H).array();
-      const auto tc = layer.tanh_c.middleCols(t * B, B).array();
-      const auto c_prev = layer.cells.middleCols(t * B, B).array();
-      ws.dh = layer.d_out.middleCols(t * B, B) + ws.dh_next;
-      ws.dc.array() = ws.dc_next.array() + ws.dh.array() * o * (Scalar(1) - tc.square());
-      auto dz = layer.d_gates.middleCols(t * B, B);
-      dz.topRows(H).array() = ws.dc.array() * g * i * (Scalar(1) - i);
-      dz.middleRows(H, H).array() = ws.dc.array() * c_prev * f * (Scalar(1) - f);
-      dz.middleRows(2 * H, H).array() = ws.dc.array() * i * (Scalar(1) - g.square());
-      dz.bottomRows(H).array() = ws.dh.array() * tc * o * (Scalar(1) - o);
-      const bool masked = !batch.lengths.empty();
-      if (masked) {
-        // Past the end of sequence b nothing happened: no gate gradient, state gradients pass through.
-        for (Index b = 0; b < B; ++b) {
-          if (t < batch.lengths[static_cast<std::size_t>(b)]) continue;
-          dz.col(b).setZero();
-          ws.dc.col(b) = ws.dc_next.col(b);
-        }
-      }
-      ws.dh_next.noalias() = W_hh.transpose() * dz;
-      ws.dc_next.array() = ws.dc.array() * f;
-      if (masked) {
-        for (Index b = 0; b < B; ++b) {
-          if (t < batch.lengths[static_cast<std::size_t>(b)]) continue;
-          ws.dh_next.col(b) = ws.dh.col(b);
-          ws.dc_next.col(b) = ws.dc.col(b);
-        }
+  auto& top = ws.layers.back();
+  top.d_out.setZero(H, T * B);
+  top.d_out.rightCols(B).noalias() = w.transpose() * dy.transpose();
+  for (Index l = L - 1; l >= 0; --l) backward_layer(l, batch, ws, gradient);
+}
+
+template <class Scalar>
+void Model<Scalar>::backward_through_time(Index l, const Batch<Scalar>& batch, Workspace<Scalar>& ws) const {
+  const Index H = config_.hidden_size, T = batch.steps, B = batch.size;
+  auto& layer = ws.layers[static_cast<std::size_t>(l)];
+  const auto W_hh = tensor(static_cast<std::size_t>(4 * l + 1));
+  layer.d_gates.resize(4 * H, T * B);
+  ws.dh_next.setZero();
+  ws.dc_next.setZero();
+  const bool masked = !batch.lengths.empty();
+  for (Index t = T - 1; t >= 0; --t) {
+    const auto z = layer.gates.middleCols(t * B, B);
+    const auto i = z.topRows(H).array();
+    const auto f = z.middleRows(H, H).array();
+    const auto g = z.middleRows(2 * H, H).array();
+    const auto o = z.bottomRows(H).array();
+    const auto tc = layer.tanh_c.middleCols(t * B, B).array();
+    const auto c_prev = layer.cells.middleCols(t * B, B).array();
+    ws.dh = layer.d_out.middleCols(t * B, B) + ws.dh_next;
+    ws.dc.array() = ws.dc_next.array() + ws.dh.array() * o * (Scalar(1) - tc.square());
+    auto dz = layer.d_gates.middleCols(t * B, B);
+    dz.topRows(H).array() = ws.dc.array() * g * i * (Scalar(1) - i);
+    dz.middleRows(H, H).array() = ws.dc.array() * c_prev * f * (Scalar(1) - f);
+    dz.middleRows(2 * H, H).array() = ws.dc.array() * i * (Scalar(1) - g.square());
+    dz.bottomRows(H).array() = ws.dh.array() * tc * o * (Scalar(1) - o);
+    if (masked) {
+      // Past the end of sequence b nothing happened: no gate gradient, state gradients pass through.
+      for (Index b = 0; b < B; ++b) {
+        if (t < batch.lengths[static_cast<std::size_t>(b)]) continue;
+        dz.col(b).setZero();
+        ws.dc.col(b) = ws.dc_next.col(b);
       }
     }
-    // Parameter gradients: one GEMM each over all steps.
-    const auto& p_ih = info_[k];
-    const auto& p_hh = info_[k + 1];
-    Eigen::Map<Mat> dW_ih(gradient.data() + p_ih.offset, p_ih.rows, p_ih.cols);
-    Eigen::Map<Mat> dW_hh(gradient.data() + p_hh.offset, p_hh.rows, p_hh.cols);
-    if (l == 0) {
-      dW_ih.noalias() = layer.d_gates * batch.inputs.transpose();
-    } else {
-      dW_ih.noalias() = layer.d_gates * ws.layers[static_cast<std::size_t>(l - 1)].hidden.rightCols(T * B).transpose();
-    }
-    dW_hh.noalias() = layer.d_gates * layer.hidden.leftCols(T * B).transpose();
-    const Vec db = layer.d_gates.rowwise().sum();
-    gradient.segment(info_[k + 2].offset, 4 * H) = db;
-    gradient.segment(info_[k + 3].offset, 4 * H) = db;
-    if (l > 0) {
-      auto& below = ws.layers[static_cast<std::size_t>(l - 1)];
-      below.d_out.resize(H, T * B);
-      below.d_out.noalias() = W_ih.transpose() * layer.d_gates;
+    ws.dh_next.noalias() = W_hh.transpose() * dz;
+    ws.dc_next.array() = ws.dc.array() * f;
+    if (masked) {
+      for (Index b = 0; b < B; ++b) {
+        if (t < batch.lengths[static_cast<std::size_t>(b)]) continue;
+        ws.dh_next.col(b) = ws.dh.col(b);
+        ws.dc_next.col(b) = ws.dc.col(b);
+      }
     }
   }
-  return value;
+}
+
+template <class Scalar>
+void Model<Scalar>::backward_layer(Index l, const Batch<Scalar>& batch, Workspace<Scalar>& ws, Vec& gradient) const {
+  const Index H = config_.hidden_size, T = batch.steps, B = batch.size;
+  backward_through_time(l, batch, ws);
+  auto& layer = ws.layers[static_cast<std::size_t>(l)];
+  const auto k = static_cast<std::size_t>(4 * l);
+  // Parameter gradients: one GEMM each over all steps.
+  const auto& p_ih = info_[k];
+  const auto& p_hh = info_[k + 1];
+  Eigen::Map<Mat> dW_ih(gradient.data() + p_ih.offset, p_ih.rows, p_ih.cols);
+  Eigen::Map<Mat> dW_hh(gradient.data() + p_hh.offset, p_hh.rows, p_hh.cols);
+  if (l == 0) {
+    dW_ih.noalias() = layer.d_gates * batch.inputs.transpose();
+  } else {
+    dW_ih.noalias() = layer.d_gates * ws.layers[static_cast<std::size_t>(l - 1)].hidden.rightCols(T * B).transpose();
+  }
+  dW_hh.noalias() = layer.d_gates * layer.hidden.leftCols(T * B).transpose();
+  const Vec db = layer.d_gates.rowwise().sum();
+  gradient.segment(info_[k + 2].offset, 4 * H) = db;
+  gradient.segment(info_[k + 3].offset, 4 * H) = db;
+  if (l > 0) {
+    auto& below = ws.layers[static_cast<std::size_t>(l - 1)];
+    below.d_out.resize(H, T * B);
+    below.d_out.noalias() = tensor(k).transpose() * layer.d_gates;
+  }
 }
 
 template <class Scalar>
