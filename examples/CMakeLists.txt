@@ -20,3 +20,13 @@ foreach(source msl/msl_examples.cpp extending/custom_component.cpp)
     phm_set_warnings(example_${name})
   endif()
 endforeach()
+
+# User-defined wavelet, feature and health indicator (examples/extending/user_extensions.cpp),
+# built and run as a test.
+add_executable(example_user_extensions extending/user_extensions.cpp)
+set_target_properties(example_user_extensions PROPERTIES OUTPUT_NAME "user_extensions"
+                      RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")
+target_link_libraries(example_user_extensions PRIVATE phm::phm)
+phm_set_warnings(example_user_extensions)
+add_test(NAME "examples: user-defined wavelet, feature and health indicator" COMMAND example_user_extensions)
+set_tests_properties("examples: user-defined wavelet, feature and health indicator" PROPERTIES LABELS examples)
