@@ -25,6 +25,7 @@
 #include <phm/core/label_runs.hpp>
 #include <phm/dynamics.hpp>
 #include <phm/features.hpp>
+#include <phm/health.hpp>
 #include <phm/io.hpp>
 
 #include <algorithm>
@@ -155,8 +156,8 @@ int run(int argc, char** argv) {
   const auto sep = ft::mode_separation(md, z, labels, z_held, level);
 
   // How many clusters BIC finds in the healthy set (reference scenario GMM settings) and how separated they are.
-  const ft::HealthyClusters clusters = ft::healthy_clusters(z_fit);
-  const Vector centre_d2 = ft::component_centre_d2(md, clusters.mixture);
+  const phm::health::HealthyClusters clusters = phm::health::healthy_clusters(z_fit);
+  const Vector centre_d2 = phm::health::component_centre_d2(md, clusters.mixture);
 
   // Fig. 5 in the plane of the first two principal components: a 2-D Gaussian on the healthy scores.
   const Matrix s_fit = rows_of(scores, fit_rows).leftCols(2);

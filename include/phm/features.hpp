@@ -1,6 +1,7 @@
 // phm::features — paper §4: windows of the load angular acceleration α(t), time-domain (and
 // opt-in shape/spectral) features, standardization, PCA, the Mahalanobis-distance baseline with
-// χ² thresholds, and the diagnostics that quantify healthy multi-modality.
+// χ² thresholds, and the Gaussian-fit diagnostics (the BIC count of healthy clusters, which
+// needs a mixture, is phm::health::healthy_clusters).
 //
 //   auto fm = phm::features::extract(alpha, {.length = 100, .hop = 100});     // N × 8, named
 //   auto scaler = phm::features::Standardizer::fit(healthy);                    // z-scores
@@ -15,7 +16,6 @@
 #include <phm/features/diagnostics.hpp>
 #include <phm/features/feature.hpp>
 #include <phm/features/mahalanobis.hpp>
-#include <phm/features/multimodality.hpp>
 #include <phm/features/pca.hpp>
 #include <phm/features/standardizer.hpp>
 #include <phm/features/time_domain.hpp>

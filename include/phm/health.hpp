@@ -5,6 +5,7 @@
 
 #include <phm/health/indicator.hpp>
 #include <phm/health/metrics.hpp>
+#include <phm/health/multimodality.hpp>
 #include <phm/health/reference.hpp>
 
 #endif  // PHM_HEALTH_HPP

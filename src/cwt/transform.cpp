@@ -140,6 +140,12 @@ struct Cwt<Scalar>::Impl {
   std::vector<std::pair<Index, typename F::Plan>> inverse;  // (length, plan); slot 0 = length M
 
   Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts);
+  /// Argument checks of the constructor (sizes, options, scales below the Nyquist frequency).
+  void validate() const;
+  /// Padding p, FFT length M and the cone of influence (TC98 §3g).
+  void plan_padding();
+  /// Per scale: the stored filter band c(s)·|ψ̂(s ω_k)|/M, the multi-rate decimation and its plan.
+  void build_bands(unsigned flags, std::complex<double> ph);
   ~Impl() {
     std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
     if (forward) F::destroy(forward);
@@ -331,6 +337,33 @@ template <class Scalar>
 Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts)
     : n(signal_length), options(opts), scales(scales_in) {
   constexpr const char* where = "phm::cwt::Cwt";
+  validate();
+  const Wavelet& wavelet = options.wavelet;
+  analytic = wavelet.analytic();
+  frequencies = frequencies_of(wavelet, scales);
+
+  plan_padding();
+
+  // Constant phase of ψ̂*: the DOG spectrum is −i^m |ψ̂| for ω > 0.
+  const std::complex<double> at_peak = wavelet.fourier(wavelet.peak_frequency(), options.normalization);
+  const std::complex<double> ph = std::conj(at_peak / std::abs(at_peak));
+  phase = Complex(static_cast<Scalar>(ph.real()), static_cast<Scalar>(ph.imag()));
+
+  const unsigned flags = options.planner == PlannerEffort::measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+  std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
+  {
+    AlignedArray<Scalar, Scalar> in(static_cast<std::size_t>(m));
+    AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m / 2 + 1));
+    forward = F::plan_r2c(static_cast<int>(m), in.data(), detail::as_fftw(out.data()), flags);
+    if (forward == nullptr) phm::detail::raise<runtime_error>(where, ": FFTW could not plan a forward FFT of length ", m);
+  }
+  plan_for(m, flags);
+  build_bands(flags, ph);
+}
+
+template <class Scalar>
+void Cwt<Scalar>::Impl::validate() const {
+  constexpr const char* where = "phm::cwt::Cwt";
   PHM_CHECK(n >= 1, where, "signal_length must be >= 1, got ", n);
   PHM_CHECK(n <= (Index{1} << 28), where, "signal_length ", n, " is too large (at most 2^28 samples)");
   PHM_CHECK(scales.size() >= 1, where, "scales must not be empty");
@@ -352,10 +385,13 @@ Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& sca
               " s has its peak frequency ", scale_to_frequency(wavelet, scales[j]), " Hz above the Nyquist frequency ",
               0.5 * fs, " Hz (smallest scale ", min_scale, " s)");
   }
-  analytic = wavelet.analytic();
-  frequencies = frequencies_of(wavelet, scales);
+}
 
-  // Padding and FFT length.
+template <class Scalar>
+void Cwt<Scalar>::Impl::plan_padding() {
+  constexpr const char* where = "phm::cwt::Cwt";
+  const double fs = options.sampling_rate;
+  const Wavelet& wavelet = options.wavelet;
   const double s_max = scales.maxCoeff();
   if (options.padding == Padding::periodic) {
     pad = 0;
@@ -381,22 +417,12 @@ Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& sca
     coi[i] = options.padding == Padding::periodic
                  ? std::numeric_limits<double>::infinity()
                  : static_cast<double>(std::min(i, n - 1 - i)) / (fs * wavelet.coi_factor());
+}
 
-  // Constant phase of ψ̂*: the DOG spectrum is −i^m |ψ̂| for ω > 0.
-  const std::complex<double> at_peak = wavelet.fourier(wavelet.peak_frequency(), options.normalization);
-  const std::complex<double> ph = std::conj(at_peak / std::abs(at_peak));
-  phase = Complex(static_cast<Scalar>(ph.real()), static_cast<Scalar>(ph.imag()));
-
-  const unsigned flags = options.planner == PlannerEffort::measure ? FFTW_MEASURE : FFTW_ESTIMATE;
-  std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-  {
-    AlignedArray<Scalar, Scalar> in(static_cast<std::size_t>(m));
-    AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m / 2 + 1));
-    forward = F::plan_r2c(static_cast<int>(m), in.data(), detail::as_fftw(out.data()), flags);
-    if (forward == nullptr) phm::detail::raise<runtime_error>(where, ": FFTW could not plan a forward FFT of length ", m);
-  }
-  plan_for(m, flags);
-
+template <class Scalar>
+void Cwt<Scalar>::Impl::build_bands(unsigned flags, std::complex<double> ph) {
+  const double fs = options.sampling_rate;
+  const Wavelet& wavelet = options.wavelet;
   const Wavelet::Band stored = wavelet.band(options.band_tolerance);
   const Wavelet::Band significant = wavelet.band(1e-4);
   const double bins_per_u = static_cast<double>(m) / (2.0 * std::numbers::pi * fs);  // k = u·M/(2π s f_s)

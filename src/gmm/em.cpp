@@ -1,7 +1,7 @@
 // phm::gmm::fit — EM for Gaussian mixtures (scikit-learn 1.2 semantics, centred accumulation).
 #include <phm/gmm/em.hpp>
 
-#include "kernel.hpp"
+#include "detail/kernel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -98,7 +98,7 @@ Index estimate_into(const ConstRef& X, const Vector& w, const ConstRef& resp, Co
   }
   Vector weights = nk / nk.sum();
   if (nk_out) *nk_out = nk;
-  return out.detail_assign(type, std::move(weights), std::move(means), std::move(cov));
+  return detail::MixtureAccess::assign(out, type, std::move(weights), std::move(means), std::move(cov));
 }
 
 [[noreturn]] void raise_singular(const char* where, Index k, double nk, CovarianceType type, double reg) {
@@ -324,34 +324,194 @@ struct EmRun {
   std::vector<Index> reseeded;
 };
 
-/// One EM run from `start` (scikit-learn's inner loop).
-EmRun run_em(const ConstRef& X, const Vector& w, GaussianMixture start, const FitOptions& o, unsigned threads,
-             const Vector& data_var) {
-  const Index N = X.rows(), d = X.cols(), K = start.n_components();
-  const CovarianceType type = start.covariance_type();
-  const bool full = type == CovarianceType::full || type == CovarianceType::tied;
-  const double W = w.sum();
-  const Index blocks = detail::n_blocks(N);
-  const unsigned t = N * K * d * d < 2'000'000 ? 1u : threads;
-  const Index workers = detail::n_workers(blocks, t);
+/// Scratch of one EM run: a workspace per worker and the statistics of every block.
+struct EmBuffers {
+  Index blocks = 0;
+  unsigned threads = 1;
+  std::vector<Workspace> ws;
+  std::vector<BlockStats> stats;
+};
 
-  std::vector<Workspace> ws(static_cast<std::size_t>(workers));
-  for (auto& x : ws) {
+EmBuffers make_buffers(Index N, Index d, Index K, bool full, unsigned threads) {
+  EmBuffers buf;
+  buf.blocks = detail::n_blocks(N);
+  buf.threads = N * K * d * d < 2'000'000 ? 1u : threads;
+  buf.ws.resize(static_cast<std::size_t>(detail::n_workers(buf.blocks, buf.threads)));
+  for (auto& x : buf.ws) {
     x.scratch.ensure(d, K);
     x.lp.resize(detail::block_rows, K);
     x.resp.resize(detail::block_rows, K);
     x.rwD.resize(detail::block_rows, d);
     x.lse.resize(detail::block_rows);
   }
-  std::vector<BlockStats> stats(static_cast<std::size_t>(blocks));
-  for (auto& s : stats) {
-    s.n.resize(K);
-    s.s.resize(d, K);
+  buf.stats.resize(static_cast<std::size_t>(buf.blocks));
+  for (auto& st : buf.stats) {
+    st.n.resize(K);
+    st.s.resize(d, K);
     if (full)
-      s.S.assign(static_cast<std::size_t>(K), Matrix(d, d));
+      st.S.assign(static_cast<std::size_t>(K), Matrix(d, d));
     else
-      s.S.assign(1, Matrix(d, K));
+      st.S.assign(1, Matrix(d, K));
   }
+  return buf;
+}
+
+/// E-step: the shifted sufficient statistics of every block (in parallel), reduced in block
+/// order so that the sums are the same whatever the thread count.
+BlockStats e_step(const GaussianMixture& m, const ConstRef& X, const Vector& w, EmBuffers& buf) {
+  const Index N = X.rows(), d = X.cols(), K = m.n_components();
+  detail::parallel_blocks(buf.blocks, buf.threads, [&](Index wk, Index b) {
+    const Index s0 = b * detail::block_rows, B = std::min(detail::block_rows, N - s0);
+    block_stats(m, X, w, s0, B, buf.ws[static_cast<std::size_t>(wk)], buf.stats[static_cast<std::size_t>(b)]);
+  });
+  BlockStats total;
+  total.worst = std::numeric_limits<double>::infinity();
+  total.worst_row = 0;
+  total.n = Vector::Zero(K);
+  total.s = Matrix::Zero(d, K);
+  const auto& first = buf.stats[0].S;
+  total.S.assign(first.size(), Matrix::Zero(first[0].rows(), first[0].cols()));
+  for (const BlockStats& bs : buf.stats) {
+    total.ll += bs.ll;
+    if (bs.worst < total.worst) {
+      total.worst = bs.worst;
+      total.worst_row = bs.worst_row;
+    }
+    total.n += bs.n;
+    total.s += bs.s;
+    for (std::size_t i = 0; i < total.S.size(); ++i) total.S[i] += bs.S[i];
+  }
+  return total;
+}
+
+// ---- M-step policies, one per covariance type ------------------------------------------------
+// From the shifted statistics: μ' = μ + δ, Σ' = S/n − δδᵀ + reg·I with δ = s/n. Each policy
+// returns the stored covariances and flags `cancellation` when a mean moved by far more than
+// the spread (the one-pass formula would then lose the covariance to rounding).
+
+/// Σ_k = S_k/n_k − δ_k δ_kᵀ, symmetrised (before regularisation), for full and tied.
+Matrix component_covariance(const Matrix& S_k, const Eigen::Ref<const Vector>& delta_k, double nk_k,
+                            bool& cancellation) {
+  Matrix C = S_k / nk_k - delta_k * delta_k.transpose();
+  C = 0.5 * (C + C.transpose());
+  if (delta_k.squaredNorm() > 1e4 * std::max(C.trace(), 0.0)) cancellation = true;
+  return C;
+}
+
+/// K x d variances S/n − δ², for diag and spherical.
+Matrix component_variances(const Matrix& S0, const Matrix& delta, const Vector& nk, bool& cancellation) {
+  Matrix V = (S0.array().rowwise() / nk.transpose().array() - delta.array().square()).transpose();  // K x d
+  for (Index k = 0; k < V.rows(); ++k)
+    if (delta.col(k).squaredNorm() > 1e4 * std::max(V.row(k).sum(), 0.0)) cancellation = true;
+  return V;
+}
+
+struct FullCovariancePolicy {
+  static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
+                                         double reg, bool& cancellation) {
+    std::vector<Matrix> cov;
+    for (Index k = 0; k < nk.size(); ++k) {
+      Matrix C = component_covariance(S[static_cast<std::size_t>(k)], delta.col(k), nk[k], cancellation);
+      C.diagonal().array() += reg;
+      cov.push_back(std::move(C));
+    }
+    return cov;
+  }
+};
+
+struct TiedCovariancePolicy {
+  static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
+                                         double reg, bool& cancellation) {
+    Matrix tied_sum = Matrix::Zero(delta.rows(), delta.rows());
+    for (Index k = 0; k < nk.size(); ++k)
+      tied_sum += nk[k] * component_covariance(S[static_cast<std::size_t>(k)], delta.col(k), nk[k], cancellation);
+    tied_sum /= nk.sum();
+    tied_sum.diagonal().array() += reg;
+    return {std::move(tied_sum)};
+  }
+};
+
+struct DiagCovariancePolicy {
+  static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
+                                         double reg, bool& cancellation) {
+    Matrix V = component_variances(S[0], delta, nk, cancellation);
+    V.array() += reg;
+    return {std::move(V)};
+  }
+};
+
+struct SphericalCovariancePolicy {
+  static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
+                                         double reg, bool& cancellation) {
+    Matrix V = component_variances(S[0], delta, nk, cancellation);
+    V.array() += reg;
+    return {Matrix(V.rowwise().mean())};
+  }
+};
+
+/// M-step into `next` with `Policy`; falls back to the exact two-pass estimate on cancellation.
+/// Returns the first collapsed component or −1.
+template <class Policy>
+Index m_step(const GaussianMixture& m, const BlockStats& total, const ConstRef& X, const Vector& w, double reg,
+             GaussianMixture& next) {
+  const CovarianceType type = m.covariance_type();
+  Vector nk = total.n.array() + eps10;
+  Matrix delta = total.s.array().rowwise() / nk.transpose().array();  // d x K
+  Matrix means = m.means() + delta.transpose();
+  bool cancellation = false;
+  std::vector<Matrix> cov = Policy::covariances(total.S, delta, nk, reg, cancellation);
+  // The means moved by far more than the spread: redo this M-step exactly (two passes).
+  if (cancellation) return estimate_into(X, w, m.predict_proba(X), type, reg, next);
+  return detail::MixtureAccess::assign(next, type, nk / nk.sum(), std::move(means), std::move(cov));
+}
+
+Index m_step(const GaussianMixture& m, const BlockStats& total, const ConstRef& X, const Vector& w, double reg,
+             GaussianMixture& next) {
+  switch (m.covariance_type()) {
+    case CovarianceType::tied: return m_step<TiedCovariancePolicy>(m, total, X, w, reg, next);
+    case CovarianceType::diag: return m_step<DiagCovariancePolicy>(m, total, X, w, reg, next);
+    case CovarianceType::spherical: return m_step<SphericalCovariancePolicy>(m, total, X, w, reg, next);
+    case CovarianceType::full:
+    default: return m_step<FullCovariancePolicy>(m, total, X, w, reg, next);
+  }
+}
+
+/// Recovery from a collapse (CollapsePolicy::reseed, not tied, at most 10 per run): put the
+/// collapsed component on the worst-explained sample, with the data's diagonal covariance and
+/// weight 1/N, then renormalise the weights. Returns the component still collapsed, or −1.
+Index reseed_collapsed(Index bad, const ConstRef& X, Index worst_row, const Vector& data_var, const FitOptions& o,
+                       GaussianMixture& next, EmRun& run, bool& reseeded_now) {
+  const CovarianceType type = next.covariance_type();
+  while (bad >= 0 && o.on_collapse == CollapsePolicy::reseed && type != CovarianceType::tied &&
+         run.reseeded.size() < 10) {
+    Vector wts = next.weights();
+    Matrix mu = next.means();
+    std::vector<Matrix> cv = next.covariances();
+    wts[bad] = 1.0 / static_cast<double>(X.rows());
+    wts /= wts.sum();
+    mu.row(bad) = X.row(worst_row);
+    const Vector v = data_var.array() + o.reg_covar;
+    if (type == CovarianceType::full)
+      cv[static_cast<std::size_t>(bad)] = v.asDiagonal();
+    else if (type == CovarianceType::diag)
+      cv[0].row(bad) = v.transpose();
+    else
+      cv[0](bad, 0) = v.mean();
+    run.reseeded.push_back(bad);
+    reseeded_now = true;
+    bad = detail::MixtureAccess::assign(next, type, std::move(wts), std::move(mu), std::move(cv));
+  }
+  return bad;
+}
+
+/// One EM run from `start` (scikit-learn's inner loop): E-step, M-step, collapse recovery,
+/// convergence test |Δ lower bound| < tol (skipped once after a reseed).
+EmRun run_em(const ConstRef& X, const Vector& w, GaussianMixture start, const FitOptions& o, unsigned threads,
+             const Vector& data_var) {
+  const CovarianceType type = start.covariance_type();
+  const bool full = type == CovarianceType::full || type == CovarianceType::tied;
+  EmBuffers buf = make_buffers(X.rows(), X.cols(), start.n_components(), full, threads);
+  const double W = w.sum();
 
   EmRun run;
   run.model = std::move(start);
@@ -360,97 +520,17 @@ EmRun run_em(const ConstRef& X, const Vector& w, GaussianMixture start, const Fi
   bool skip_convergence_test = false;
   for (Index it = 1; it <= o.max_iter; ++it) {
     const double prev = bound;
-    const GaussianMixture& m = run.model;
-    detail::parallel_blocks(blocks, t, [&](Index wk, Index b) {
-      const Index s0 = b * detail::block_rows, B = std::min(detail::block_rows, N - s0);
-      block_stats(m, X, w, s0, B, ws[static_cast<std::size_t>(wk)], stats[static_cast<std::size_t>(b)]);
-    });
-    // Reduce in block order: the same sums whatever the thread count.
-    double ll = 0.0, worst = std::numeric_limits<double>::infinity();
-    Index worst_row = 0;
-    Vector n = Vector::Zero(K);
-    Matrix s = Matrix::Zero(d, K);
-    std::vector<Matrix> S(stats[0].S.size(), Matrix::Zero(stats[0].S[0].rows(), stats[0].S[0].cols()));
-    for (const BlockStats& bs : stats) {
-      ll += bs.ll;
-      if (bs.worst < worst) {
-        worst = bs.worst;
-        worst_row = bs.worst_row;
-      }
-      n += bs.n;
-      s += bs.s;
-      for (std::size_t i = 0; i < S.size(); ++i) S[i] += bs.S[i];
-    }
-    bound = ll / W;
+    const BlockStats total = e_step(run.model, X, w, buf);
+    bound = total.ll / W;
     run.history.push_back(bound);
     run.summary.n_iter = it;
     run.summary.lower_bound = bound;
     if (o.progress) o.progress("gmm.em", static_cast<std::size_t>(it), static_cast<std::size_t>(o.max_iter));
 
-    // M-step from the shifted statistics: μ' = μ + δ, Σ' = S/n − δδᵀ + reg·I with δ = s/n.
-    Vector nk = n.array() + eps10;
-    Matrix delta = s.array().rowwise() / nk.transpose().array();  // d x K
-    Matrix means = m.means() + delta.transpose();
-    std::vector<Matrix> cov;
-    bool cancellation = false;
-    if (full) {
-      Matrix tied_sum = Matrix::Zero(d, d);
-      for (Index k = 0; k < K; ++k) {
-        Matrix C = S[static_cast<std::size_t>(k)] / nk[k] - delta.col(k) * delta.col(k).transpose();
-        C = 0.5 * (C + C.transpose());
-        if (delta.col(k).squaredNorm() > 1e4 * std::max(C.trace(), 0.0)) cancellation = true;
-        if (type == CovarianceType::tied) {
-          tied_sum += nk[k] * C;
-        } else {
-          C.diagonal().array() += o.reg_covar;
-          cov.push_back(std::move(C));
-        }
-      }
-      if (type == CovarianceType::tied) {
-        tied_sum /= nk.sum();
-        tied_sum.diagonal().array() += o.reg_covar;
-        cov.push_back(std::move(tied_sum));
-      }
-    } else {
-      Matrix V = (S[0].array().rowwise() / nk.transpose().array() - delta.array().square()).transpose();  // K x d
-      for (Index k = 0; k < K; ++k)
-        if (delta.col(k).squaredNorm() > 1e4 * std::max(V.row(k).sum(), 0.0)) cancellation = true;
-      V.array() += o.reg_covar;
-      if (type == CovarianceType::diag)
-        cov.push_back(std::move(V));
-      else
-        cov.push_back(Matrix(V.rowwise().mean()));
-    }
     GaussianMixture next;
-    Index bad = -1;
-    if (cancellation) {
-      // The means moved by far more than the spread: redo this M-step exactly (two passes).
-      bad = estimate_into(X, w, m.predict_proba(X), type, o.reg_covar, next);
-    } else {
-      bad = next.detail_assign(type, nk / nk.sum(), std::move(means), std::move(cov));
-    }
     bool reseeded_now = false;
-    while (bad >= 0 && o.on_collapse == CollapsePolicy::reseed && type != CovarianceType::tied &&
-           run.reseeded.size() < 10) {
-      // Recovery: put the collapsed component on the worst-explained sample, with the data's
-      // diagonal covariance and weight 1/N, then renormalise the weights.
-      Vector wts = next.weights();
-      Matrix mu = next.means();
-      std::vector<Matrix> cv = next.covariances();
-      wts[bad] = 1.0 / static_cast<double>(N);
-      wts /= wts.sum();
-      mu.row(bad) = X.row(worst_row);
-      const Vector v = data_var.array() + o.reg_covar;
-      if (type == CovarianceType::full)
-        cv[static_cast<std::size_t>(bad)] = v.asDiagonal();
-      else if (type == CovarianceType::diag)
-        cv[0].row(bad) = v.transpose();
-      else
-        cv[0](bad, 0) = v.mean();
-      run.reseeded.push_back(bad);
-      reseeded_now = true;
-      bad = next.detail_assign(type, std::move(wts), std::move(mu), std::move(cv));
-    }
+    Index bad = m_step(run.model, total, X, w, o.reg_covar, next);
+    bad = reseed_collapsed(bad, X, total.worst_row, data_var, o, next, run, reseeded_now);
     if (bad >= 0) {
       run.collapsed = bad;
       run.summary.status = FitStatus::collapsed;

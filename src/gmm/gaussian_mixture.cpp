@@ -3,7 +3,7 @@
 
 #include <phm/io.hpp>
 
-#include "kernel.hpp"
+#include "detail/kernel.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -145,7 +145,7 @@ void GaussianMixture::factor(const char* where) {
         ", e.g. collapsed or singleton samples); increase reg_covar, reduce n_components or scale the data");
 }
 
-Index GaussianMixture::detail_assign(CovarianceType type, Vector weights, Matrix means, std::vector<Matrix> covariances) {
+Index GaussianMixture::assign_factored(CovarianceType type, Vector weights, Matrix means, std::vector<Matrix> covariances) {
   type_ = type;
   weights_ = std::move(weights);
   means_ = std::move(means);

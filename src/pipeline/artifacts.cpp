@@ -1,26 +1,26 @@
 // Tables and model files of a report, from pipeline::Results (include/phm/pipeline/artifacts.hpp).
 #include <phm/pipeline/artifacts.hpp>
 
+#include "detail/stack_modes.hpp"
+
 #include <cmath>
 
 namespace phm::pipeline {
 
 namespace {
 
-/// The per-mode vectors `get(m)` one after another, with the mode name repeated on each row.
+/// The per-mode vectors `get(m)` one after another, with the mode name on each row if `names`.
 template <class Get>
 Vector concat_modes(const Results& r, std::vector<std::string>* names, Get get) {
-  Index n = 0;
-  for (const auto& m : r.modes) n += get(m).size();
-  Vector out(n);
-  Index at = 0;
-  for (const auto& m : r.modes) {
-    const auto& v = get(m);
-    out.segment(at, v.size()) = v;
-    if (names) names->insert(names->end(), static_cast<std::size_t>(v.size()), m.name);
-    at += v.size();
-  }
-  return out;
+  return detail::stack_modes(r.modes, false, get, names);
+}
+
+/// A numeric column `name` holding field(row) for every row of `rows`, in order.
+template <class Row, class Field>
+void add_field_column(io::Table& table, const std::string& name, const std::vector<Row>& rows, Field field) {
+  Vector v(static_cast<Index>(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) v[static_cast<Index>(i)] = field(rows[i]);
+  table.add_column(name, v);
 }
 
 }  // namespace
@@ -105,22 +105,15 @@ io::Table mode_table(const Results& r) {
 
 io::Table bic_table(const Results& r) {
   io::Table b;
+  const auto& rows = r.selection.candidates;
   std::vector<std::string> type;
-  const auto n = static_cast<Index>(r.selection.candidates.size());
-  Vector k(n), bic(n), aic(n), lb(n);
-  for (Index i = 0; i < n; ++i) {
-    const auto& c = r.selection.candidates[static_cast<std::size_t>(i)];
-    type.emplace_back(gmm::to_string(c.covariance_type));
-    k[i] = static_cast<double>(c.n_components);
-    bic[i] = c.ok ? c.bic : std::nan("");
-    aic[i] = c.ok ? c.aic : std::nan("");
-    lb[i] = c.ok ? c.lower_bound : std::nan("");
-  }
+  for (const auto& c : rows) type.emplace_back(gmm::to_string(c.covariance_type));
   b.add_column("covariance_type", type);
-  b.add_column("components", k);
-  b.add_column("bic", bic);
-  b.add_column("aic", aic);
-  b.add_column("mean_log_likelihood", lb);
+  using C = gmm::Candidate;
+  add_field_column(b, "components", rows, [](const C& c) { return static_cast<double>(c.n_components); });
+  add_field_column(b, "bic", rows, [](const C& c) { return c.ok ? c.bic : std::nan(""); });
+  add_field_column(b, "aic", rows, [](const C& c) { return c.ok ? c.aic : std::nan(""); });
+  add_field_column(b, "mean_log_likelihood", rows, [](const C& c) { return c.ok ? c.lower_bound : std::nan(""); });
   return b;
 }
 
@@ -153,19 +146,11 @@ io::Table predictions_table(const Results& r) {
 io::Table history_table(const Results& r) {
   io::Table h;
   if (!r.lstm_trained) return h;
-  const auto e = static_cast<Index>(r.history.size());
-  Vector ep(e), tr(e), va(e), gn(e);
-  for (Index i = 0; i < e; ++i) {
-    const auto& rep = r.history[static_cast<std::size_t>(i)];
-    ep[i] = static_cast<double>(rep.epoch);
-    tr[i] = rep.train_loss;
-    va[i] = rep.validation_loss;
-    gn[i] = rep.gradient_norm;
-  }
-  h.add_column("epoch", ep);
-  h.add_column("train_loss", tr);
-  h.add_column("validation_loss", va);
-  h.add_column("gradient_norm", gn);
+  using E = lstm::EpochReport;
+  add_field_column(h, "epoch", r.history, [](const E& e) { return static_cast<double>(e.epoch); });
+  add_field_column(h, "train_loss", r.history, [](const E& e) { return e.train_loss; });
+  add_field_column(h, "validation_loss", r.history, [](const E& e) { return e.validation_loss; });
+  add_field_column(h, "gradient_norm", r.history, [](const E& e) { return e.gradient_norm; });
   return h;
 }
 

@@ -3,6 +3,8 @@
 #include <phm/pipeline/run.hpp>
 #include <phm/prognostics.hpp>
 
+#include "detail/stack_modes.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <map>
@@ -75,33 +77,10 @@ Matrix vstack(const std::vector<Matrix>& parts, Index d) {
   return out;
 }
 
-Matrix stack(const std::vector<ModeResult>& modes, bool healthy_only, Index cols,
-             const std::function<const Matrix&(const ModeResult&)>& get) {
-  Index rows = 0;
-  for (const auto& m : modes)
-    if (!healthy_only || m.healthy) rows += get(m).rows();
-  Matrix out(rows, cols);
-  Index r = 0;
-  for (const auto& m : modes) {
-    if (healthy_only && !m.healthy) continue;
-    out.middleRows(r, get(m).rows()) = get(m);
-    r += get(m).rows();
-  }
-  return out;
-}
-
-Vector concat(const std::vector<ModeResult>& modes, bool healthy_only, const std::function<const Vector&(const ModeResult&)>& get) {
-  Index rows = 0;
-  for (const auto& m : modes)
-    if (!healthy_only || m.healthy) rows += get(m).size();
-  Vector out(rows);
-  Index r = 0;
-  for (const auto& m : modes) {
-    if (healthy_only && !m.healthy) continue;
-    out.segment(r, get(m).size()) = get(m);
-    r += get(m).size();
-  }
-  return out;
+/// Rows of the (healthy) modes' matrices or vectors, in mode order.
+template <class Get>
+auto stack(const std::vector<ModeResult>& modes, bool healthy_only, Get get) {
+  return detail::stack_modes(modes, healthy_only, get);
 }
 
 /// §4: features, standardization, PCA, the Mahalanobis baseline and its false-alarm rates.
@@ -111,7 +90,7 @@ void features_stage(const Config& config, double fs, Results& res) {
   for (auto& m : res.modes) m.features = features::extract(m.alpha, config.features.windows, set);
   res.feature_names = res.modes.front().features.names;
   const auto d = static_cast<Index>(res.feature_names.size());
-  const Matrix healthy = stack(res.modes, true, d, [](const ModeResult& m) -> const Matrix& { return m.features.values; });
+  const Matrix healthy = stack(res.modes, true, [](const ModeResult& m) -> const Matrix& { return m.features.values; });
   PHM_CHECK(healthy.rows() > 2 * d, "phm::pipeline::run", "the healthy modes give ", healthy.rows(),
             " windows, too few for ", d, " features (need more than ", 2 * d, ")");
   res.scaler = features::Standardizer::fit(healthy);
@@ -150,7 +129,7 @@ void features_stage(const Config& config, double fs, Results& res) {
     m.mahalanobis_exceedance =
         features::exceedance_rate(res.mahalanobis.squared_distance(z_modes[k]), res.mahalanobis_threshold);
   }
-  const Matrix healthy_scores = stack(res.modes, true, pcs, [](const ModeResult& m) -> const Matrix& { return m.pca_scores; });
+  const Matrix healthy_scores = stack(res.modes, true, [](const ModeResult& m) -> const Matrix& { return m.pca_scores; });
   res.pca_gaussian = features::MahalanobisModel::fit(healthy_scores);
 }
 
@@ -163,7 +142,7 @@ void score_indicator(const Config& config, Results& res, std::size_t i) {
     m.indicators[i].hi = fit.model->evaluate(m.features.values);
   }
   const auto hi_of = [i](const ModeResult& m) -> const Vector& { return m.indicators[i].hi; };
-  fit.reference = health::HealthReference::from_healthy(concat(res.modes, true, hi_of), config.health.k_sigma);
+  fit.reference = health::HealthReference::from_healthy(stack(res.modes, true, hi_of), config.health.k_sigma);
   std::vector<int> labels, order, healthy_modes;
   for (std::size_t k = 0; k < res.modes.size(); ++k) {
     auto& m = res.modes[k];
@@ -176,13 +155,13 @@ void score_indicator(const Config& config, Results& res, std::size_t i) {
     if (m.healthy) healthy_modes.push_back(static_cast<int>(k));
   }
   if (res.modes.size() >= 2 && healthy_modes.size() < res.modes.size())
-    fit.quality = health::quality_metrics(concat(res.modes, false, hi_of), labels, order, healthy_modes);
+    fit.quality = health::quality_metrics(stack(res.modes, false, hi_of), labels, order, healthy_modes);
 }
 
 /// §5: GMM-NLL (K by BIC) and Mahalanobis indicators, references (Eq. 6), Normalized-RUL (Eq. 5).
 void health_stage(const Config& config, Results& res) {
   const auto d = static_cast<Index>(res.feature_names.size());
-  const Matrix healthy = stack(res.modes, true, d, [](const ModeResult& m) -> const Matrix& { return m.features.values; });
+  const Matrix healthy = stack(res.modes, true, [](const ModeResult& m) -> const Matrix& { return m.features.values; });
   health::GmmNllOptions gopt;
   gopt.standardize = true;
   gopt.n_components = 0;

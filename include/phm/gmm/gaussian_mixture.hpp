@@ -36,6 +36,10 @@ struct Sample {
   std::vector<Index> labels;  ///< component of each row
 };
 
+namespace detail {
+struct MixtureAccess;  // src/gmm/detail/mixture_access.hpp
+}  // namespace detail
+
 /**
  * @brief Fitted (or user-given) parameters of a Gaussian mixture
  *        p(x) = Σ_k π_k N(x; μ_k, Σ_k)  (Eq. (2) of the paper).
@@ -114,19 +118,14 @@ class GaussianMixture {
   /// Same parameters to the last bit.
   friend bool operator==(const GaussianMixture& a, const GaussianMixture& b);
 
-  // Internal view used by the EM engine (src/gmm): factors of the covariances.
-  /// full/tied: U_k = L_k⁻ᵀ per stored covariance; diag/spherical: empty.
-  [[nodiscard]] const std::vector<Matrix>& detail_precision_factors() const noexcept { return prec_chol_; }
-  /// K x d inverse standard deviations (diag/spherical only).
-  [[nodiscard]] const Matrix& detail_inverse_sd() const noexcept { return inv_sd_; }
-  /// Per component: log π_k − ½ d ln 2π − ½ log|Σ_k|.
-  [[nodiscard]] const Vector& detail_log_constants() const noexcept { return log_const_; }
+ private:
+  // The EM engine and the scoring kernels (src/gmm/detail/) read the factors and set EM's
+  // parameters through detail::MixtureAccess; nothing else may.
+  friend struct detail::MixtureAccess;
   /// Set parameters already known to have the right shapes (EM's M-step) and factor them;
   /// returns the first component whose covariance is not positive definite, or −1.
   /// On failure the object must not be used for scoring.
-  Index detail_assign(CovarianceType type, Vector weights, Matrix means, std::vector<Matrix> covariances);
-
- private:
+  Index assign_factored(CovarianceType type, Vector weights, Matrix means, std::vector<Matrix> covariances);
   Index try_factor();              // prec_chol_/inv_sd_/log_const_ from covariances_; bad component or −1
   void factor(const char* where);  // the same, throwing on failure
 
@@ -134,9 +133,9 @@ class GaussianMixture {
   Vector weights_;
   Matrix means_;
   std::vector<Matrix> covariances_;
-  std::vector<Matrix> prec_chol_;
-  Matrix inv_sd_;
-  Vector log_const_;
+  std::vector<Matrix> prec_chol_;  // full/tied: U_k = L_k⁻ᵀ per stored covariance; diag/spherical: empty
+  Matrix inv_sd_;      // K x d inverse standard deviations (diag/spherical only)
+  Vector log_const_;   // per component: log π_k − ½ d ln 2π − ½ log|Σ_k|
 };
 
 }  // namespace phm::gmm

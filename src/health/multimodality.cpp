@@ -1,12 +1,12 @@
-// phm::features multi-modality of the healthy set: BIC-chosen mixture and component separation.
-#include <phm/features/multimodality.hpp>
+// phm::health multi-modality of the healthy set: BIC-chosen mixture and component separation.
+#include <phm/health/multimodality.hpp>
 
 #include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <limits>
 
-namespace phm::features {
+namespace phm::health {
 
 HealthyClusters healthy_clusters(const Eigen::Ref<const Matrix>& healthy, const gmm::SelectOptions& options) {
   gmm::SelectionResult sel = gmm::select(healthy, options);
@@ -32,10 +32,10 @@ HealthyClusters healthy_clusters(const Eigen::Ref<const Matrix>& healthy, const 
   return c;
 }
 
-Vector component_centre_d2(const MahalanobisModel& model, const gmm::GaussianMixture& mixture) {
-  PHM_CHECK(mixture.n_features() == model.dimension(), "phm::features::component_centre_d2", "the mixture has ",
+Vector component_centre_d2(const features::MahalanobisModel& model, const gmm::GaussianMixture& mixture) {
+  PHM_CHECK(mixture.n_features() == model.dimension(), "phm::health::component_centre_d2", "the mixture has ",
             mixture.n_features(), " features but the model has dimension ", model.dimension());
   return model.squared_distance(mixture.means());
 }
 
-}  // namespace phm::features
+}  // namespace phm::health

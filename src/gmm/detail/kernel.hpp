@@ -4,6 +4,8 @@
 
 #include <phm/gmm/gaussian_mixture.hpp>
 
+#include "mixture_access.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -158,16 +160,16 @@ inline void block_log_prob(const GaussianMixture& m, const double* X, Index ldx,
   const Index d = m.n_features(), K = m.n_components();
   const Matrix& means = m.means();
   const auto type = m.covariance_type();
-  const Vector& c = m.detail_log_constants();
+  const Vector& c = MixtureAccess::log_constants(m);
   for (Index k = 0; k < K; ++k) {
     double* D = s.D.data() + (keep_centred ? k * B * d : 0);
     centre_block(X, ldx, start, B, d, means.data() + k, means.outerStride(), D);
     double* q = out + k * B;
     if (type == CovarianceType::full || type == CovarianceType::tied) {
-      const Matrix& U = m.detail_precision_factors()[type == CovarianceType::tied ? 0 : static_cast<std::size_t>(k)];
+      const Matrix& U = MixtureAccess::precision_factors(m)[type == CovarianceType::tied ? 0 : static_cast<std::size_t>(k)];
       quad_full(D, B, d, U, s.t.data(), q);
     } else {
-      const Matrix& p = m.detail_inverse_sd();
+      const Matrix& p = MixtureAccess::inverse_sd(m);
       quad_diag(D, B, d, p.data() + k, p.outerStride(), q);
     }
     if (!mahalanobis) {

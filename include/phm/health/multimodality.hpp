@@ -1,9 +1,10 @@
-// phm::features — how many clusters the healthy set has and how far apart they are:
+// phm::health — how many clusters the healthy set has and how far apart they are:
 // the BIC choice of phm::gmm (reference scenario: full covariance, K = 1…8, 5 restarts, reg 1e-6, seed 42)
 // and the separation of the chosen components (paper §4: healthy data under trapezoidal
-// operation are multi-modal).
-#ifndef PHM_FEATURES_MULTIMODALITY_HPP
-#define PHM_FEATURES_MULTIMODALITY_HPP
+// operation are multi-modal). It lives in phm::health, not phm::features, because it fits
+// mixtures: the §4 diagnostic needs the §5 model, and §4 must not import §5.
+#ifndef PHM_HEALTH_MULTIMODALITY_HPP
+#define PHM_HEALTH_MULTIMODALITY_HPP
 
 #include <phm/core.hpp>
 #include <phm/features/mahalanobis.hpp>
@@ -11,7 +12,7 @@
 
 #include <vector>
 
-namespace phm::features {
+namespace phm::health {
 
 /// The clusters of a healthy set as BIC sees them.
 struct HealthyClusters {
@@ -42,8 +43,8 @@ struct HealthyClusters {
  * model.threshold() mean a whole healthy cluster sits outside the single-Gaussian threshold.
  * @throws phm::invalid_argument on a dimension mismatch.
  */
-[[nodiscard]] Vector component_centre_d2(const MahalanobisModel& model, const gmm::GaussianMixture& mixture);
+[[nodiscard]] Vector component_centre_d2(const features::MahalanobisModel& model, const gmm::GaussianMixture& mixture);
 
-}  // namespace phm::features
+}  // namespace phm::health
 
-#endif  // PHM_FEATURES_MULTIMODALITY_HPP
+#endif  // PHM_HEALTH_MULTIMODALITY_HPP

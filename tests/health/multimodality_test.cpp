@@ -1,4 +1,5 @@
 #include <phm/features.hpp>
+#include <phm/health.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -8,6 +9,9 @@ using phm::Index;
 using phm::Matrix;
 using phm::Vector;
 using namespace phm::features;
+using phm::health::component_centre_d2;
+using phm::health::healthy_clusters;
+using phm::health::HealthyClusters;
 
 namespace {
 
@@ -23,7 +27,7 @@ Matrix cluster(Index n, double cx, double cy, std::uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("healthy_clusters: BIC finds three separated clusters and their separations", "[features][property]") {
+TEST_CASE("healthy_clusters: BIC finds three separated clusters and their separations", "[health][property]") {
   Matrix x(900, 2);
   x << cluster(300, -6.0, 0.0, 1), cluster(300, 6.0, 0.0, 2), cluster(300, 0.0, 8.0, 3);
   phm::gmm::SelectOptions o;
@@ -44,7 +48,7 @@ TEST_CASE("healthy_clusters: BIC finds three separated clusters and their separa
   CHECK(centres.maxCoeff() < md.threshold(0.95));
 }
 
-TEST_CASE("healthy_clusters: one Gaussian stays one component", "[features][property]") {
+TEST_CASE("healthy_clusters: one Gaussian stays one component", "[health][property]") {
   const Matrix x = cluster(500, 1.0, 2.0, 9);
   phm::gmm::SelectOptions o;
   o.k_max = 4;
