@@ -148,6 +148,8 @@ double Dog::fourier_factor() const { return 2.0 * std::numbers::pi / std::sqrt(m
 double Dog::coi_factor() const { return std::numbers::sqrt2; }
 WaveletBand Dog::band(double tolerance) const { return band_of(*this, tolerance); }
 
+Wavelet::Wavelet() : Wavelet(Morlet()) {}
+
 // ---- parsing ------------------------------------------------------------------------------
 
 Wavelet Wavelet::parse(std::string_view text) {

@@ -160,7 +160,6 @@ void score_indicator(const Config& config, Results& res, std::size_t i) {
 
 /// §5: GMM-NLL (K by BIC) and Mahalanobis indicators, references (Eq. 6), Normalized-RUL (Eq. 5).
 void health_stage(const Config& config, Results& res) {
-  const auto d = static_cast<Index>(res.feature_names.size());
   const Matrix healthy = stack(res.modes, true, [](const ModeResult& m) -> const Matrix& { return m.features.values; });
   health::GmmNllOptions gopt;
   gopt.standardize = true;

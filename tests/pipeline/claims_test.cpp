@@ -1,4 +1,9 @@
 // pipeline::check_claims on hand-made Results: each claim's verdict at and around its threshold.
+// GCC 12 at -O3 reports the shared_ptr inside a default Results (CwtOptions::wavelet) as maybe
+// uninitialised when REQUIRE_THROWS destroys it; a false positive (the pointer is always set).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <phm/pipeline.hpp>
 
 #include <catch2/catch.hpp>

@@ -206,7 +206,9 @@ class Wavelet {
   /// @throws phm::invalid_argument on an unknown name or bad parameters.
   [[nodiscard]] static Wavelet parse(std::string_view text);
 
-  Wavelet() : Wavelet(Morlet()) {}
+  /// The reference scenario's analytic Morlet, ω0 = 6 (defined in the library: GCC 12 flags the
+  /// inlined shared_ptr of a value-initialised aggregate holding a Wavelet as maybe-uninitialised).
+  Wavelet();
   /// Any mother wavelet (implicit, so `options.wavelet = MyWavelet{...}` works).
   template <class W>
     requires(!std::same_as<std::remove_cvref_t<W>, Wavelet> && MotherWavelet<W>)

@@ -28,7 +28,7 @@ struct AnyWavelet final : AnyWaveletBase {
 
 template <class W>
   requires(!std::same_as<std::remove_cvref_t<W>, Wavelet> && MotherWavelet<W>)
-Wavelet::Wavelet(W wavelet) {
+Wavelet::Wavelet(W wavelet) : self_(std::make_shared<const detail::AnyWavelet<W>>(wavelet)) {
   // The built-ins keep their family and parameters, so parse(name()) and the enum still describe them.
   if constexpr (std::same_as<W, Morlet>) {
     family_ = WaveletFamily::morlet;
@@ -44,7 +44,6 @@ Wavelet::Wavelet(W wavelet) {
     family_ = WaveletFamily::dog;
     p1_ = wavelet.order();
   }
-  self_ = std::make_shared<const detail::AnyWavelet<W>>(std::move(wavelet));
 }
 
 }  // namespace phm::cwt
