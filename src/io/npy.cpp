@@ -304,11 +304,12 @@ std::string python_string(std::string_view s) {
   return out + "'";
 }
 
-// Magic, version, length and the dict padded so that the data starts at a multiple of 64.
-std::string npy_preamble(const std::string& dict, bool utf8) {
+// Magic, version, length and the dict padded so that the data starts at a multiple of 64
+// (or at `total` bytes when the caller reserves room to rewrite the header in place).
+std::string npy_preamble(const std::string& dict, bool utf8, std::size_t total = 0) {
   std::string header = dict;
   const std::size_t fixed = utf8 ? 12 : 10;
-  const std::size_t total = (fixed + header.size() + 1 + 63) / 64 * 64;
+  if (total == 0) total = (fixed + header.size() + 1 + 63) / 64 * 64;
   header.append(total - fixed - header.size() - 1, ' ');
   header.push_back('\n');
   std::string out(magic);
@@ -554,20 +555,7 @@ std::string format_npy_f8_header(const std::vector<std::string>& names, std::siz
   // Room for a 20-digit row count, so that the header written first can be rewritten in place.
   const std::size_t total = total_size ? total_size : (fixed + dict.size() + 21 + 1 + 63) / 64 * 64;
   PHM_CHECK(total >= fixed + dict.size() + 1, "phm::io::format_npy_f8_header", "header does not fit in ", total, " bytes");
-  std::string header = dict;
-  header.append(total - fixed - dict.size() - 1, ' ');
-  header.push_back('\n');
-  std::string out(magic);
-  out.push_back(static_cast<char>(utf8 ? 3 : 1));
-  out.push_back(0);
-  const std::size_t n = header.size();
-  out.push_back(static_cast<char>(n & 0xFF));
-  out.push_back(static_cast<char>((n >> 8) & 0xFF));
-  if (utf8) {
-    out.push_back(static_cast<char>((n >> 16) & 0xFF));
-    out.push_back(static_cast<char>((n >> 24) & 0xFF));
-  }
-  return out + header;
+  return npy_preamble(dict, utf8, total);
 }
 
 void write_npy(const std::filesystem::path& path, const Table& table) { write_file_atomic(path, format_npy(table)); }
