@@ -535,7 +535,8 @@ std::string format_npy(const Table& table) {
         std::memcpy(p, &numbers[j][static_cast<Index>(i)], 8);
       } else {
         const auto& cps = text[j][i];
-        std::memcpy(p, cps.data(), cps.size() * 4);
+        // An empty cell has no code-point storage (data() may be null): nothing to copy.
+        if (!cps.empty()) std::memcpy(p, cps.data(), cps.size() * 4);
       }
       p += width[j];
     }
@@ -581,8 +582,10 @@ Table table_from_npy(const NpyArray& a, const std::string& name, std::string_vie
   const auto rows = static_cast<Index>(a.shape[0]), cols = static_cast<Index>(a.shape[1]);
   const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> m(a.values.data(), rows,
                                                                                                    cols);
+  // A (0, N) array has no storage (data() may be null); Eigen may not offset a null pointer per column.
   for (Index j = 0; j < cols; ++j)
-    t.add_column(name.empty() ? std::to_string(j + 1) : name + ":" + std::to_string(j + 1), m.col(j));
+    t.add_column(name.empty() ? std::to_string(j + 1) : name + ":" + std::to_string(j + 1),
+                 rows == 0 ? Vector() : Vector(m.col(j)));
   return t;
 }
 

@@ -166,6 +166,25 @@ TEST_CASE("sample rate: explicit, uniform time column, gaps refused with the row
   REQUIRE_THROWS_WITH(io::sample_rate(none, -1.0, "t", "w"), Catch::Contains("--fs must be a positive"));
 }
 
+TEST_CASE("npy: an empty text cell round trips (fuzz finding: memcpy from an empty code-point buffer)", "[io][npy]") {
+  // Found by fuzz_npy: an empty string's code points have no storage, and copying zero bytes from a
+  // null pointer is undefined behaviour (UBSan stops the sanitizer build here without the fix).
+  io::Table t;
+  phm::Vector v(2);
+  v << 1.0, 2.0;
+  t.add_column("rms", v);
+  t.add_column("label", std::vector<std::string>{"", "x"});
+  const io::Table back = io::table_from_npy(io::parse_npy(io::format_npy(t)), "", "mem");
+  CHECK(back.text("label") == t.text("label"));
+  CHECK(back.column("rms") == v);
+}
+
+TEST_CASE("npy: a (0, 3) array reads as three empty columns (fuzz finding: column offsets on no storage)", "[io][npy]") {
+  const io::Table back = io::table_from_npy(io::parse_npy(io::format_npy(phm::Matrix(0, 3))), "", "mem");
+  CHECK(back.column("1").size() == 0);
+  CHECK(back.column("3").size() == 0);
+}
+
 TEST_CASE("read_table: headerless and ';' text through the delimited reader; formats by name", "[io][formats]") {
   const fs::path dir = fs::temp_directory_path() / "phm_formats_test";
   fs::create_directories(dir);
