@@ -343,7 +343,7 @@ void fill_plain(NpyArray& a, const Header& h, const unsigned char* data, std::si
   const NpyField& f = h.fields.front();
   a.values.resize(count);
   if (f.kind == 'f' && f.size == 8 && !f.big_endian && std::endian::native == std::endian::little) {
-    std::memcpy(a.values.data(), data, count * 8);
+    if (count != 0) std::memcpy(a.values.data(), data, count * 8);  // an empty vector may have a null data()
   } else {
     for (std::size_t k = 0; k < count; ++k) a.values[k] = item_value(f, data + k * f.size);
   }
