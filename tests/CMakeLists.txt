@@ -25,6 +25,11 @@ foreach(module IN LISTS phm_test_dirs)
                        DISCOVERY_MODE PRE_TEST)
 endforeach()
 
+# Tolerances as written: no Approx().margin() that silently keeps Catch2's relative epsilon.
+add_test(NAME "support: no Approx().margin() without .epsilon(0) in tests/"
+  COMMAND "${CMAKE_COMMAND}" -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P "${CMAKE_CURRENT_SOURCE_DIR}/support/check_tolerances.cmake")
+set_tests_properties("support: no Approx().margin() without .epsilon(0) in tests/" PROPERTIES LABELS support)
+
 # The installed package, consumed by a tiny project through find_package(phm).
 if(PHM_INSTALL AND NOT PHM_SANITIZE)
   add_test(NAME "package: consumer builds against the installed tree"

@@ -7,6 +7,10 @@
 #include <cmath>
 #include <limits>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 namespace {
 
 phm::Vector vec(std::initializer_list<double> v) {
@@ -40,8 +44,8 @@ TEST_CASE("spearman: Pearson of the mid-ranks", "[core][statistics]") {
   // Ranks of y = {4, 1.5, 5, 1.5, 6, 8, 3, 7} against 1..8: Sxy = 21, Sxx = 42, Syy = 41.5.
   const double expected = 21.0 / std::sqrt(42.0 * 41.5);
   REQUIRE(std::abs(phm::spearman_with_order(vec({3, 1, 4, 1, 5, 9, 2, 6})) - expected) <= 1e-15);
-  REQUIRE(phm::spearman_with_order(vec({1, 5, 7, 100})) == Approx(1.0).epsilon(0).margin(1e-15));
-  REQUIRE(phm::spearman_with_order(vec({4, 3, 2, 1})) == Approx(-1.0).epsilon(0).margin(1e-15));
+  REQUIRE_THAT(phm::spearman_with_order(vec({1, 5, 7, 100})), IsClose(1.0, {.abs = 1e-15, .rel = 0}));
+  REQUIRE_THAT(phm::spearman_with_order(vec({4, 3, 2, 1})), IsClose(-1.0, {.abs = 1e-15, .rel = 0}));
   REQUIRE(phm::spearman(vec({1, 2, 3}), vec({2, 2, 2})) == 0.0);  // constant side: no trend
   REQUIRE_THROWS_AS(phm::spearman(vec({1, 2}), vec({1})), phm::invalid_argument);
   REQUIRE_THROWS_AS(phm::spearman_with_order(vec({1})), phm::invalid_argument);

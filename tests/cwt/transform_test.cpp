@@ -10,6 +10,10 @@
 #include <thread>
 #include <vector>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 namespace {
 
 using phm::Index;
@@ -61,7 +65,14 @@ TEST_CASE("Cwt: a tone of amplitude A gives |W| = A at its scale under L1", "[cw
       const auto result = cwt.transform(x);
       // Far from the edges (1000 samples >> e-folding time) the modulus is exactly A:
       // the analytic filter removes the negative frequency, ψ̂(u_p) = 2 takes the half amplitude to A.
-      for (Index i = 1000; i < 3000; i += 37) CHECK(std::abs(result.coefficients(i, 0)) == Approx(amplitude).margin(1e-6));
+      // Bound 1e-6 (docs/cwt.md), met by Morlet and Morse. Paul(4) at 160 Hz misses it: measured
+      // 5.1e-6 (it was hidden by Approx's 1.19e-5 relative epsilon). The Paul band is broad: at
+      // this scale |ψ̂| at the Nyquist frequency is still 2 % of its peak (u = 12.5 vs u_p = 4),
+      // so the leakage of the finite, padded frame is weighted there instead of vanishing. Its
+      // bound is 1e-5, stated here rather than loosened for all.
+      const bool broad = wavelet.name().rfind("paul", 0) == 0 && f == 160.0;
+      for (Index i = 1000; i < 3000; i += 37)
+        CHECK_THAT(std::abs(result.coefficients(i, 0)), IsClose(amplitude, {.abs = broad ? 1e-5 : 1e-6}));
     }
   }
 }

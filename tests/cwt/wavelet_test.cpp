@@ -7,6 +7,10 @@
 #include <numbers>
 #include <vector>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 namespace {
 
 using phm::cwt::Normalization;
@@ -79,14 +83,14 @@ TEST_CASE("Wavelet: Fourier factor is the ridge of the L2 scalogram, 2*pi/argmax
     CHECK(w.fourier_factor() == Approx(2.0 * std::numbers::pi / u).epsilon(1e-6));
   }
   // TC98 Table 1 (three decimals printed there).
-  CHECK(Wavelet::morlet(6.0).fourier_factor() == Approx(1.033).margin(5e-4));
-  CHECK(Wavelet::paul(4).fourier_factor() == Approx(1.398).margin(2e-3));  // 4π/9 = 1.3963
-  CHECK(Wavelet::dog(2).fourier_factor() == Approx(3.974).margin(5e-4));
+  CHECK_THAT(Wavelet::morlet(6.0).fourier_factor(), IsClose(1.033, {.abs = 5e-4}));
+  CHECK_THAT(Wavelet::paul(4).fourier_factor(), IsClose(1.398, {.abs = 2e-3}));  // 4π/9 = 1.3963
+  CHECK_THAT(Wavelet::dog(2).fourier_factor(), IsClose(3.974, {.abs = 5e-4}));
 }
 
 TEST_CASE("Wavelet: Morse peak (beta/gamma)^(1/gamma), MATLAB default 1.882 rad", "[cwt][unit]") {
   CHECK(Wavelet::morse().peak_frequency() == Approx(std::cbrt(20.0 / 3.0)).epsilon(1e-15));
-  CHECK(Wavelet::morse().peak_frequency() == Approx(1.882).margin(5e-4));
+  CHECK_THAT(Wavelet::morse().peak_frequency(), IsClose(1.882, {.abs = 5e-4}));
   // A Morse with gamma = 2 is a (one-sided) Gaussian-like family: COI reduces as documented.
   CHECK(Wavelet::morse(3.0, 20.0).coi_factor() == Approx(std::sqrt(2.0 * 60.0) / std::cbrt(20.0 / 3.0)).epsilon(1e-15));
 }

@@ -7,6 +7,10 @@
 #include <numbers>
 #include <vector>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using namespace phm::dynamics;
 
 namespace {
@@ -52,8 +56,8 @@ TEST_CASE("simulate: a constant torque above breakaway accelerates at (tau - tau
   REQUIRE(tr.t.size() == 200);
   for (phm::Index k = 0; k < tr.t.size(); ++k) {
     // Polynomial solution: dopri5 is exact for it up to rounding (1e-12 relative).
-    CHECK(tr.omega[k] == Approx(a * tr.t[k]).margin(1e-12));
-    CHECK(tr.phi[k] == Approx(0.5 * a * tr.t[k] * tr.t[k]).margin(1e-12));
+    CHECK_THAT(tr.omega[k], IsClose(a * tr.t[k], {.abs = 1e-12}));
+    CHECK_THAT(tr.phi[k], IsClose(0.5 * a * tr.t[k] * tr.t[k], {.abs = 1e-12}));
     CHECK(tr.alpha[k] == Approx(a).epsilon(1e-14));
   }
   CHECK(tr.friction_mode.maxCoeff() == -1.0);
@@ -76,12 +80,12 @@ TEST_CASE("simulate: sine-driven inertia with Coulomb friction (MSL TestFriction
   CHECK(tr.events[0].from == FrictionMode::stuck);
   CHECK(tr.events[0].to == FrictionMode::forward);
   // Event location: TOMS 748 bracket 1e-13 s on a 1e-12-accurate dense output.
-  CHECK(tr.events[0].time == Approx(t0).margin(1e-12));
+  CHECK_THAT(tr.events[0].time, IsClose(t0, {.abs = 1e-12}));
   // Direct reversal (no sticking: the holding torque exceeds 1 at w = 0), at the analytic root
   // t1 of (10/2π)(cos 2πt0 − cos 2πt1) = t1 − t0 (root by bisection: 0.830284774489).
   CHECK(tr.events[1].from == FrictionMode::forward);
   CHECK(tr.events[1].to == FrictionMode::backward);
-  CHECK(tr.events[1].time == Approx(0.830284774489).margin(1e-11));
+  CHECK_THAT(tr.events[1].time, IsClose(0.830284774489, {.abs = 1e-11}));
   const double t1 = tr.events[1].time;
   auto w_forward = [&](double t) { return 10 / (2 * pi) * (std::cos(2 * pi * t0) - std::cos(2 * pi * t)) - (t - t0); };
   auto phi_forward = [&](double t) {
@@ -107,8 +111,8 @@ TEST_CASE("simulate: sine-driven inertia with Coulomb friction (MSL TestFriction
     max_err = std::max({max_err, std::abs(tr.omega[k] - w), std::abs(tr.phi[k] - phi)});
   }
   CHECK(max_err < 1e-10);  // rtol 1e-12 over ~1000 steps
-  CHECK(tr.phi[1100] == Approx(1.078281469695).margin(1e-11));   // analytic value
-  CHECK(tr.omega[1100] == Approx(-0.248646256466).margin(1e-11));
+  CHECK_THAT(tr.phi[1100], IsClose(1.078281469695, {.abs = 1e-11}));   // analytic value
+  CHECK_THAT(tr.omega[1100], IsClose(-0.248646256466, {.abs = 1e-11}));
 }
 
 TEST_CASE("simulate: with the motor held by the bearing the load rings at sqrt(c/JL)", "[dynamics][unit]") {
@@ -169,7 +173,7 @@ TEST_CASE("simulate: a torque step at a known kink breaks the bearing loose exac
   for (phm::Index k = 0; k < tr.t.size(); ++k) {
     const double t = tr.t[k];
     const double w = t < 0.5 ? 0.0 : 0.3 * (t - 0.5);  // (0.8 − 0.5)/J, J = 1
-    CHECK(tr.omega[k] == Approx(w).margin(1e-12));
+    CHECK_THAT(tr.omega[k], IsClose(w, {.abs = 1e-12}));
   }
 }
 
@@ -179,5 +183,5 @@ TEST_CASE("simulate: nperiod and start time of the trapezoid are honoured by the
   for (double t = -1; (t = tr.next_kink(t)) < 10;) kinks.push_back(t);
   const std::vector<double> expected = {0.5, 0.6, 0.8, 0.9, 1.5, 1.6, 1.8, 1.9, 2.5};
   REQUIRE(kinks.size() == expected.size());
-  for (std::size_t i = 0; i < kinks.size(); ++i) CHECK(kinks[i] == Approx(expected[i]).margin(1e-15));
+  for (std::size_t i = 0; i < kinks.size(); ++i) CHECK_THAT(kinks[i], IsClose(expected[i], {.abs = 1e-15}));
 }

@@ -6,6 +6,10 @@
 
 #include <cmath>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using namespace phm::dynamics;
 
 namespace {
@@ -103,7 +107,7 @@ TEST_CASE("simulate: mode M9 agrees with an independent SciPy DOP853 solution", 
   double ea = 0, ew = 0, ep = 0, em = 0;
   for (phm::Index i = 0; i < t.size(); ++i) {
     const phm::Index k = 10 * i;
-    REQUIRE(tr.t[k] == Approx(t[i]).margin(1e-15));
+    REQUIRE_THAT(tr.t[k], IsClose(t[i], {.abs = 1e-15}));
     ea = std::max(ea, std::abs(tr.alpha[k] - alpha[i]));
     ew = std::max(ew, std::abs(tr.omega[k] - omega[i]));
     ep = std::max(ep, std::abs(tr.phi[k] - phi[i]));
@@ -118,7 +122,7 @@ TEST_CASE("simulate: mode M9 agrees with an independent SciPy DOP853 solution", 
   const phm::Vector et = ev.column("time");
   const phm::Vector to = ev.column("to");
   for (std::size_t i = 0; i < tr.events.size(); ++i) {
-    CHECK(tr.events[i].time == Approx(et[static_cast<phm::Index>(i)]).margin(1e-8));
+    CHECK_THAT(tr.events[i].time, IsClose(et[static_cast<phm::Index>(i)], {.abs = 1e-8}));
     CHECK(static_cast<int>(tr.events[i].to) == static_cast<int>(to[static_cast<phm::Index>(i)]));
   }
 }

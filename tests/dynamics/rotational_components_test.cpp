@@ -6,6 +6,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using namespace phm::dynamics;
 namespace rot = phm::dynamics::rotational;
 
@@ -53,7 +57,7 @@ TEST_CASE("rotational: sine-driven inertia with Coulomb bearing friction (MSL Te
   REQUIRE(r.status == Status::ok);
   REQUIRE(r.events.size() >= 2);
   const double t0 = std::asin(0.1) / (2 * std::numbers::pi);
-  CHECK(r.events[0].time == Approx(t0).epsilon(0).margin(1e-12));
+  CHECK_THAT(r.events[0].time, IsClose(t0, {.abs = 1e-12, .rel = 0}));
   CHECK(r.events[0].to == FrictionMode::forward);
   // Forward sliding: ω = 10(cos 2πt0 − cos 2πt)/2π − (t − t0) until ω = 0.
   const phm::Vector w = r.column("j.w");
@@ -123,7 +127,7 @@ TEST_CASE("rotational: clutch engagement time of a constant-torque clutch", "[dy
   const rot::Result r = rot::simulate(m, tight(5.0, 100));
   const double torque = 4, t_lock = 10 / (torque * (0.5 + 1.0 / 3));
   REQUIRE(r.events.size() == 1);
-  CHECK(r.events[0].time == Approx(t_lock).epsilon(0).margin(1e-10));
+  CHECK_THAT(r.events[0].time, IsClose(t_lock, {.abs = 1e-10, .rel = 0}));
   CHECK(r.events[0].to == FrictionMode::stuck);
   CHECK(std::abs(r.column("j2.w")[r.t.size() - 1] - 20.0 / 5) <= 1e-10);
 }

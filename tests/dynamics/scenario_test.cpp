@@ -6,6 +6,10 @@
 
 #include <cmath>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using namespace phm::dynamics;
 
 namespace {
@@ -43,7 +47,7 @@ TEST_CASE("run_scenario: transient dropped, seeded noise of the configured sigma
   CHECK(calls == 1);
   REQUIRE(r[0].t.size() == 19000);  // 20 s at 1 kHz minus the first second
   CHECK(r[0].t[0] == 1.0);
-  CHECK(r[0].t[18999] == Approx(19.999).margin(1e-12));
+  CHECK_THAT(r[0].t[18999], IsClose(19.999, {.abs = 1e-12}));
   const phm::Vector noise = r[0].alpha - r[0].alpha_clean;
   const double mean = noise.mean();
   const double sd = std::sqrt((noise.array() - mean).square().mean());

@@ -7,6 +7,10 @@
 #include <limits>
 #include <type_traits>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using namespace phm::dynamics;
 
 TEST_CASE("Trapezoid: paper drive has its exact values at and between the corners", "[dynamics][unit]") {
@@ -14,17 +18,17 @@ TEST_CASE("Trapezoid: paper drive has its exact values at and between the corner
   // Exact arithmetic cases (powers of two and exactly representable sums) are compared
   // exactly; the others to 1e-15 (one rounding in τ = t − count·period).
   CHECK(tr(0.0) == -0.125);                          // paper §3.2: at t = 0 the torque is −0.125 N·m
-  CHECK(tr(0.025) == Approx(0.0).margin(1e-15));     // mid-ramp zero crossing
-  CHECK(tr(0.05) == Approx(0.125).margin(1e-15));    // top reached at the end of the rise
+  CHECK_THAT(tr(0.025), IsClose(0.0, {.abs = 1e-15}));     // mid-ramp zero crossing
+  CHECK_THAT(tr(0.05), IsClose(0.125, {.abs = 1e-15}));    // top reached at the end of the rise
   CHECK(tr(0.1) == 0.125);
-  CHECK(tr(0.2) == Approx(0.125).margin(1e-15));     // start of the fall
-  CHECK(tr(0.225) == Approx(0.0).margin(1e-15));
-  CHECK(tr(0.25) == Approx(-0.125).margin(1e-15));
+  CHECK_THAT(tr(0.2), IsClose(0.125, {.abs = 1e-15}));     // start of the fall
+  CHECK_THAT(tr(0.225), IsClose(0.0, {.abs = 1e-15}));
+  CHECK_THAT(tr(0.25), IsClose(-0.125, {.abs = 1e-15}));
   CHECK(tr(0.3) == -0.125);
-  CHECK(tr(0.4) == Approx(-0.125).margin(1e-15));    // next period
-  CHECK(tr(0.0125) == Approx(-0.0625).margin(1e-15));  // linear inside the ramp
-  CHECK(tr(0.4 + 0.0125) == Approx(-0.0625).margin(1e-14));
-  CHECK(tr(7.6 + 0.2125) == Approx(0.0625).margin(1e-13));  // falling ramp, 19th period
+  CHECK_THAT(tr(0.4), IsClose(-0.125, {.abs = 1e-15}));    // next period
+  CHECK_THAT(tr(0.0125), IsClose(-0.0625, {.abs = 1e-15}));  // linear inside the ramp
+  CHECK_THAT(tr(0.4 + 0.0125), IsClose(-0.0625, {.abs = 1e-14}));
+  CHECK_THAT(tr(7.6 + 0.2125), IsClose(0.0625, {.abs = 1e-13}));  // falling ramp, 19th period
 }
 
 TEST_CASE("Trapezoid: MSL start time, nperiod and offset semantics", "[dynamics][unit]") {
@@ -45,7 +49,7 @@ TEST_CASE("Trapezoid: next_kink enumerates every corner once", "[dynamics][unit]
   const double expected[] = {0.05, 0.2, 0.25, 0.4, 0.45, 0.6, 0.65, 0.8};
   for (const double e : expected) {
     t = tr.next_kink(t);
-    CHECK(t == Approx(e).margin(1e-15));
+    CHECK_THAT(t, IsClose(e, {.abs = 1e-15}));
     ++count;
   }
   // 4 corners per 0.4 s period: 199 kinks in (0, 19.999]
@@ -66,7 +70,7 @@ TEST_CASE("ExpSine: zero before its start time, growing with negative damping", 
   d.disturbance.kind = DisturbanceKind::exp_growth;
   for (double tt : {3.01, 5.37, 9.99, 19.5})
     // phase arguments differ by 2π·f_d·t0 = 60π: rounding of ~1e-13 rad on an amplitude <= 0.03
-    CHECK(d.disturbance_torque(tt, {}) == Approx(s(tt)).margin(1e-13));
+    CHECK_THAT(d.disturbance_torque(tt, {}), IsClose(s(tt), {.abs = 1e-13}));
   CHECK(d.disturbance_torque(2.5, {}) == 0.0);
   CHECK(d.disturbance.amplitude_at(7.305) == Approx(0.004).epsilon(1e-3));  // A = 0.004 near 7.31 s
 }
@@ -102,6 +106,6 @@ TEMPLATE_TEST_CASE("Trapezoid: the templated source agrees in float and double",
   for (int i = 0; i < 400; ++i) {
     const double t = 0.001 * i + 0.0005;
     // float: one rounding of t and of τ = t − count·period, amplified by the slope 5 N·m/s
-    CHECK(static_cast<double>(tr(static_cast<TestType>(t))) == Approx(ref(t)).margin(std::is_same_v<TestType, float> ? 1e-5 : 1e-15));
+    CHECK_THAT(static_cast<double>(tr(static_cast<TestType>(t))), IsClose(ref(t), {.abs = std::is_same_v<TestType, float> ? 1e-5 : 1e-15}));
   }
 }

@@ -6,6 +6,10 @@
 
 #include <cmath>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using namespace phm::features;
 
 TEST_CASE("chi_square_quantile: matches scipy.stats.chi2.ppf", "[features][reference]") {
@@ -26,13 +30,13 @@ TEST_CASE("chi_square_cdf and incomplete gamma: match scipy", "[features][refere
   for (const auto& r : ref.at("cdf")) {
     const double expected = r[2];
     // Absolute 1e-14 near 0 or 1, relative 1e-13 otherwise.
-    CHECK(chi_square_cdf(r[1], r[0]) == Approx(expected).epsilon(1e-13).margin(1e-14));
+    CHECK_THAT(chi_square_cdf(r[1], r[0]), IsClose(expected, {.abs = 1e-14, .rel = 1e-13}));
   }
   for (const auto& r : ref.at("gammainc")) {
     const double a = r[0], x = r[1], p = r[2], q = r[3];
-    CHECK(regularized_gamma_p(a, x) == Approx(p).epsilon(1e-13).margin(1e-15));
+    CHECK_THAT(regularized_gamma_p(a, x), IsClose(p, {.abs = 1e-15, .rel = 1e-13}));
     // Q keeps relative accuracy in the far upper tail (values down to ~1e-30).
-    CHECK(regularized_gamma_q(a, x) == Approx(q).epsilon(1e-12).margin(1e-300));
+    CHECK_THAT(regularized_gamma_q(a, x), IsClose(q, {.abs = 1e-300, .rel = 1e-12}));
   }
 }
 
@@ -54,7 +58,7 @@ TEST_CASE("chi_square: closed forms for 2 degrees of freedom and round trips", "
 TEST_CASE("regularized_beta, beta_quantile, f_quantile: match scipy", "[features][reference]") {
   const auto& ref = phm_test::features_reference().at("beta");
   for (const auto& r : ref.at("betainc"))  // relative 1e-12, absolute 1e-15 near 0
-    CHECK(regularized_beta(r[0], r[1], r[2]) == Approx(r[3].get<double>()).epsilon(1e-12).margin(1e-15));
+    CHECK_THAT(regularized_beta(r[0], r[1], r[2]), IsClose(r[3].get<double>(), {.abs = 1e-15, .rel = 1e-12}));
   double worst = 0.0;
   for (const auto& r : ref.at("beta_ppf")) {
     const double expected = r[3];

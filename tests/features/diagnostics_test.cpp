@@ -5,6 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using phm::Index;
 using phm::Matrix;
 using phm::Vector;
@@ -46,7 +50,7 @@ TEST_CASE("gaussian_fit_check: a Gaussian healthy set fits χ²(D), a bimodal on
   CHECK(u.mean_d2 == Approx(4.0).epsilon(1e-10));  // trace identity of the ML fit
   // KS distance of n = 4000 samples: ~1/sqrt(n) = 0.016 typical; 0.04 is beyond the 99.9 % point.
   CHECK(u.ks_statistic < 0.04);
-  CHECK(u.exceedance == Approx(0.05).margin(0.012));
+  CHECK_THAT(u.exceedance, IsClose(0.05, {.abs = 0.012}));
   // Two well separated modes (±4 along x0): one Gaussian covers both with a broad covariance.
   Matrix bi(4000, 4);
   bi << normal(2000, 4, -4.0, 2), normal(2000, 4, 4.0, 3);
@@ -68,12 +72,12 @@ TEST_CASE("mode_separation: per-mode medians, exceedance and AUC against the ref
   REQUIRE(s.size() == 3);
   CHECK(s[0].label == "M0");
   CHECK(s[0].count == 300);
-  CHECK(s[0].auc_vs_reference == Approx(0.5).margin(0.06));  // same distribution: AUC ≈ ½ (sd ≈ 0.02)
-  CHECK(s[0].exceedance == Approx(0.05).margin(0.04));
+  CHECK_THAT(s[0].auc_vs_reference, IsClose(0.5, {.abs = 0.06}));  // same distribution: AUC ≈ ½ (sd ≈ 0.02)
+  CHECK_THAT(s[0].exceedance, IsClose(0.05, {.abs = 0.04}));
   CHECK(s[1].median_d2 > s[0].median_d2);
   CHECK(s[2].auc_vs_reference > 0.999);  // a 6σ shift is separated perfectly
   CHECK(s[2].exceedance > 0.99);
   CHECK(s[2].centroid_d2 == Approx(36.0).epsilon(0.15));  // (6 σ)² up to sampling error of the means
-  CHECK(false_alarm_rate(m, held) == Approx(0.05).margin(0.03));
+  CHECK_THAT(false_alarm_rate(m, held), IsClose(0.05, {.abs = 0.03}));
   CHECK_THROWS_WITH(mode_separation(m, x, {"M0"}, held), Catch::Contains("labels has 1 entries but X has 900 rows"));
 }

@@ -9,6 +9,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using phm::Index;
 using phm::Matrix;
 using phm::Vector;
@@ -47,7 +51,7 @@ TEST_CASE("MahalanobisModel: D² and NLL of a known Gaussian equal the closed fo
   const Vector d2 = m.squared_distance(x);
   for (Index r = 0; r < 3; ++r) {
     const Vector dx = x.row(r).transpose() - mu;
-    CHECK(d2[r] == Approx(dx.dot(inv * dx)).epsilon(1e-14).margin(1e-15));
+    CHECK_THAT(d2[r], IsClose(dx.dot(inv * dx), {.abs = 1e-15, .rel = 1e-14}));
     const double nll = 0.5 * dx.dot(inv * dx) + 0.5 * std::log(std::pow(2 * std::numbers::pi, 2) * cov.determinant());
     CHECK(m.negative_log_likelihood(x)[r] == Approx(nll).epsilon(1e-14));
   }
@@ -85,7 +89,7 @@ TEST_CASE("MahalanobisModel: 95 % threshold flags about 5 % of fresh Gaussian sa
   const double far = false_alarm_rate(m, gaussian_sample(20000, l, mu, 22), 0.95);
   // Binomial sd at n = 20000 is 0.0015; estimating μ, Σ from 5000 samples adds ~0.0005 (Phase II);
   // 5 sd of slack.
-  CHECK(far == Approx(0.05).margin(0.008));
+  CHECK_THAT(far, IsClose(0.05, {.abs = 0.008}));
 }
 
 TEST_CASE("MahalanobisModel: near-singular covariance is regularized, and documented as such", "[features][unit]") {
@@ -158,7 +162,7 @@ TEST_CASE("MahalanobisModel: with few healthy windows the Hotelling thresholds k
     far_fitted += exceedance_rate(m.squared_distance(x), m.threshold(0.95, ThresholdRule::hotelling_fitted));
   }
   // Averages over 300 fits: between-fit spread dominates, sd ≈ 0.002; margins are ~4 sd.
-  CHECK(far_chi2 / reps == Approx(0.155).margin(0.015));
-  CHECK(far_new / reps == Approx(0.05).margin(0.008));
-  CHECK(far_fitted / reps == Approx(0.05).margin(0.008));
+  CHECK_THAT(far_chi2 / reps, IsClose(0.155, {.abs = 0.015}));
+  CHECK_THAT(far_new / reps, IsClose(0.05, {.abs = 0.008}));
+  CHECK_THAT(far_fitted / reps, IsClose(0.05, {.abs = 0.008}));
 }

@@ -8,6 +8,10 @@
 #include <limits>
 #include <numbers>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using phm::Index;
 using phm::Matrix;
 using phm::Vector;
@@ -137,7 +141,7 @@ TEST_CASE("extract: a ±A square wave matches the closed forms", "[features][ref
   for (Index k = 0; k < fm.rows(); ++k) {
     const std::vector<double> expected = {0.0, a, a, a * a, 2 * a, a, -a, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0};
     for (Index j = 0; j < 13; ++j)  // exact in binary up to rounding of 100-term sums
-      CHECK(fm.values(k, j) == Approx(expected[static_cast<std::size_t>(j)]).margin(1e-15).epsilon(1e-14));
+      CHECK_THAT(fm.values(k, j), IsClose(expected[static_cast<std::size_t>(j)], {.abs = 1e-15, .rel = 1e-14}));
   }
 }
 
@@ -165,7 +169,7 @@ TEST_CASE("extract: offset data keep their variance (two-pass with compensation)
     const auto ref = naive_features(x.segment(100 * k, 100));
     // A one-pass Σx² − n μ² would lose all ~12 digits here; two passes keep ~1e-10 relative.
     CHECK(fm.values(k, 3) == Approx(ref[3]).epsilon(1e-9));
-    CHECK(fm.values(k, 8) == Approx(ref[8]).margin(1e-8));
+    CHECK_THAT(fm.values(k, 8), IsClose(ref[8], {.abs = 1e-8}));
     CHECK(fm.values(k, 9) == Approx(ref[9]).epsilon(1e-8));
   }
 }
@@ -215,7 +219,7 @@ TEST_CASE("extract: spectral features equal a naive DFT and sum to the variance"
     }
     CHECK(fm.values(k, 13) == Approx(moment / total).epsilon(1e-11));
     for (std::size_t j = 0; j < 5; ++j)
-      CHECK(fm.values(k, 14 + static_cast<Index>(j)) == Approx(band[j]).epsilon(1e-11).margin(1e-15));
+      CHECK_THAT(fm.values(k, 14 + static_cast<Index>(j)), IsClose(band[j], {.abs = 1e-15, .rel = 1e-11}));
     // Parseval: the bands cover 0..fs/2, so they add up to the variance.
     CHECK(fm.values.row(k).tail(5).sum() == Approx(fm.values(k, 3)).epsilon(1e-12));
   }

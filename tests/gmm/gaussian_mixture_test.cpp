@@ -11,6 +11,10 @@
 #include <numbers>
 #include <string>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using phm::Index;
 using phm::Matrix;
 using phm::Vector;
@@ -378,7 +382,8 @@ TEST_CASE("fit: max_iter = 0 returns the initialisation; every init method gives
     INFO(to_string(init));
     CHECK(f.converged());
     CHECK(f.runs.size() == 2);
-    CHECK(f.lower_bound == Approx(*std::max_element(f.history.begin(), f.history.end())).epsilon(1e-3));
+    // EM never lowers the bound: the final (best restart's) bound is the largest of its history, exactly.
+    CHECK(f.lower_bound == *std::max_element(f.history.begin(), f.history.end()));
     // Means distinct and inside the data's bounding box (scikit-learn test_means_for_all_inits).
     for (Index k = 0; k < 3; ++k) {
       CHECK((f.model.means().row(k).array() >= X.colwise().minCoeff().array()).all());
@@ -414,7 +419,7 @@ TEST_CASE("GaussianMixture: predict, predict_proba and sample agree with the par
     // ~10000 draws: mean ±0.01·σ-ish, covariance ±0.03; bounds are about 4 standard errors.
     CHECK((mu - truth.means().row(k)).cwiseAbs().maxCoeff() < 0.04);
     CHECK((C - truth.covariance(k)).cwiseAbs().maxCoeff() < 0.05);
-    CHECK(static_cast<double>(Xk.rows()) / 20000.0 == Approx(0.5).margin(0.02));
+    CHECK_THAT(static_cast<double>(Xk.rows()) / 20000.0, IsClose(0.5, {.abs = 0.02}));
   }
   const Vector ll = truth.score_samples(s.X);
   CHECK(truth.score(s.X) == Approx(ll.mean()).epsilon(1e-15));

@@ -10,6 +10,10 @@
 #include <cmath>
 #include <limits>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 namespace pr = phm::prognostics;
 using Catch::Matchers::Contains;
 
@@ -114,7 +118,7 @@ TEST_CASE("RulEstimator: predictions are causal; early rows are insufficient_dat
   }
   CHECK(all.back().status == pr::RulStatus::ok);
   const auto indicator = est.indicator(unit);
-  CHECK(indicator[indicator.size() - 1] == Approx(all.back().indicator).epsilon(0).margin(0));
+  CHECK_THAT(indicator[indicator.size() - 1], IsClose(all.back().indicator, {.abs = 0, .rel = 0}));
 }
 
 TEST_CASE("RulEstimator: already_failed past every threshold; beyond_horizon when nothing grows", "[prognostics][estimator]") {

@@ -5,6 +5,10 @@
 
 #include <cmath>
 
+#include "support/tolerance.hpp"
+
+using phm::test::IsClose;
+
 using phm::Vector;
 namespace pr = phm::prognostics;
 
@@ -37,7 +41,7 @@ TEST_CASE("rmse, mae, bias: closed forms with d = predicted - true", "[prognosti
 TEST_CASE("phm08_score: asymmetric exponential penalty in time units", "[prognostics][unit]") {
   // IEEE PHM 2012 challenge scoring function (Nectoux et al. 2012), check values: s(-10) = e^(10/13) - 1 = 1.15811, s(+10) = e - 1, s(0) = 0.
   REQUIRE(pr::phm08_score(vec({0}), vec({10})) == Approx(std::exp(10.0 / 13.0) - 1).epsilon(1e-15));
-  REQUIRE(pr::phm08_score(vec({0}), vec({10})) == Approx(1.15811).margin(5e-6));
+  REQUIRE_THAT(pr::phm08_score(vec({0}), vec({10})), IsClose(1.15811, {.abs = 5e-6}));
   REQUIRE(pr::phm08_score(vec({20}), vec({10})) == Approx(std::exp(1.0) - 1).epsilon(1e-15));
   REQUIRE(pr::phm08_score(vec({5, 0, 20}), vec({5, 10, 10})) ==
           Approx(std::exp(10.0 / 13.0) + std::exp(1.0) - 2).epsilon(1e-15));  // a sum, late costs more
