@@ -62,19 +62,8 @@ TEST_CASE("run: every stage runs on the reduced scenario and keeps the paper's i
   REQUIRE(r.selection.candidates.size() == 4);
 }
 
-TEST_CASE("run: same configuration, same numbers, whatever the thread count", "[pipeline][integration]") {
-  auto one = small_config();
-  one.threads = 1;
-  one.run_lstm = false;
-  auto two = one;
-  two.threads = 2;
-  const auto a = phm::pipeline::run(one), b = phm::pipeline::run(two);
-  for (std::size_t k = 0; k < a.modes.size(); ++k) {
-    REQUIRE(a.modes[k].alpha == b.modes[k].alpha);
-    REQUIRE(gmm(a.modes[k]).hi == gmm(b.modes[k]).hi);
-    REQUIRE(a.modes[k].frames == b.modes[k].frames);
-  }
-}
+// Thread-count independence of every table (LSTM on, 1/2/4 threads) and a pinned numeric
+// snapshot: snapshot_test.cpp.
 
 TEST_CASE("config_from_json: round trip and clear errors", "[pipeline][unit]") {
   const auto doc = phm::pipeline::config_to_json(small_config());
