@@ -101,3 +101,11 @@ if(PHM_BUILD_TOOLS)
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/features_io.cmake")
   set_tests_properties("cli: features from a CWRU-style .mat, by name, several channels" PROPERTIES LABELS cli)
 endif()
+
+# Every subcommand's failures as a table: exit 2 / 1, one line, existing outputs untouched.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: failures of every subcommand (usage 2, data 1, one line, outputs untouched)"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_failures
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/failures.cmake")
+  set_tests_properties("cli: failures of every subcommand (usage 2, data 1, one line, outputs untouched)" PROPERTIES LABELS cli)
+endif()

@@ -23,11 +23,18 @@ function(phm_ok name)
   set(err "${err}" PARENT_SCOPE)
 endfunction()
 
-# The error contract on the caller's rc and err: a non-zero exit and exactly one line
-# "phm: error: ..." that matches `pattern`.
+# The error contract on the caller's rc and err: exit status `PHM_STATUS` (1 = bad data, the
+# default; set it to 2 around a usage error) and exactly one line "phm: error: ..." that matches
+# `pattern`.
 function(phm_check_error name pattern)
   if(rc EQUAL 0)
     message(FATAL_ERROR "${name}: the run succeeded but should fail")
+  endif()
+  if(NOT DEFINED PHM_STATUS)
+    set(PHM_STATUS 1)
+  endif()
+  if(NOT rc EQUAL PHM_STATUS)
+    message(FATAL_ERROR "${name}: exit status ${rc}, expected ${PHM_STATUS}: ${err}")
   endif()
   if(NOT err MATCHES "^phm: error: [^\n]*\n$")
     message(FATAL_ERROR "${name}: expected one line 'phm: error: ...' on stderr, got: ${err}")
