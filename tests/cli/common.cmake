@@ -43,3 +43,12 @@ function(phm_check_error name pattern)
     message(FATAL_ERROR "${name}: the message does not say '${pattern}': ${err}")
   endif()
 endfunction()
+
+# No staged output (`<target>.phm-tmp-*`, file or folder) left anywhere in the work folder.
+function(no_temporaries name)
+  file(GLOB_RECURSE left "${dir}/*.phm-tmp-*")
+  file(GLOB left_dirs "${dir}/*.phm-tmp-*" "${dir}/*/*.phm-tmp-*")
+  if(left OR left_dirs)
+    message(FATAL_ERROR "${name}: temporaries left: ${left} ${left_dirs}")
+  endif()
+endfunction()
