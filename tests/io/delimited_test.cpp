@@ -166,3 +166,15 @@ TEST_CASE("parse_csv: labels keep their text, BOM exact, grammar, overflow with 
   REQUIRE_THROWS_WITH(phm::io::parse_csv("t,caf\xE9\n0,1\n", "h.csv"),
                       Catch::Contains("h.csv: the header row is not valid UTF-8 (byte 233 at byte offset 5"));
 }
+
+TEST_CASE("parse_csv: RFC 4180 quoted fields with newlines, doubled quotes and CRLF line ends", "[io][csv]") {
+  // docs/file_formats.md: fields with ',', '"' or newlines are quoted, '"' doubled; CRLF accepted.
+  const auto t = phm::io::parse_csv("x,note\r\n1,\"two\nlines\"\r\n2,\"say \"\"hi\"\"\"\r\n3,\"a,\r\nb\"\r\n", "q.csv");
+  REQUIRE(t.rows() == 3);
+  CHECK(t.column("x")[2] == 3.0);
+  const auto notes = t.text("note");
+  REQUIRE(notes.size() == 3);
+  CHECK(notes[0] == "two\nlines");
+  CHECK(notes[1] == "say \"hi\"");
+  CHECK(notes[2] == "a,\r\nb");  // inside quotes the line end is data, kept as written
+}
