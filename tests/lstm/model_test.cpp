@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "torch_json.hpp"
+
 using phm::Index;
 using phm::Matrix;
 using phm::Vector;
@@ -73,17 +75,7 @@ void check_gradient(Index layers, lstm::Activation activation, lstm::Loss loss, 
   REQUIRE((fd - grad).norm() / (fd + grad).norm() < 1e-6);
 }
 
-Matrix json_matrix(const nlohmann::json& j) {
-  if (!j.front().is_array()) {
-    Matrix m(static_cast<Index>(j.size()), 1);
-    for (std::size_t r = 0; r < j.size(); ++r) m(static_cast<Index>(r), 0) = j[r].get<double>();
-    return m;
-  }
-  Matrix m(static_cast<Index>(j.size()), static_cast<Index>(j.front().size()));
-  for (std::size_t r = 0; r < j.size(); ++r)
-    for (std::size_t c = 0; c < j[r].size(); ++c) m(static_cast<Index>(r), static_cast<Index>(c)) = j[r][c].get<double>();
-  return m;
-}
+using phm_test::json_matrix;
 
 nlohmann::json reference() {
   return phm::io::read_json(std::string(PHM_TEST_DATA_DIR) + "/lstm/torch_reference.json");
