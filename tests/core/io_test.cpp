@@ -43,14 +43,42 @@ TEST_CASE("parse_csv rejects malformed input with the line number", "[io][unit]"
 
 TEST_CASE("write_file_atomic leaves no partial file and keeps the old one on failure", "[io][unit]") {
   const fs::path dir = fs::temp_directory_path() / "phm_io_test";
+  fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path target = dir / "out.csv";
   phm::io::write_file_atomic(target, "first\n");
   REQUIRE(phm::io::read_file(target) == "first\n");
-  REQUIRE_THROWS_AS(phm::io::write_file_atomic(dir / "missing_dir" / "x.csv", "x"), phm::runtime_error);
-  REQUIRE_FALSE(fs::exists(dir / "missing_dir"));
-  for (const auto& entry : fs::directory_iterator(dir))
-    REQUIRE(entry.path().filename().string().find(".tmp.") == std::string::npos);
+  auto no_temporaries = [&] {
+    for (const auto& entry : fs::directory_iterator(dir))
+      CHECK(entry.path().filename().string().find(".phm-tmp-") == std::string::npos);
+  };
+  // The old file is at risk: a command writes the existing target first, then a second output
+  // that fails (its folder is missing). The whole set is refused and `target` keeps its bytes.
+  {
+    phm::io::OutputSet outputs;
+    phm::io::OutputSet::Scope scope(outputs);
+    phm::io::write_file_atomic(target, "second\n");
+    REQUIRE_THROWS(phm::io::write_file_atomic(dir / "missing_dir" / "x.csv", "x"));
+  }
+  CHECK(phm::io::read_file(target) == "first\n");
+  CHECK_FALSE(fs::exists(dir / "missing_dir"));
+  no_temporaries();
+  // A failing commit (the second target's folder, with its staged temporary, removed after
+  // staging: its rename fails) changes nothing either.
+  {
+    phm::io::OutputSet outputs;
+    outputs.add(target, "third\n");
+    fs::create_directories(dir / "sub");
+    outputs.add(dir / "sub" / "later.csv", "y");
+    fs::remove_all(dir / "sub");
+    REQUIRE_THROWS(outputs.commit());
+  }
+  CHECK(phm::io::read_file(target) == "first\n");
+  no_temporaries();
+  // And a successful set replaces it.
+  phm::io::write_file_atomic(target, "fourth\n");
+  CHECK(phm::io::read_file(target) == "fourth\n");
+  no_temporaries();
   fs::remove_all(dir);
 }
 
