@@ -66,7 +66,8 @@ TEST_CASE("Cwt: a tone of amplitude A gives |W| = A at its scale under L1", "[cw
       // Far from the edges (1000 samples >> e-folding time) the modulus is exactly A:
       // the analytic filter removes the negative frequency, ψ̂(u_p) = 2 takes the half amplitude to A.
       // Bound 1e-6 (docs/cwt.md), met by Morlet and Morse. Paul(4) at 160 Hz misses it: measured
-      // 5.1e-6 (it was hidden by Approx's 1.19e-5 relative epsilon). The Paul band is broad: at
+      // 5.1e-6 (it was hidden by Approx's 1.19e-5 relative epsilon). Probable cause, not investigated
+      // further: the Paul band is broad; at
       // this scale |ψ̂| at the Nyquist frequency is still 2 % of its peak (u = 12.5 vs u_p = 4),
       // so the leakage of the finite, padded frame is weighted there instead of vanishing. Its
       // bound is 1e-5, stated here rather than loosened for all.
