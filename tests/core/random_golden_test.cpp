@@ -4,7 +4,8 @@
 // bit for bit, so any compiler (the `clang` preset builds and runs this same test) that changes
 // a single bit fails here. The normal deviates go through the C library's log and cos: they are
 // compared to 2 ulp (rel 4.5e-16), the libm difference allowed across platforms; on this machine
-// the error is 0. The same numbers are checked under the `clang` preset (ctest --preset clang -R golden).
+// the error is 0. The same numbers are checked under the `clang` preset
+// (build/clang/tests/phm_core_tests "[golden]"; docs/testing.md).
 #include <phm/core/random.hpp>
 
 #include <catch2/catch.hpp>
