@@ -25,7 +25,8 @@ endfunction()
 
 # The error contract on the caller's rc and err: exit status `PHM_STATUS` (1 = bad data, the
 # default; set it to 2 around a usage error) and exactly one line "phm: error: ..." that matches
-# `pattern`.
+# `pattern`; with PHM_PROGRESS set (a run without --quiet), progress lines "[stage] ..." may come
+# before that line.
 function(phm_check_error name pattern)
   if(rc EQUAL 0)
     message(FATAL_ERROR "${name}: the run succeeded but should fail")
@@ -36,8 +37,12 @@ function(phm_check_error name pattern)
   if(NOT rc EQUAL PHM_STATUS)
     message(FATAL_ERROR "${name}: exit status ${rc}, expected ${PHM_STATUS}: ${err}")
   endif()
-  if(NOT err MATCHES "^phm: error: [^\n]*\n$")
-    message(FATAL_ERROR "${name}: expected one line 'phm: error: ...' on stderr, got: ${err}")
+  set(progress "")
+  if(PHM_PROGRESS)
+    set(progress "(\\[[^\n]*\\] [^\n]*\n)*")
+  endif()
+  if(NOT err MATCHES "^${progress}phm: error: [^\n]*\n$")
+    message(FATAL_ERROR "${name}: expected ${progress}one line 'phm: error: ...' on stderr, got: ${err}")
   endif()
   if(NOT err MATCHES "${pattern}")
     message(FATAL_ERROR "${name}: the message does not say '${pattern}': ${err}")
