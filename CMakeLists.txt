@@ -21,6 +21,7 @@ include(cmake/warnings.cmake)
 # Header-mostly: templates live in include/phm; src/ holds the compiled part (file
 # formats, FFTW plans, explicit instantiations). Every src/<module>/*.cpp belongs to it.
 file(GLOB_RECURSE phm_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.cpp")
+list(FILTER phm_sources EXCLUDE REGEX "/src/sweep/mpi/")  # phm_mpi below, only with MPI
 add_library(phm_phm ${phm_sources})
 add_library(phm::phm ALIAS phm_phm)
 set_target_properties(phm_phm PROPERTIES
@@ -38,6 +39,18 @@ target_link_libraries(phm_phm
   PRIVATE FFTW3::fftw3 FFTW3::fftw3f ${phm_optional_io_libs})
 target_compile_definitions(phm_phm PRIVATE ${phm_optional_io_defs})
 phm_set_warnings(phm_phm)
+
+# ---- phm_mpi: the MPI executor of phm::sweep (docs/sweep.md), built only when MPI is found,
+# so that the core library never links MPI.
+if(PHM_HAVE_MPI)
+  file(GLOB phm_mpi_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/sweep/mpi/*.cpp")
+  add_library(phm_mpi STATIC ${phm_mpi_sources})
+  add_library(phm::phm_mpi ALIAS phm_mpi)
+  set_target_properties(phm_mpi PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(phm_mpi PUBLIC phm::phm MPI::MPI_CXX)
+  target_compile_definitions(phm_mpi PUBLIC PHM_HAVE_MPI)
+  phm_set_warnings(phm_mpi)
+endif()
 
 # ---- The command line tool --------------------------------------------------------
 if(PHM_BUILD_TOOLS)

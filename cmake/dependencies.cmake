@@ -30,3 +30,17 @@ if(PkgConfig_FOUND)
     endif()
   endforeach()
 endif()
+
+# ---- Optional MPI for `phm sweep` across ranks (docs/sweep.md) ---------------------------
+# Found (Debian: libopenmpi-dev) -> the phm_mpi library and the MPI executor of the tool;
+# not found (or -DPHM_WITH_MPI=OFF) -> sweeps run on threads only, as `phm --version` says.
+set(PHM_HAVE_MPI OFF)
+if(NOT DEFINED PHM_WITH_MPI OR PHM_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(PHM_HAVE_MPI ON)
+    message(STATUS "phm: MPI found (${MPI_CXX_LIBRARY_VERSION_STRING}): phm sweep runs across ranks")
+  else()
+    message(STATUS "phm: MPI not found: phm sweep runs on threads only")
+  endif()
+endif()

@@ -23,5 +23,6 @@
 #include <phm/lstm.hpp>
 #include <phm/pipeline.hpp>
 #include <phm/prognostics.hpp>
+#include <phm/sweep.hpp>
 
 #endif  // PHM_PHM_HPP
