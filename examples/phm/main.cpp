@@ -6,6 +6,9 @@
 
 #include <phm/core.hpp>
 #include <phm/io.hpp>
+#ifdef PHM_HAVE_MPI
+#include <phm/sweep/mpi.hpp>
+#endif
 
 #include <algorithm>
 #include <charconv>
@@ -147,7 +150,13 @@ int main(int argc, char** argv) {
   CLI::App app{"phm — physics-aided prognostics and health management for servo-driven robot joints.\n"
                "Run `phm <command> --help` for the options of a command.",
                "phm"};
-  app.set_version_flag("--version", std::string("phm ") + phm::version_string());
+  std::string version = std::string("phm ") + phm::version_string();
+#ifdef PHM_HAVE_MPI  // phm sweep across ranks (docs/sweep.md)
+  version += "\nMPI: built in (" + phm::sweep::MpiExecutor::library_version() + "): phm sweep runs across mpirun ranks";
+#else
+  version += "\nMPI: not built in: phm sweep runs on threads only";
+#endif
+  app.set_version_flag("--version", version);
   app.require_subcommand(0, 1);
   auto commands = phm::cli::registry();
   std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });

@@ -201,6 +201,12 @@ json& at_dotted_path(json& doc, std::string_view path, std::string_view where) {
 }
 
 Design design_from_json(const json& doc) {
+  // "version" may be left out (the form of docs/sweep.md): version 1.
+  if (doc.is_object() && !doc.contains("version")) {
+    json versioned = doc;
+    versioned["version"] = 1;
+    return design_from_json(versioned);
+  }
   io::check_format(doc, "phm.sweep", 1, "sweep design");
   io::JsonReader r(doc, "");
   r.find("format");
