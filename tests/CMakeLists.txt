@@ -96,3 +96,15 @@ if(PHM_BUILD_TOOLS)
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/features_io.cmake")
   set_tests_properties("cli: features from a CWRU-style .mat, by name, several channels" PROPERTIES LABELS cli)
 endif()
+
+# `phm sweep`: threads vs MPI ranks byte-identical, resume, failing points (docs/sweep.md).
+if(PHM_BUILD_TOOLS)
+  set(phm_sweep_mpiexec "")
+  if(PHM_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+    set(phm_sweep_mpiexec "${MPIEXEC_EXECUTABLE}")
+  endif()
+  add_test(NAME "cli: sweep on 1/2 threads and 2 MPI ranks identical, resume, failing points"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sweep_work
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -DMPIEXEC=${phm_sweep_mpiexec} -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.cmake")
+  set_tests_properties("cli: sweep on 1/2 threads and 2 MPI ranks identical, resume, failing points" PROPERTIES LABELS "cli;sweep")
+endif()

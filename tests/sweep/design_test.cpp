@@ -24,7 +24,7 @@ std::string error_of(const json& doc) {
 
 }  // namespace
 
-TEST_CASE("sweep: the documented form works as written", "[sweep]") {
+TEST_CASE("the documented form works as written", "[sweep]") {
   const auto doc = json::parse(R"({"format": "phm.sweep", "base": {"scenario": {"duration": 6}, "lstm": {"enabled": false}},
                                    "grid": {"scenario.alpha_noise": [0.25, 0.5, 1.0, 2.0]}})");
   const Design d = design_from_json(doc);
@@ -42,7 +42,7 @@ TEST_CASE("sweep: the documented form works as written", "[sweep]") {
   CHECK(phm::sweep::format_value(d.points[2][0]) == "1");
 }
 
-TEST_CASE("sweep: grids expand with the last path fastest; blocks combine as a product", "[sweep]") {
+TEST_CASE("grids expand with the last path fastest, blocks combine as a product", "[sweep]") {
   const auto doc = json::parse(R"({"format": "phm.sweep", "version": 1,
       "grid": {"drivetrain.stiffness": [25, 50], "scenario.alpha_noise": [1, 2, 3]},
       "points": [{"features.window": 50}, {"features.window": 100}]})");
@@ -62,7 +62,7 @@ TEST_CASE("sweep: grids expand with the last path fastest; blocks combine as a p
   CHECK(phm::sweep::design_to_json(again) == phm::sweep::design_to_json(d));
 }
 
-TEST_CASE("sweep: dotted paths reach object keys and array elements, and name what is missing", "[sweep]") {
+TEST_CASE("dotted paths reach object keys and array elements, and name what is missing", "[sweep]") {
   json doc = phm::pipeline::config_to_json(phm::pipeline::paper_config());
   CHECK(phm::sweep::at_dotted_path(doc, "drivetrain.stiffness", "grid") == 50.0);
   CHECK(phm::sweep::at_dotted_path(doc, "modes.9.name", "grid") == "M9");
@@ -76,7 +76,7 @@ TEST_CASE("sweep: dotted paths reach object keys and array elements, and name wh
   CHECK(phm::sweep::point_config(d, 0).simulation.modes[9].bearing_tau == 0.07);
 }
 
-TEST_CASE("sweep: bad designs are refused naming the key", "[sweep]") {
+TEST_CASE("bad designs are refused naming the key", "[sweep]") {
   CHECK_THAT(error_of(json::parse(R"({"format": "phm.sweep", "grid": {"drivetrain.stifness": [1]}})")),
              Catch::Contains("grid.drivetrain.stifness: no such key"));
   CHECK_THAT(error_of(json::parse(R"({"format": "phm.sweep", "grid": {"scenario.seed": []}})")),
@@ -102,7 +102,7 @@ TEST_CASE("sweep: bad designs are refused naming the key", "[sweep]") {
   CHECK_THAT(error_of(big), Catch::Contains("more than 1000000 points"));
 }
 
-TEST_CASE("sweep: Latin hypercube puts one point in every stratum of every range; seeds reproduce", "[sweep]") {
+TEST_CASE("Latin hypercube puts one point in every stratum of every range, seeds reproduce", "[sweep]") {
   const auto make = [](std::uint64_t seed, const char* kind) {
     json doc = {{"format", "phm.sweep"},
                 {kind, {{"count", 20}, {"seed", seed},

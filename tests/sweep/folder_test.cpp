@@ -79,7 +79,7 @@ std::string run_fake(const fs::path& dir, const phm::sweep::Design& d, FakeTask 
 
 }  // namespace
 
-TEST_CASE("sweep folder: results do not depend on the thread count", "[sweep]") {
+TEST_CASE("folder: results do not depend on the thread count", "[sweep]") {
   const auto d = noise_grid(9);
   std::atomic<int> calls{0};
   const std::string one = run_fake(fresh_dir("t1"), d, {&calls, {}}, 1);
@@ -93,7 +93,7 @@ TEST_CASE("sweep folder: results do not depend on the thread count", "[sweep]") 
   CHECK(phm::io::read_file(dir3 / "times.csv").find("index,rank,seconds") == 0);
 }
 
-TEST_CASE("sweep folder: a killed sweep resumes without redoing finished points", "[sweep]") {
+TEST_CASE("folder: a killed sweep resumes without redoing finished points", "[sweep]") {
   const auto d = noise_grid(10);
   const fs::path dir = fresh_dir("resume");
   std::atomic<int> calls{0};
@@ -120,7 +120,7 @@ TEST_CASE("sweep folder: a killed sweep resumes without redoing finished points"
   CHECK(phm::io::read_file(dir / "results.csv") == run_fake(fresh_dir("resume_ref"), d, {&fresh_calls, {}}, 1));
 }
 
-TEST_CASE("sweep folder: a failed point is reported with its reason, the others are kept", "[sweep]") {
+TEST_CASE("folder: a failed point is reported with its reason, the others are kept", "[sweep]") {
   const auto d = noise_grid(6);
   const fs::path dir = fresh_dir("failure");
   std::atomic<int> calls{0};
@@ -140,7 +140,7 @@ TEST_CASE("sweep folder: a failed point is reported with its reason, the others 
   CHECK(fixed.find("\n2,2.5,4,x2,ok,\n") != std::string::npos);
 }
 
-TEST_CASE("sweep folder: another design or a user's folder is refused", "[sweep]") {
+TEST_CASE("folder: another design or a user's folder is refused", "[sweep]") {
   const fs::path dir = fresh_dir("other");
   std::atomic<int> calls{0};
   (void)run_fake(dir, noise_grid(2), {&calls, {}}, 1);
@@ -155,7 +155,7 @@ TEST_CASE("sweep folder: another design or a user's folder is refused", "[sweep]
   CHECK_THROWS_WITH(run_fake(dir, noise_grid(2), {&calls, {}}, 1), Catch::Contains("000001.json: not a point record"));
 }
 
-TEST_CASE("sweep: one tiny pipeline point gives every result cell; a refused value fails the point only", "[sweep]") {
+TEST_CASE("one tiny pipeline point gives every result cell, a refused value fails the point only", "[sweep]") {
   const auto d = phm::sweep::design_from_json(json::parse(R"({"format": "phm.sweep",
       "base": {"scenario": {"duration": 2, "transient": 0.5}, "lstm": {"enabled": false}, "gmm": {"k_max": 2, "restarts": 1}},
       "grid": {"drivetrain.stiffness": [50, -1]}})"));
