@@ -9,6 +9,7 @@
 #define PHM_SWEEP_HPP
 
 #include <phm/sweep/design.hpp>
+#include <phm/sweep/fleet.hpp>
 #include <phm/sweep/run.hpp>
 
 #endif  // PHM_SWEEP_HPP
