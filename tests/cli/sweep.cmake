@@ -42,7 +42,7 @@ same(resume t1/results.csv t2/results.csv)
 
 if(MPIEXEC)
   # (LeakSanitizer would report Open MPI's own allocations in the sanitizer build.)
-  execute_process(COMMAND "${CMAKE_COMMAND}" -E env ASAN_OPTIONS=detect_leaks=0
+  execute_process(COMMAND "${CMAKE_COMMAND}" -E env ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
                           "${MPIEXEC}" --allow-run-as-root --oversubscribe -np 2 "${PHM}" sweep --config "${tiny}" --out m2
                   WORKING_DIRECTORY "${dir}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -111,7 +111,7 @@ if(NOT m9_row MATCHES "^1,M9_features,M9_features.csv,60,[^,]+,[^,]+,[^,]+,${las
   message(FATAL_ERROR "phm fleet row of M9 (${m9_row}) does not end with gmm score's last HI ${last_nll}")
 endif()
 if(MPIEXEC)
-  execute_process(COMMAND "${CMAKE_COMMAND}" -E env ASAN_OPTIONS=detect_leaks=0
+  execute_process(COMMAND "${CMAKE_COMMAND}" -E env ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
                           "${MPIEXEC}" --allow-run-as-root --oversubscribe -np 2 "${PHM}" fleet --model unit_model.json
                           --out fleet_mpi --hi-h 0 --hi-f 50 M0_features.csv M9_features.csv
                   WORKING_DIRECTORY "${dir}" RESULT_VARIABLE rc ERROR_VARIABLE err)
