@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # 64-point sweep on 1 and 2 MPI ranks, side by side in one run (docs/sweep.md, "Performance").
 #   bench/sweep_ranks.sh [build/dev/bin/phm] [repetitions]
-# Prints the wall time of each run, the speed-up, and the overhead per point: wall time × ranks
+# Prints the wall time of each run (mpirun included) and phm's own time (from design read to
+# results written), the speed-up, and the overhead per point: wall time × ranks
 # minus the points' own run time (times.csv), over the number of points.
 set -euo pipefail
 phm=${1:-build/dev/bin/phm}
@@ -10,8 +11,8 @@ work=$(mktemp -d /tmp/phm_sweep_ranks.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 cat > "$work/design.json" <<'JSON'
 {"format": "phm.sweep",
- "description": "64 points of 6 s modes without the LSTM: noise x stiffness.",
- "base": {"scenario": {"duration": 6}, "lstm": {"enabled": false}},
+ "description": "64 points of the reference scenario (20 s modes) without the LSTM: noise x stiffness.",
+ "base": {"lstm": {"enabled": false}},
  "grid": {"scenario.alpha_noise": [1, 1.5, 2, 2.5, 3, 4, 5, 6], "drivetrain.stiffness": [25, 30, 35, 40, 50, 60, 70, 100]}}
 JSON
 mpi=(mpirun --allow-run-as-root --oversubscribe --bind-to none)
@@ -19,7 +20,8 @@ for rep in $(seq "$reps"); do
   for np in 1 2; do
     out="$work/np$np.$rep"
     start=$(date +%s.%N)
-    "${mpi[@]}" -np "$np" "$phm" sweep --config "$work/design.json" --out "$out" --threads 1 -q
+    "${mpi[@]}" -np "$np" "$phm" sweep --config "$work/design.json" --out "$out" --threads 1 2> "$work/log"
+    grep -o 'failed) in [0-9.]* s' "$work/log" | sed 's/failed) in/  inside phm (after MPI_Init, before exit):/'
     end=$(date +%s.%N)
     python3 - "$np" "$start" "$end" "$out/times.csv" <<'PY'
 import csv, sys
