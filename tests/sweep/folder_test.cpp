@@ -16,10 +16,20 @@ using phm::sweep::PointRecord;
 
 namespace {
 
+/// Removes the test folders when the test process ends.
+struct Cleanup {
+  std::vector<fs::path> dirs;
+  ~Cleanup() {
+    std::error_code ec;
+    for (const auto& d : dirs) fs::remove_all(d, ec);
+  }
+} cleanup;
+
 fs::path fresh_dir(const std::string& name) {
   // the process id keeps concurrent builds (dev, asan) apart
   const fs::path dir = fs::temp_directory_path() / ("phm_sweep_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
+  cleanup.dirs.push_back(dir);
   return dir;
 }
 
