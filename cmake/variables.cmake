@@ -5,7 +5,7 @@ option(PHM_BUILD_TOOLS "Build the phm command line tool" ${PROJECT_IS_TOP_LEVEL}
 option(PHM_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(PHM_BUILD_BENCHMARKS "Build bench/ (needs Google Benchmark)" ${PHM_DEVELOPER_MODE})
 option(PHM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(PHM_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; the `fuzz` preset)" OFF)
+option(PHM_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; the `fuzz` and `asan` presets)" OFF)
 
 # Our headers are SYSTEM headers for consumers: our warnings are not theirs to fix.
 set(phm_warning_guard "")
@@ -15,7 +15,7 @@ endif()
 
 include(GNUInstallDirs)
 
-if(PHM_SANITIZE)
+if(PHM_SANITIZE AND NOT PHM_FUZZ)  # PHM_FUZZ below brings the same sanitizers
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -201,11 +201,18 @@ struct H5Handle {
   }
 };
 
+// The object's type comes from its header (H5Oget_info), without opening it: opening a dataset
+// decodes its layout message, and libhdf5 1.10.8 leaks that message when it is corrupt
+// (docs/fuzzing.md, "Findings"). Only the datasets asked for are opened.
 herr_t collect_dataset(hid_t group, const char* name, const H5L_info_t*, void* data) {
-  const hid_t obj = H5Oopen(group, name, H5P_DEFAULT);
-  if (obj < 0) return 0;
-  if (H5Iget_type(obj) == H5I_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
-  H5Oclose(obj);
+#if H5_VERSION_GE(1, 12, 0)
+  H5O_info2_t info;
+  if (H5Oget_info_by_name3(group, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return 0;
+#else
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(group, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return 0;
+#endif
+  if (info.type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
   return 0;
 }
 
@@ -232,7 +239,7 @@ std::optional<double> h5_rate(hid_t file, const std::string& path, std::string& 
 
 Variable h5_variable(hid_t file, const std::string& path, std::string_view where) {
   const H5Handle d{H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose};
-  if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "'");
+  if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "' (corrupt or truncated file)");
   const H5Handle type{H5Dget_type(d.id), H5Tclose};
   const H5T_class_t cls = H5Tget_class(type.id);
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
@@ -279,6 +286,7 @@ Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   if (o.variables.empty()) {
     for (const auto& p : datasets) {
       const H5Handle d{H5Dopen2(file.id, p.c_str(), H5P_DEFAULT), H5Dclose};
+      if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", p, "' (corrupt or truncated file)");
       const H5Handle type{H5Dget_type(d.id), H5Tclose};
       const H5T_class_t cls = H5Tget_class(type.id);
       if (cls == H5T_FLOAT || cls == H5T_INTEGER) chosen.push_back(p);
