@@ -4,6 +4,9 @@ option(PHM_DEVELOPER_MODE "Build tests, examples and benchmarks; warnings are er
 option(PHM_BUILD_TOOLS "Build the phm command line tool" ${PROJECT_IS_TOP_LEVEL})
 option(PHM_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(PHM_BUILD_BENCHMARKS "Build bench/ (needs Google Benchmark)" ${PHM_DEVELOPER_MODE})
+# The g++ `dev` build enforces the warnings; the clang++ sanitizer build prints its own extra
+# warnings without failing, so a compiler difference never stops the sanitizer and fuzzing passes.
+option(PHM_WARNINGS_AS_ERRORS "Treat warnings of phm's own targets as errors" ${PHM_DEVELOPER_MODE})
 option(PHM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PHM_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; the `fuzz` and `asan` presets)" OFF)
 

@@ -235,7 +235,7 @@ ScoreLayout score_layout(const ScoreArgs& a, const nlohmann::json& doc, const ph
   ScoreLayout l;
   std::vector<std::string>& names = l.names;
   if (doc.contains("columns")) {
-    names = io::in_json_file(a.model, [&] { return doc["columns"].get<std::vector<std::string>>(); });
+    names = io::in_json_file(a.model, [&] { return io::JsonReader(doc, "").texts("columns", {}); });
   } else {
     names = table.numeric_names({"window_start", "t", "time"});
     if (static_cast<Index>(names.size()) != indicator.n_features())

@@ -9,7 +9,6 @@ namespace phm::features {
 
 namespace {
 
-constexpr Index time_count = 13;  // the paper's eight + five shape statistics (FeatureSet order)
 const char* const bearing_names[4] = {"ftf_energy", "bpfo_energy", "bpfi_energy", "bsf_energy"};
 
 enum class Kind { time, centroid, spread, kurtosis, band, envelope_rms, envelope_peak, bearing };

@@ -149,8 +149,9 @@ MahalanobisIndicator MahalanobisIndicator::from_json(const nlohmann::json& doc) 
   (void)io::check_format(doc, "phm.health.mahalanobis", 1, where);
   PHM_CHECK(doc.contains("location_") && doc.contains("covariance_"), where,
             "needs \"location_\" and \"covariance_\" (scikit-learn EmpiricalCovariance names)");
-  const auto loc = doc["location_"].get<std::vector<double>>();
-  const auto rows = doc["covariance_"].get<std::vector<std::vector<double>>>();
+  io::JsonReader r(doc, "");  // lenient about other keys: only the two arrays are read here
+  const auto loc = r.numbers("location_");
+  const auto rows = r.rows("covariance_");
   const auto d = static_cast<Index>(loc.size());
   PHM_CHECK(static_cast<Index>(rows.size()) == d, where, "covariance_ must be ", d, " x ", d);
   Matrix C(d, d);

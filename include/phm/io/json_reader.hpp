@@ -103,6 +103,21 @@ class JsonReader {
     }
     return out;
   }
+  /// An array of finite numbers (`key[i]` named on a bad element); `fallback` when absent.
+  std::vector<double> numbers(const std::string& key, std::vector<double> fallback = {}) {
+    const json* v = find(key);
+    return v ? numbers_of(*v, at(key)) : fallback;
+  }
+  /// An array of rows of finite numbers (`key[i][j]` named on a bad element); `fallback` when absent.
+  std::vector<std::vector<double>> rows(const std::string& key, std::vector<std::vector<double>> fallback = {}) {
+    const json* v = find(key);
+    if (!v) return fallback;
+    if (!v->is_array()) detail::raise<invalid_argument>(at(key), ": must be an array of rows, got ", shown(*v));
+    std::vector<std::vector<double>> out;
+    out.reserve(v->size());
+    for (std::size_t i = 0; i < v->size(); ++i) out.push_back(numbers_of((*v)[i], at(key) + "[" + std::to_string(i) + "]"));
+    return out;
+  }
   /// One of `choices`.
   std::string choice(const std::string& key, std::string fallback, const std::vector<std::string>& choices) {
     std::string s = text(key, std::move(fallback));
@@ -138,6 +153,20 @@ class JsonReader {
   }
 
  private:
+  static std::vector<double> numbers_of(const json& v, const std::string& where) {
+    if (!v.is_array()) detail::raise<invalid_argument>(where, ": must be an array of numbers, got ", shown(v));
+    std::vector<double> out;
+    out.reserve(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const json& e = v[i];
+      if (!e.is_number()) detail::raise<invalid_argument>(where, "[", i, "]: must be a number, got ", shown(e));
+      const double x = e.get<double>();
+      if (!std::isfinite(x)) detail::raise<invalid_argument>(where, "[", i, "]: must be finite, got ", x);
+      out.push_back(x);
+    }
+    return out;
+  }
+
   const json& j_;
   std::string path_;
   std::set<std::string> known_;
