@@ -25,6 +25,11 @@ foreach(module IN LISTS phm_test_dirs)
                        DISCOVERY_MODE PRE_TEST)
 endforeach()
 
+# Tolerances as written: no Approx().margin() that silently keeps Catch2's relative epsilon.
+add_test(NAME "support: no Approx().margin() without .epsilon(0) in tests/"
+  COMMAND "${CMAKE_COMMAND}" -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P "${CMAKE_CURRENT_SOURCE_DIR}/support/check_tolerances.cmake")
+set_tests_properties("support: no Approx().margin() without .epsilon(0) in tests/" PROPERTIES LABELS support)
+
 # The installed package, consumed by a tiny project through find_package(phm).
 if(PHM_INSTALL AND NOT PHM_SANITIZE)
   add_test(NAME "package: consumer builds against the installed tree"
@@ -95,6 +100,14 @@ if(PHM_BUILD_TOOLS)
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/features_io_work
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/features_io.cmake")
   set_tests_properties("cli: features from a CWRU-style .mat, by name, several channels" PROPERTIES LABELS cli)
+endif()
+
+# Every subcommand's failures as a table: exit 2 / 1, one line, existing outputs untouched.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: failures of every subcommand (usage 2, data 1, one line, outputs untouched)"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_failures
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/failures.cmake")
+  set_tests_properties("cli: failures of every subcommand (usage 2, data 1, one line, outputs untouched)" PROPERTIES LABELS cli)
 endif()
 
 # `phm sweep`: threads vs MPI ranks byte-identical, resume, failing points (docs/sweep.md).
