@@ -55,3 +55,8 @@ endif()
 if(PHM_DEVELOPER_MODE)
   include(cmake/dev-mode.cmake)
 endif()
+
+# ---- The Python package `phm` (docs/python.md) --------------------------------------
+if(PHM_PYTHON)
+  add_subdirectory(python)
+endif()

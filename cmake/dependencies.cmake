@@ -30,3 +30,20 @@ if(PkgConfig_FOUND)
     endif()
   endforeach()
 endif()
+
+# ---- Python bindings `import phm` (docs/python.md) -------------------------------------
+# pybind11-dev + python3-dev: found -> PHM_PYTHON defaults to ON and python/ builds phm._core;
+# missing -> silently OFF. Never under the sanitizers: an ASan-instrumented extension cannot be
+# loaded into a non-ASan interpreter without LD_PRELOAD of the ASan runtime.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's interpreter: its numpy/scikit-learn/torch are the peers
+endif()
+find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+set(phm_python_default OFF)
+if(Python3_FOUND AND pybind11_FOUND AND NOT PHM_SANITIZE AND NOT PHM_FUZZ)
+  set(phm_python_default ON)
+endif()
+option(PHM_PYTHON "Build the Python package phm (pybind11; needs pybind11-dev and python3-dev)" ${phm_python_default})

@@ -1,0 +1,4 @@
+#include "common.hpp"
+namespace phm::python {
+void bind_cwt(py::module_& m) { (void)m; }
+}
