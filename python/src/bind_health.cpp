@@ -42,7 +42,7 @@ void bind_indicators(py::module_& m) {
       .def("evaluate", py::overload_cast<const Eigen::Ref<const Matrix>&, unsigned>(&GmmNllIndicator::evaluate, py::const_),
            py::arg("X"), py::arg("threads") = 1, py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("model", &GmmNllIndicator::model)
-      .def_property_readonly("standardizer", &GmmNllIndicator::standardizer)
+      .def_property_readonly("standardizer", [](const GmmNllIndicator& g) { return g.standardizer(); })
       .def_property_readonly("n_features", &GmmNllIndicator::n_features)
       .def_property_readonly("bic", [](const GmmNllIndicator& g) {
         py::list out;
@@ -65,7 +65,7 @@ void bind_indicators(py::module_& m) {
       .def("chi2_threshold", &MahalanobisIndicator::chi2_threshold, py::arg("p") = 0.95)
       .def_property_readonly("mean", &MahalanobisIndicator::mean)
       .def_property_readonly("covariance", &MahalanobisIndicator::covariance)
-      .def_property_readonly("standardizer", &MahalanobisIndicator::standardizer)
+      .def_property_readonly("standardizer", [](const MahalanobisIndicator& g) { return g.standardizer(); })
       .def_property_readonly("n_features", &MahalanobisIndicator::n_features)
       .def("to_json", [](const MahalanobisIndicator& g) { return g.to_json().dump(); })
       .def_static("from_json",

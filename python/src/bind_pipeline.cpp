@@ -102,17 +102,29 @@ py::dict results_dict(Results&& r) {
   return d;
 }
 
+/// A "phm.pipeline" document from a dict or JSON text; a dict without "format" is taken as one
+/// (so that run({"lstm": {"hidden": 8}}) works) — a document with another format is refused.
+Config config_argument(const py::object& config) {
+  if (config.is_none()) return paper_config();
+  nlohmann::json doc = json_argument(config, "config");
+  if (doc.is_object() && !doc.contains("format")) {
+    doc["format"] = "phm.pipeline";
+    doc["version"] = 1;
+  }
+  return config_from_json(doc);
+}
+
 }  // namespace
 
 void bind_pipeline(py::module_& m) {
   m.def("paper_config", [] { return from_json(config_to_json(paper_config())); },
         "the reference configuration, every key (docs/reference_scenario.md)");
-  m.def("normalize_config", [](const py::object& config) { return from_json(config_to_json(config_from_json(json_argument(config, "config")))); },
+  m.def("normalize_config", [](const py::object& config) { return from_json(config_to_json(config_argument(config))); },
         "a (partial) configuration checked and completed with the defaults", py::arg("config"));
   m.def(
       "run",
       [](const py::object& config, const std::optional<py::function>& progress) {
-        const Config c = config.is_none() ? paper_config() : config_from_json(json_argument(config, "config"));
+        const Config c = config_argument(config);
         ProgressCallback callback;
         if (progress)
           callback = [&progress](std::string_view stage, std::size_t done, std::size_t total) {

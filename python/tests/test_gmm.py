@@ -5,7 +5,7 @@ import pickle
 import numpy as np
 import pytest
 import sklearn.mixture
-from sklearn.model_selection import GridSearchCV
+from sklearn.model_selection import GridSearchCV, KFold
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 
@@ -106,12 +106,17 @@ def test_estimator_api(gmm_data):
 
 
 def test_pipeline_and_grid_search(gmm_data):
-    pipe = Pipeline([("scale", StandardScaler()), ("gmm", GaussianMixture(random_state=0))])
-    search = GridSearchCV(pipe, {"gmm__n_components": [1, 2, 3], "gmm__covariance_type": ["full", "diag"]}, cv=3)
-    search.fit(gmm_data)
-    assert search.best_params_["gmm__n_components"] in (2, 3)
-    assert np.isfinite(search.best_score_)
-    assert search.predict(gmm_data).shape == (200,)
+    grid = {"gmm__n_components": [1, 2, 3], "gmm__covariance_type": ["full", "diag"]}
+    cv = KFold(3, shuffle=True, random_state=0)  # the rows of data.csv are grouped by cluster
+    chosen = []
+    for estimator in (GaussianMixture(random_state=0), sklearn.mixture.GaussianMixture(random_state=0)):
+        search = GridSearchCV(Pipeline([("scale", StandardScaler()), ("gmm", estimator)]), grid, cv=cv)
+        search.fit(gmm_data)
+        chosen.append(search.best_params_)
+        assert np.isfinite(search.best_score_)
+        assert search.predict(gmm_data).shape == (200,)
+    assert chosen[0] == chosen[1]  # the drop-in makes the same choice as scikit-learn's estimator
+    assert chosen[0]["gmm__n_components"] in (2, 3)
 
 
 # scikit-learn's own estimator suite. Every check runs; none is skipped.
