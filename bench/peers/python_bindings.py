@@ -10,7 +10,11 @@ Rows (best of several repeats; ratio = peer time / phm time, > 1 means phm is fa
                      initialisation (scikit-learn runs k-means even with a full user start) cancels.
   gmm score_samples  the same fitted parameters, 100,000 x 8.
   cwt                pywt.cwt(cmor2.0-0.955, method='fft') vs phm.cwt.Cwt.transform (complex,
-                     analytic Morlet w0 = 6), 19,000 samples x 62 scales (2-400 Hz, 8 voices).
+                     analytic Morlet w0 = 6), 19,000 samples x 62 scales (2-400 Hz, 8 voices). The
+                     row also gives how far pywt's |W| is from phm's (relative L2 distance to the
+                     best multiple, per scale, away from the edges): pywt convolves with a sampled
+                     integrated wavelet, which is coarse at the large scales; phm's transform is
+                     checked exactly against Eq. 4 in python/tests/test_cwt.py.
   features           the paper's eight window features, NumPy (reshape, vectorised) vs
                      phm.features.extract, 1,000,000 samples, windows of 100.
   call overhead      phm.prognostics.rmse on two 4-element arrays (a binding call that does
@@ -92,11 +96,15 @@ def cwt_rows():
     t_phm32 = best_of(lambda: transform32.transform(x32))
     ours = np.abs(transform.transform(x).coefficients).T
     theirs = np.abs(peer())
+    # Equal output up to the normalisation (phm L1: peak 2; pywt: 1/sqrt(scale) of its cmor): per
+    # scale, the relative L2 distance of |W| to the best multiple of pywt's |W|, away from the edges
+    # (pywt zero-pads; it also samples an integrated wavelet, which is where the rest comes from).
     mid = slice(n // 4, 3 * n // 4)
-    scale = np.max(theirs[:, mid], axis=1, keepdims=True)
-    diff = np.max(np.abs(ours[:, mid] / 2 - theirs[:, mid]) / scale)  # L1 peak 2 vs pywt's sqrt-scaled cmor
+    a, b = ours[:, mid], theirs[:, mid]
+    c = np.sum(a * b, axis=1, keepdims=True) / np.sum(b * b, axis=1, keepdims=True)
+    diff = np.linalg.norm(a - c * b, axis=1) / np.linalg.norm(a, axis=1)
     s = len(scales)
-    return [(f"cwt {n}x{s} complex (interior |W| vs pywt, relative: {diff:.1e}; pywt normalises differently)",
+    return [(f"cwt {n}x{s} complex (|W| vs pywt's, shape distance median {np.median(diff):.0e}, worst {diff.max():.0e})",
              t_pywt, t_phm),
             (f"cwt {n}x{s} float32 input", t_pywt, t_phm32)]
 
