@@ -157,3 +157,25 @@ def test_layouts_and_non_contiguous_input(gmm_data):
     assert a == b
     assert a.n_features == 3 and c.n_components == 2
     np.testing.assert_array_equal(a.score_samples(wide), b.score_samples(np.asfortranarray(wide)))
+
+
+def test_long_calls_release_the_gil():
+    # A Python thread keeps counting while EM runs in C++: with the GIL held it could not.
+    import threading
+    X = np.asfortranarray(np.random.default_rng(0).normal(size=(40_000, 8)))
+    count, running = [0], [True]
+
+    def counter():
+        while running[0]:
+            count[0] += 1
+
+    thread = threading.Thread(target=counter)
+    thread.start()
+    try:
+        before = count[0]
+        phm.gmm.fit(X, 4, n_init=2, max_iter=30, tol=0.0, threads=1)
+        during = count[0] - before
+    finally:
+        running[0] = False
+        thread.join()
+    assert during > 100
