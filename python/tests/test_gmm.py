@@ -160,8 +160,12 @@ def test_layouts_and_non_contiguous_input(gmm_data):
 
 
 def test_long_calls_release_the_gil():
-    # A Python thread keeps counting while EM runs in C++: with the GIL held it could not.
+    # A Python thread keeps counting while EM runs in C++. Its rate is compared with its rate while
+    # the main thread sleeps (GIL free): a call holding the GIL lets it run only at bytecode
+    # boundaries before the call (measured here: about 4 % of the free rate), a releasing one at
+    # about the free rate.
     import threading
+    import time
     X = np.asfortranarray(np.random.default_rng(0).normal(size=(40_000, 8)))
     count, running = [0], [True]
 
@@ -169,13 +173,17 @@ def test_long_calls_release_the_gil():
         while running[0]:
             count[0] += 1
 
+    def rate(call):
+        before, start = count[0], time.perf_counter()
+        call()
+        return (count[0] - before) / (time.perf_counter() - start)
+
     thread = threading.Thread(target=counter)
     thread.start()
     try:
-        before = count[0]
-        phm.gmm.fit(X, 4, n_init=2, max_iter=30, tol=0.0, threads=1)
-        during = count[0] - before
+        free = rate(lambda: time.sleep(0.3))
+        during = rate(lambda: phm.gmm.fit(X, 4, n_init=2, max_iter=30, tol=0.0, threads=1))
     finally:
         running[0] = False
         thread.join()
-    assert during > 100
+    assert during > 0.25 * free
