@@ -87,6 +87,7 @@ void bind_references(py::module_& m) {
       .def_readonly("sigma_h", &HealthReference::sigma_h)
       .def_readonly("k", &HealthReference::k)
       .def_readonly("hi_f", &HealthReference::hi_f)
+      .def("normalized_rul", py::overload_cast<double>(&HealthReference::normalized_rul, py::const_), py::arg("hi"))
       .def("normalized_rul", py::overload_cast<const Eigen::Ref<const Vector>&>(&HealthReference::normalized_rul, py::const_),
            py::arg("hi"), "clip(1 - (HI - HI_H)/(HI_F - HI_H), 0, 1) per value (Eq. 5)");
   m.def("median", &median, py::arg("values"));

@@ -43,20 +43,20 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
-  auto dynamics = m.def_submodule("dynamics", "§3: drivetrain simulation");
-  bind_dynamics(dynamics);
-  auto features = m.def_submodule("features", "§4: windows, features, standardisation, PCA, Mahalanobis");
-  bind_features(features);
-  auto gmm = m.def_submodule("gmm", "§5 Eq. 2: Gaussian mixtures fitted by EM");
-  bind_gmm(gmm);
-  auto health = m.def_submodule("health", "§5 Eq. 3-6: health indicators, references, Normalized-RUL");
-  bind_health(health);
-  auto cwt = m.def_submodule("cwt", "§6: continuous wavelet transform");
-  bind_cwt(cwt);
-  auto lstm = m.def_submodule("lstm", "§6: LSTM regressor");
-  bind_lstm(lstm);
-  auto pipeline = m.def_submodule("pipeline", "the paper end to end");
-  bind_pipeline(pipeline);
-  auto prognostics = m.def_submodule("prognostics", "remaining useful life from run-to-failure fleets");
-  bind_prognostics(prognostics);
+  struct Submodule {
+    const char* name;
+    const char* doc;
+    void (*bind)(py::module_&);
+  };
+  for (const Submodule& sub : {Submodule{"dynamics", "§3: drivetrain simulation", bind_dynamics},
+                               Submodule{"features", "§4: windows, features, standardisation, PCA, Mahalanobis", bind_features},
+                               Submodule{"gmm", "§5 Eq. 2: Gaussian mixtures fitted by EM", bind_gmm},
+                               Submodule{"health", "§5 Eq. 3-6: health indicators, references, Normalized-RUL", bind_health},
+                               Submodule{"cwt", "§6: continuous wavelet transform", bind_cwt},
+                               Submodule{"lstm", "§6: LSTM regressor", bind_lstm},
+                               Submodule{"pipeline", "the paper end to end", bind_pipeline},
+                               Submodule{"prognostics", "remaining useful life from run-to-failure fleets", bind_prognostics}}) {
+    auto child = m.def_submodule(sub.name, sub.doc);
+    sub.bind(child);
+  }
 }

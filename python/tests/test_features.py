@@ -91,3 +91,19 @@ def test_bad_input():
     x = np.random.default_rng(0).normal(size=4000).astype(np.float32)[::2]
     np.testing.assert_array_equal(phm.features.extract(x).values,
                                   phm.features.extract(np.ascontiguousarray(x, dtype=np.float64)).values)
+
+
+def test_same_numbers_as_the_command_line_tool(tmp_path, cli):
+    # `phm simulate` + `phm features` against phm.dynamics + phm.features: identical to the last bit.
+    cli("simulate", "--mode", "M7", "--duration", 3, "--fs", 1000, "--seed", 42, "--out", tmp_path / "sim.csv")
+    cli("features", "--in", tmp_path / "sim.csv", "--column", "alpha", "--window", 100, "--hop", 100,
+        "--out", tmp_path / "features.csv")
+    sim = np.genfromtxt(tmp_path / "sim.csv", delimiter=",", names=True)
+    table = np.genfromtxt(tmp_path / "features.csv", delimiter=",", names=True)
+    config = phm.dynamics.default_config()
+    config["scenario"]["duration"] = 3
+    record = phm.dynamics.simulate_mode("M7", config, mode_index=7)
+    np.testing.assert_array_equal(record["alpha"], sim["alpha"])
+    fm = phm.features.extract(record["alpha"], length=100, hop=100)
+    np.testing.assert_array_equal(fm.values, np.column_stack([table[name] for name in fm.names]))
+    np.testing.assert_array_equal(fm.starts, table["window_start"].astype(int))

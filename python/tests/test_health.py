@@ -56,3 +56,9 @@ def test_bad_input():
     hi = phm.health.MahalanobisIndicator.fit(healthy())
     with pytest.raises(ValueError):
         hi.evaluate(np.full((2, 3), np.nan))
+
+
+def test_scalar_and_array_normalized_rul_agree():
+    ref = phm.health.HealthReference(hi_h=1.0, sigma_h=0.5, k=7.0)
+    assert ref.hi_f == 4.5
+    assert ref.normalized_rul(2.75) == 0.5 and ref.normalized_rul(np.array([2.75]))[0] == 0.5
