@@ -86,3 +86,18 @@ def test_bad_input():
         t.transform("a signal")
     strided = np.random.default_rng(2).normal(size=200)[::2]
     np.testing.assert_array_equal(t.magnitude(strided), t.magnitude(np.ascontiguousarray(strided)))
+
+
+def test_same_numbers_as_the_command_line_tool(tmp_path, cli):
+    x = np.random.default_rng(3).normal(size=2000)
+    np.savetxt(tmp_path / "x.csv", np.column_stack([np.arange(2000) / FS, x]), delimiter=",", header="t,alpha",
+               comments="", fmt="%.17g")
+    common = ["--in", tmp_path / "x.csv", "--column", "alpha", "--fs", 1000, "--fmin", 4, "--fmax", 200,
+              "--voices", 4, "--quiet"]
+    cli("cwt", *common, "--layout", "time", "--out", tmp_path / "mag.csv")
+    cli("cwt", *common, "--frames", "--out", tmp_path / "frames.csv")
+    t = phm.cwt.Cwt.from_frequency_range(len(x), 4, 200, 4, FS)
+    mag = np.genfromtxt(tmp_path / "mag.csv", delimiter=",", skip_header=1)  # time, coi, then one column per scale
+    np.testing.assert_array_equal(mag[:, 2:], t.magnitude(x))
+    frames = np.genfromtxt(tmp_path / "frames.csv", delimiter=",", skip_header=1)  # window start, then the scales
+    np.testing.assert_array_equal(frames[:, 1:], t.frames(x).values)
