@@ -62,7 +62,8 @@ void bind_standardizer(py::module_& m) {
       .def("transform", &Standardizer::transform, py::arg("X"))
       .def("inverse_transform", &Standardizer::inverse_transform, py::arg("Z"))
       .def("to_json", [](const Standardizer& s) { return s.to_json().dump(); })
-      .def_static("from_json", [](const py::handle& doc) { return Standardizer::from_json(json_argument(doc, "doc")); });
+      .def_static("from_json", [](const py::handle& doc) { return Standardizer::from_json(json_argument(doc, "doc")); })
+      .def(json_pickle<Standardizer>());
 }
 
 void bind_pca(py::module_& m) {
@@ -87,7 +88,8 @@ void bind_pca(py::module_& m) {
       .def("transform", &Pca::transform, py::arg("X"))
       .def("inverse_transform", &Pca::inverse_transform, py::arg("Z"))
       .def("to_json", [](const Pca& p) { return p.to_json().dump(); })
-      .def_static("from_json", [](const py::handle& doc) { return Pca::from_json(json_argument(doc, "doc")); });
+      .def_static("from_json", [](const py::handle& doc) { return Pca::from_json(json_argument(doc, "doc")); })
+      .def(json_pickle<Pca>());
 }
 
 void bind_mahalanobis(py::module_& m) {
@@ -115,7 +117,8 @@ void bind_mahalanobis(py::module_& m) {
            py::arg("j") = 1)
       .def("to_json", [](const MahalanobisModel& mm) { return mm.to_json().dump(); })
       .def_static("from_json",
-                  [](const py::handle& doc) { return MahalanobisModel::from_json(json_argument(doc, "doc")); });
+                  [](const py::handle& doc) { return MahalanobisModel::from_json(json_argument(doc, "doc")); })
+      .def(json_pickle<MahalanobisModel>());
   m.def("false_alarm_rate", &false_alarm_rate, py::arg("model"), py::arg("healthy"), py::arg("level") = 0.95);
   m.def("chi_square_quantile", &chi_square_quantile, py::arg("p"), py::arg("dof"));
 }

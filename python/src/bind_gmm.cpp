@@ -97,8 +97,7 @@ void bind_mixture(py::module_& m) {
       .def("to_json", [](const GaussianMixture& g) { return g.to_json().dump(); })
       .def_static("from_json", [](const py::handle& doc) { return GaussianMixture::from_json(json_argument(doc, "doc")); })
       .def("__eq__", [](const GaussianMixture& a, const GaussianMixture& b) { return a == b; })
-      .def(py::pickle([](const GaussianMixture& g) { return g.to_json().dump(); },
-                      [](const std::string& text) { return GaussianMixture::from_json(nlohmann::json::parse(text)); }));
+      .def(json_pickle<GaussianMixture>());
 }
 
 }  // namespace

@@ -52,7 +52,8 @@ void bind_indicators(py::module_& m) {
         return out;
       }, "[(K, BIC)] of the selection (empty when K was fixed or loaded)")
       .def("to_json", [](const GmmNllIndicator& g) { return g.to_json().dump(); })
-      .def_static("from_json", [](const py::handle& doc) { return GmmNllIndicator::from_json(json_argument(doc, "doc")); });
+      .def_static("from_json", [](const py::handle& doc) { return GmmNllIndicator::from_json(json_argument(doc, "doc")); })
+      .def(json_pickle<GmmNllIndicator>());
 
   py::class_<MahalanobisIndicator>(m, "MahalanobisIndicator", "HI = D^2 under one Gaussian of the healthy windows (§4)")
       .def_static(
@@ -69,7 +70,8 @@ void bind_indicators(py::module_& m) {
       .def_property_readonly("n_features", &MahalanobisIndicator::n_features)
       .def("to_json", [](const MahalanobisIndicator& g) { return g.to_json().dump(); })
       .def_static("from_json",
-                  [](const py::handle& doc) { return MahalanobisIndicator::from_json(json_argument(doc, "doc")); });
+                  [](const py::handle& doc) { return MahalanobisIndicator::from_json(json_argument(doc, "doc")); })
+      .def(json_pickle<MahalanobisIndicator>());
 }
 
 void bind_references(py::module_& m) {
@@ -87,6 +89,11 @@ void bind_references(py::module_& m) {
       .def_readonly("sigma_h", &HealthReference::sigma_h)
       .def_readonly("k", &HealthReference::k)
       .def_readonly("hi_f", &HealthReference::hi_f)
+      .def(py::pickle([](const HealthReference& r) { return py::make_tuple(r.hi_h, r.sigma_h, r.k, r.hi_f); },
+                      [](const py::tuple& t) {
+                        return HealthReference{.hi_h = t[0].cast<double>(), .sigma_h = t[1].cast<double>(),
+                                               .k = t[2].cast<double>(), .hi_f = t[3].cast<double>()};
+                      }))
       .def("normalized_rul", py::overload_cast<double>(&HealthReference::normalized_rul, py::const_), py::arg("hi"))
       .def("normalized_rul", py::overload_cast<const Eigen::Ref<const Vector>&>(&HealthReference::normalized_rul, py::const_),
            py::arg("hi"), "clip(1 - (HI - HI_H)/(HI_F - HI_H), 0, 1) per value (Eq. 5)");

@@ -127,8 +127,7 @@ void bind_prognostics(py::module_& m) {
       .def_property_readonly("selection_report", [](const RulEstimator& e) { return loo_dict(e.selection_report()); })
       .def("to_json", [](const RulEstimator& e) { return e.to_json().dump(); })
       .def_static("from_json", [](const py::handle& doc) { return RulEstimator::from_json(json_argument(doc, "doc")); })
-      .def(py::pickle([](const RulEstimator& e) { return e.to_json().dump(); },
-                      [](const std::string& text) { return RulEstimator::from_json(nlohmann::json::parse(text)); }));
+      .def(json_pickle<RulEstimator>());
   m.def("rmse", &rmse, py::arg("predicted"), py::arg("truth"));
   m.def("mae", &mae, py::arg("predicted"), py::arg("truth"));
   m.def("bias", &bias, py::arg("predicted"), py::arg("truth"));

@@ -32,6 +32,13 @@ namespace py = pybind11;
 /// A configuration given as a dict or as a JSON text.
 [[nodiscard]] nlohmann::json json_argument(const py::handle& object, const char* what);
 
+/// Pickling through the class's own JSON document (to_json().dump() / from_json): exact for doubles.
+template <class T>
+auto json_pickle() {
+  return py::pickle([](const T& value) { return value.to_json().dump(); },
+                    [](const std::string& text) { return T::from_json(nlohmann::json::parse(text)); });
+}
+
 void bind_dynamics(py::module_& m);
 void bind_features(py::module_& m);
 void bind_gmm(py::module_& m);

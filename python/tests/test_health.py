@@ -62,3 +62,16 @@ def test_scalar_and_array_normalized_rul_agree():
     ref = phm.health.HealthReference(hi_h=1.0, sigma_h=0.5, k=7.0)
     assert ref.hi_f == 4.5
     assert ref.normalized_rul(2.75) == 0.5 and ref.normalized_rul(np.array([2.75]))[0] == 0.5
+
+
+def test_fitted_objects_pickle_exactly():
+    import pickle
+    X = healthy(3)
+    objects = [phm.health.GmmNllIndicator.fit(X, k_max=2, n_init=1), phm.health.MahalanobisIndicator.fit(X),
+               phm.features.Standardizer.fit(X), phm.features.Pca.fit(X), phm.features.MahalanobisModel.fit(X)]
+    for obj in objects:
+        copy = pickle.loads(pickle.dumps(obj))
+        assert copy.to_json() == obj.to_json()
+    ref = phm.health.HealthReference.from_healthy(objects[0].evaluate(X))
+    copy = pickle.loads(pickle.dumps(ref))
+    assert (copy.hi_h, copy.sigma_h, copy.k, copy.hi_f) == (ref.hi_h, ref.sigma_h, ref.k, ref.hi_f)

@@ -141,3 +141,16 @@ def test_bad_input():
         phm.lstm.SequenceSet.from_array(bad, y)
     with pytest.raises(ValueError, match="loss"):
         phm.lstm.train(phm.lstm.Model(2), phm.lstm.SequenceSet.from_array(X, y), loss="l7")
+
+
+def test_float32_model_matches_torch_float32():
+    X, y = sequences(seed=4)
+    model = phm.lstm.Model32(3, hidden_size=5, seed=3)
+    state = model.state_dict()
+    assert state["lstm.weight_ih_l0"].dtype == np.float32
+    net = TorchNet(3, 5, 1)  # float32, as PyTorch trains
+    net.load_state_dict({k: torch.from_numpy(v) for k, v in state.items()})
+    with torch.no_grad():
+        expected = net(torch.from_numpy(X.astype(np.float32))).numpy()
+    got = model.predict(phm.lstm.SequenceSet.from_array(X.astype(np.float32), y))
+    np.testing.assert_allclose(got, expected, rtol=0, atol=2e-6)  # float32 rounding of 7 steps
