@@ -31,6 +31,20 @@ if(PkgConfig_FOUND)
   endforeach()
 endif()
 
+# ---- Optional MPI for `phm sweep` across ranks (docs/sweep.md) ---------------------------
+# Found (Debian: libopenmpi-dev) -> the phm_mpi library and the MPI executor of the tool;
+# not found (or -DPHM_WITH_MPI=OFF) -> sweeps run on threads only, as `phm --version` says.
+set(PHM_HAVE_MPI OFF)
+if(NOT DEFINED PHM_WITH_MPI OR PHM_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(PHM_HAVE_MPI ON)
+    message(STATUS "phm: MPI ${MPI_CXX_VERSION} found: phm sweep runs across ranks (phm_mpi)")
+  else()
+    message(STATUS "phm: MPI not found: phm sweep runs on threads only")
+  endif()
+endif()
+
 # ---- Python bindings `import phm` (docs/python.md) -------------------------------------
 # pybind11-dev + python3-dev: found -> PHM_PYTHON defaults to ON and python/ builds phm._core;
 # missing -> silently OFF. Never under the sanitizers: an ASan-instrumented extension cannot be
