@@ -29,29 +29,6 @@ std::vector<Mode> paper_modes() {
           row("M8", false, 0.050, K::exp_growth, 0),   row("M9", false, 0.060, K::exp_growth, 0)};
 }
 
-void validate(const Mode& m, std::string_view path) {
-  const std::string p(path);
-  auto fin = [&](double v, const char* key) {
-    if (!std::isfinite(v)) phm::detail::raise<invalid_argument>(p, ".", key, ": must be finite, got ", v);
-  };
-  auto nonneg = [&](double v, const char* key) {
-    fin(v, key);
-    if (v < 0) phm::detail::raise<invalid_argument>(p, ".", key, ": must be non-negative, got ", v);
-  };
-  if (m.name.empty()) phm::detail::raise<invalid_argument>(p, ".name: must not be empty");
-  nonneg(m.bearing_tau, "bearing_tau");
-  validate_time_table(m.bearing_tau_schedule, p + ".bearing_tau_schedule", 0.0);
-  validate(m.disturbance, p + ".disturbance");
-  nonneg(m.drive_scale, "drive_scale");
-  fin(m.ripple_amplitude, "ripple_amplitude");
-  fin(m.ripple_frequency, "ripple_frequency");
-  if (!(m.ripple_frequency > 0))
-    phm::detail::raise<invalid_argument>(p, ".ripple_frequency: must be positive, got ", m.ripple_frequency);
-  fin(m.alpha_bias, "alpha_bias");
-  nonneg(m.noise_scale, "noise_scale");
-  nonneg(m.noise_growth, "noise_growth");
-}
-
 void validate(const std::vector<Mode>& modes, std::string_view path) {
   if (modes.empty()) phm::detail::raise<invalid_argument>(path, ": the mode table is empty");
   std::set<std::string> names;

@@ -11,24 +11,6 @@
 
 namespace phm::dynamics {
 
-void validate(const ScenarioOptions& o, std::string_view path) {
-  SimulationOptions s;
-  s.duration = o.duration;
-  s.sample_rate = o.sample_rate;
-  s.integrator = o.integrator;
-  validate(s, path);
-  const std::string p(path);
-  if (!std::isfinite(o.transient) || o.transient < 0)
-    phm::detail::raise<invalid_argument>(p, ".transient: must be finite and non-negative, got ", o.transient);
-  if (!(o.transient < o.duration))
-    phm::detail::raise<invalid_argument>(p, ".transient: must be shorter than the duration ", o.duration, ", got ",
-                                    o.transient);
-  if (!std::isfinite(o.alpha_noise) || o.alpha_noise < 0)
-    phm::detail::raise<invalid_argument>(p, ".alpha_noise: must be finite and non-negative, got ", o.alpha_noise);
-  if (!std::isfinite(o.friction_jitter) || o.friction_jitter < 0 || o.friction_jitter >= 0.5)
-    phm::detail::raise<invalid_argument>(p, ".friction_jitter: must be in [0, 0.5), got ", o.friction_jitter);
-}
-
 namespace {
 
 double jitter_period(const Drive& d) {
