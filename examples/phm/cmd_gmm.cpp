@@ -121,26 +121,37 @@ void check_parameter_count(phm::gmm::CovarianceType type, Index k, Index d, Inde
                                 " samples; use fewer components, another --covariance, or --force");
 }
 
-void run_fit(const FitArgs& a) {
+/// --healthy: the rows whose label is one of the healthy labels (each label must occur).
+phm::Matrix healthy_rows(const FitArgs& a, const phm::io::Table& table, const phm::Matrix& X) {
   using namespace phm;
-  const cli::Stopwatch clock;
-  const cli::Progress progress(a.quiet);
-  const io::Table table = cli::read_input(a.in, a.input, a.columns).table;
-  const auto names = feature_columns(table, a.columns, a.exclude, a.label_column);
-  Matrix X = table.matrix(names);
-  if (!a.healthy.empty()) {
-    if (a.label_column.empty()) throw invalid_argument("phm gmm fit: --healthy needs --label-column");
-    const auto labels = table.text(a.label_column);
-    for (const auto& h : a.healthy)
-      if (std::find(labels.begin(), labels.end(), h) == labels.end())
-        throw invalid_argument("phm gmm fit: --healthy label '" + h + "' is not in column '" + a.label_column +
-                               "' (labels present: " + distinct_labels(labels) + ")");
-    std::vector<Index> rows;
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      if (std::find(a.healthy.begin(), a.healthy.end(), labels[i]) != a.healthy.end()) rows.push_back(static_cast<Index>(i));
-    if (rows.empty()) throw invalid_argument("phm gmm fit: no row of column '" + a.label_column + "' has a --healthy label");
-    X = Matrix(X(rows, Eigen::all));
-  }
+  if (a.label_column.empty()) throw invalid_argument("phm gmm fit: --healthy needs --label-column");
+  const auto labels = table.text(a.label_column);
+  for (const auto& h : a.healthy)
+    if (std::find(labels.begin(), labels.end(), h) == labels.end())
+      throw invalid_argument("phm gmm fit: --healthy label '" + h + "' is not in column '" + a.label_column +
+                             "' (labels present: " + distinct_labels(labels) + ")");
+  std::vector<Index> rows;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (std::find(a.healthy.begin(), a.healthy.end(), labels[i]) != a.healthy.end()) rows.push_back(static_cast<Index>(i));
+  if (rows.empty()) throw invalid_argument("phm gmm fit: no row of column '" + a.label_column + "' has a --healthy label");
+  return X(rows, Eigen::all);
+}
+
+/// The BIC curve of --select-bic, kept in the model file.
+nlohmann::json selection_json(const phm::gmm::SelectionResult& sel) {
+  namespace gmm = phm::gmm;
+  nlohmann::json curve = nlohmann::json::array();
+  for (const auto& c : sel.candidates)
+    curve.push_back({{"n_components", c.n_components}, {"covariance_type", std::string(gmm::to_string(c.covariance_type))},
+                     {"ok", c.ok}, {"bic", c.ok ? nlohmann::json(c.bic) : nlohmann::json(nullptr)},
+                     {"aic", c.ok ? nlohmann::json(c.aic) : nlohmann::json(nullptr)},
+                     {"converged", c.ok && c.status == gmm::FitStatus::converged}, {"error", c.error}});
+  return {{"criterion", "bic"}, {"candidates", curve}};
+}
+
+/// The EM settings of the command line.
+phm::gmm::FitOptions fit_options(const FitArgs& a) {
+  using namespace phm;
   if (a.restarts < 1) throw invalid_argument("phm gmm fit: --restarts must be >= 1, got " + std::to_string(a.restarts));
   gmm::FitOptions fo;
   fo.n_components = a.components;
@@ -154,6 +165,18 @@ void run_fit(const FitArgs& a) {
   fo.seed = a.seed;
   fo.threads = a.threads;
   fo.on_collapse = a.reseed ? gmm::CollapsePolicy::reseed : gmm::CollapsePolicy::stop;
+  return fo;
+}
+
+void run_fit(const FitArgs& a) {
+  using namespace phm;
+  const cli::Stopwatch clock;
+  const cli::Progress progress(a.quiet);
+  const io::Table table = cli::read_input(a.in, a.input, a.columns).table;
+  const auto names = feature_columns(table, a.columns, a.exclude, a.label_column);
+  Matrix X = table.matrix(names);
+  if (!a.healthy.empty()) X = healthy_rows(a, table, X);
+  const gmm::FitOptions fo = fit_options(a);
 
   // The model is a phm::health GMM-NLL indicator: the same file `phm reproduce` writes and
   // phm::health::indicator_from_json reads (docs/file_formats.md).
@@ -194,15 +217,7 @@ void run_fit(const FitArgs& a) {
   if (!a.select_bic.empty()) progress("gmm select", total, total);
   const gmm::FitResult& result = *indicator.fit_result();
   nlohmann::json doc = indicator.to_json();
-  if (const auto& sel = indicator.selection()) {
-    nlohmann::json curve = nlohmann::json::array();
-    for (const auto& c : sel->candidates)
-      curve.push_back({{"n_components", c.n_components}, {"covariance_type", std::string(gmm::to_string(c.covariance_type))},
-                       {"ok", c.ok}, {"bic", c.ok ? nlohmann::json(c.bic) : nlohmann::json(nullptr)},
-                       {"aic", c.ok ? nlohmann::json(c.aic) : nlohmann::json(nullptr)},
-                       {"converged", c.ok && c.status == gmm::FitStatus::converged}, {"error", c.error}});
-    doc["selection"] = {{"criterion", "bic"}, {"candidates", curve}};
-  }
+  if (const auto& sel = indicator.selection()) doc["selection"] = selection_json(*sel);
   // BIC/AIC of the mixture on the data it was fitted to (standardised when --standardize).
   const Matrix Z = indicator.standardizer() ? indicator.standardizer()->transform(X) : X;
   doc["columns"] = names;

@@ -85,58 +85,94 @@ SequenceCsv sequences_from_config(const std::string& path, const phm::cli::Progr
   return out;
 }
 
+/// The train / validation / test sequences: from the data's split column when it has one, else a
+/// chronological split with `validation_fraction` held out and no test part.
+struct SplitIndices {
+  std::vector<Index> train, validation, test;
+};
+SplitIndices split_indices(const SequenceCsv& data, double validation_fraction) {
+  SplitIndices out;
+  if (!data.splits.empty() && !data.splits.front().empty()) {
+    for (Index n = 0; n < data.set.size(); ++n) {
+      const auto& s = data.splits[static_cast<std::size_t>(n)];
+      PHM_CHECK(s == "train" || s == "validation" || s == "test", "phm lstm train",
+                "split must be train, validation or test, got \"", s, "\"");
+      if (s == "train") out.train.push_back(n);
+      if (s == "validation") out.validation.push_back(n);
+      if (s == "test") out.test.push_back(n);
+    }
+  } else {
+    const auto split = lstm::chronological_split(data.set, {.train_fraction = 1.0, .validation_fraction = validation_fraction});
+    out.train = split.train;
+    out.validation = split.validation;
+  }
+  return out;
+}
+
+/// --standardize: the scaler of every frame of the training sequences.
+phm::features::Standardizer fit_frame_scaler(const lstm::SequenceSet& train_set) {
+  Index rows = 0;
+  for (Index n = 0; n < train_set.size(); ++n) rows += train_set.length(n);
+  phm::Matrix all(rows, train_set.feature_count());
+  Index r = 0;
+  for (Index n = 0; n < train_set.size(); ++n) {
+    all.middleRows(r, train_set.length(n)) = train_set.frames(n);
+    r += train_set.length(n);
+  }
+  return phm::features::Standardizer::fit(all);
+}
+
+/// The set with every frame standardised (unchanged without a scaler).
+lstm::SequenceSet rescaled(const lstm::SequenceSet& s, const std::optional<phm::features::Standardizer>& scaler) {
+  if (!scaler) return s;
+  lstm::SequenceSet o(s.feature_count());
+  for (Index n = 0; n < s.size(); ++n) o.add(scaler->transform(s.frames(n)), s.target(n), s.group(n));
+  return o;
+}
+
+/// --history: one row per epoch.
+void write_history(const std::string& path, const lstm::TrainResult& result) {
+  phm::io::Table h;
+  phm::Vector epoch(static_cast<Index>(result.history.size())), tl(epoch.size()), vl(epoch.size()), gn(epoch.size());
+  for (std::size_t k = 0; k < result.history.size(); ++k) {
+    const auto i = static_cast<Index>(k);
+    epoch[i] = static_cast<double>(result.history[k].epoch);
+    tl[i] = result.history[k].train_loss;
+    vl[i] = result.history[k].validation_loss;
+    gn[i] = result.history[k].gradient_norm;
+  }
+  h.add_column("epoch", epoch);
+  h.add_column("train_loss", tl);
+  h.add_column("validation_loss", vl);
+  h.add_column("gradient_norm", gn);
+  phm::io::write_csv(path, h);
+}
+
+/// The summary lines on stderr.
+void report_training(const SplitIndices& idx, const lstm::TrainResult& result, double test_rmse, double test_mae) {
+  const char* reason = result.reason == lstm::StopReason::early_stopping ? "early stopping"
+                       : result.reason == lstm::StopReason::max_epochs   ? "max epochs"
+                                                                         : "non-finite gradient";
+  std::fprintf(stderr, "[lstm train] %zu train / %zu validation sequences, %zu epochs (%s), best epoch %zu, "
+               "best validation loss %.6g\n",
+               idx.train.size(), idx.validation.size(), result.history.size(), reason, result.best_epoch,
+               result.best_validation_loss);
+  if (!idx.test.empty())
+    std::fprintf(stderr, "[lstm train] %zu test sequences: RMSE %.4f, MAE %.4f\n", idx.test.size(), test_rmse, test_mae);
+}
+
 void run_train(const TrainArgs& a) {
   phm::cli::Progress progress(a.quiet);
   phm::cli::Stopwatch clock;
   PHM_CHECK(a.in.empty() != a.config.empty(), "phm lstm train", "give exactly one of --in and --config");
   const auto data = a.in.empty() ? sequences_from_config(a.config, progress) : lstm::read_sequence_csv(a.in, true);
   const std::string source = a.in.empty() ? a.config : a.in;
-  std::vector<Index> train_idx, val_idx, test_idx;
-  if (!data.splits.empty() && !data.splits.front().empty()) {
-    for (Index n = 0; n < data.set.size(); ++n) {
-      const auto& s = data.splits[static_cast<std::size_t>(n)];
-      PHM_CHECK(s == "train" || s == "validation" || s == "test", "phm lstm train",
-                "split must be train, validation or test, got \"", s, "\"");
-      if (s == "train") train_idx.push_back(n);
-      if (s == "validation") val_idx.push_back(n);
-      if (s == "test") test_idx.push_back(n);
-    }
-  } else {
-    const auto split = lstm::chronological_split(data.set, {.train_fraction = 1.0,
-                                                            .validation_fraction = a.validation_fraction});
-    train_idx = split.train;
-    val_idx = split.validation;
-  }
-  PHM_CHECK(!train_idx.empty(), "phm lstm train", "no training sequences in ", source);
-  auto train_set = data.set.subset(train_idx);
-  auto val_set = data.set.subset(val_idx);
-
+  const SplitIndices idx = split_indices(data, a.validation_fraction);
+  PHM_CHECK(!idx.train.empty(), "phm lstm train", "no training sequences in ", source);
   std::optional<phm::features::Standardizer> scaler;
-  std::function<lstm::SequenceSet(const lstm::SequenceSet&)> rescale_fn = [](const lstm::SequenceSet& s) { return s; };
-  if (a.standardize) {
-    phm::Matrix all(0, train_set.feature_count());
-    Index rows = 0;
-    for (Index n = 0; n < train_set.size(); ++n) rows += train_set.length(n);
-    all.resize(rows, train_set.feature_count());
-    Index r = 0;
-    for (Index n = 0; n < train_set.size(); ++n) {
-      all.middleRows(r, train_set.length(n)) = train_set.frames(n);
-      r += train_set.length(n);
-    }
-    scaler = phm::features::Standardizer::fit(all);
-    rescale_fn = [&](const lstm::SequenceSet& s) {
-      lstm::SequenceSet o(s.feature_count());
-      for (Index n = 0; n < s.size(); ++n) o.add(scaler->transform(s.frames(n)), s.target(n), s.group(n));
-      return o;
-    };
-    auto rescale = [&](const lstm::SequenceSet& s) {
-      lstm::SequenceSet o(s.feature_count());
-      for (Index n = 0; n < s.size(); ++n) o.add(scaler->transform(s.frames(n)), s.target(n), s.group(n));
-      return o;
-    };
-    train_set = rescale(train_set);
-    val_set = rescale(val_set);
-  }
+  if (a.standardize) scaler = fit_frame_scaler(data.set.subset(idx.train));
+  const auto train_set = rescaled(data.set.subset(idx.train), scaler);
+  const auto val_set = rescaled(data.set.subset(idx.validation), scaler);
 
   lstm::TrainOptions opt;
   opt.max_epochs = a.epochs;
@@ -150,8 +186,8 @@ void run_train(const TrainArgs& a) {
   lstm::TrainResult result;
   auto doc = a.single ? fit<float>(a, train_set, val_set, opt, result) : fit<double>(a, train_set, val_set, opt, result);
   double test_rmse = std::numeric_limits<double>::quiet_NaN(), test_mae = test_rmse;
-  if (!test_idx.empty()) {
-    const auto test_set = rescale_fn(data.set.subset(test_idx));
+  if (!idx.test.empty()) {
+    const auto test_set = rescaled(data.set.subset(idx.test), scaler);
     const phm::Vector pred = lstm::model_from_json<double>(doc).predict(test_set);
     test_rmse = phm::prognostics::rmse(pred, test_set.targets());
     test_mae = phm::prognostics::mae(pred, test_set.targets());
@@ -161,32 +197,9 @@ void run_train(const TrainArgs& a) {
   if (scaler) doc["standardizer"] = scaler->to_json();
   doc["features"] = data.features;
   phm::io::write_json(a.out, doc);
-  if (!a.history.empty()) {
-    phm::io::Table h;
-    phm::Vector epoch(static_cast<Index>(result.history.size())), tl(epoch.size()), vl(epoch.size()), gn(epoch.size());
-    for (std::size_t k = 0; k < result.history.size(); ++k) {
-      const auto i = static_cast<Index>(k);
-      epoch[i] = static_cast<double>(result.history[k].epoch);
-      tl[i] = result.history[k].train_loss;
-      vl[i] = result.history[k].validation_loss;
-      gn[i] = result.history[k].gradient_norm;
-    }
-    h.add_column("epoch", epoch);
-    h.add_column("train_loss", tl);
-    h.add_column("validation_loss", vl);
-    h.add_column("gradient_norm", gn);
-    phm::io::write_csv(a.history, h);
-  }
+  if (!a.history.empty()) write_history(a.history, result);
   if (!a.quiet) {
-    const char* reason = result.reason == lstm::StopReason::early_stopping ? "early stopping"
-                         : result.reason == lstm::StopReason::max_epochs   ? "max epochs"
-                                                                           : "non-finite gradient";
-    std::fprintf(stderr, "[lstm train] %zu train / %zu validation sequences, %zu epochs (%s), best epoch %zu, "
-                 "best validation loss %.6g\n",
-                 train_idx.size(), val_idx.size(), result.history.size(), reason, result.best_epoch,
-                 result.best_validation_loss);
-    if (!test_idx.empty())
-      std::fprintf(stderr, "[lstm train] %zu test sequences: RMSE %.4f, MAE %.4f\n", test_idx.size(), test_rmse, test_mae);
+    report_training(idx, result, test_rmse, test_mae);
     progress.stage_done("lstm train", clock.seconds());
   }
 }

@@ -49,9 +49,10 @@ void run_model(const SimulateArgs& a, const CLI::App& cmd) {
   phm::io::write_csv(a.out, table);
 }
 
-void run(const SimulateArgs& a, const CLI::App& cmd) {
-  namespace dyn = phm::dynamics;
-  if (!a.model.empty()) return run_model(a, cmd);
+namespace dyn = phm::dynamics;
+
+/// The configuration (--config, --modes) with the command-line overrides of the scenario.
+dyn::Config simulate_config(const SimulateArgs& a, const CLI::App& cmd) {
   dyn::Config cfg;
   if (!a.config.empty()) cfg = phm::io::read_json(a.config, [](const auto& doc) { return dyn::config_from_json(doc); });
   if (!a.modes_file.empty())
@@ -65,14 +66,12 @@ void run(const SimulateArgs& a, const CLI::App& cmd) {
   if (cmd.count("--threads")) so.threads = a.threads;
   if (cmd.count("--jitter")) so.friction_jitter = a.jitter;
   dyn::validate(so, "simulate");
+  return cfg;
+}
 
-  if (a.all == !a.mode.empty())
-    throw phm::invalid_argument("simulate: give exactly one of --mode NAME and --all");
-  if (a.out.empty() == a.out_dir.empty())
-    throw phm::invalid_argument("simulate: give exactly one of --out FILE.csv and --out-dir DIR");
-  if (!a.out_dir.empty() && !a.all)
-    throw phm::invalid_argument("simulate: --out-dir needs --all (use --out for one mode)");
-
+/// Simulate the selected mode (or every mode, in parallel); a failed integration is an error.
+std::vector<dyn::ModeRecord> simulate_selected(const SimulateArgs& a, const dyn::Config& cfg) {
+  const dyn::ScenarioOptions& so = cfg.scenario;
   std::vector<dyn::Mode> selected;
   std::vector<std::size_t> indices;  // seed streams follow the position in the full table
   if (a.all) {
@@ -102,6 +101,11 @@ void run(const SimulateArgs& a, const CLI::App& cmd) {
                                phm::io::format_number(r.stats.end_time) + " s; no output written");
   progress.stage_done("simulate", watch.seconds());
 
+  return records;
+}
+
+/// --out-dir (one file per mode) or --out (one file; several modes get a trailing "mode" column).
+void write_records(const SimulateArgs& a, const std::vector<dyn::ModeRecord>& records) {
   if (!a.out_dir.empty()) {
     std::filesystem::create_directories(a.out_dir);
     for (const auto& r : records)  // mode names come from data: never a path of their own
@@ -129,7 +133,10 @@ void run(const SimulateArgs& a, const CLI::App& cmd) {
     table.add_column("mode", std::move(names));
     phm::io::write_csv(a.out, table);
   }
+}
 
+/// --stats: the integration statistics of every mode.
+void write_stats(const SimulateArgs& a, const dyn::ScenarioOptions& so, const std::vector<dyn::ModeRecord>& records) {
   if (!a.stats.empty()) {
     nlohmann::json s = nlohmann::json::array();
     for (const auto& r : records)
@@ -144,6 +151,21 @@ void run(const SimulateArgs& a, const CLI::App& cmd) {
     phm::io::write_json(a.stats, {{"format", "phm.simulate_stats"}, {"version", 1},
                                   {"scenario", dyn::scenario_to_json(so)}, {"modes", s}});
   }
+}
+
+void run(const SimulateArgs& a, const CLI::App& cmd) {
+  if (!a.model.empty()) return run_model(a, cmd);
+  const dyn::Config cfg = simulate_config(a, cmd);
+  if (a.all == !a.mode.empty())
+    throw phm::invalid_argument("simulate: give exactly one of --mode NAME and --all");
+  if (a.out.empty() == a.out_dir.empty())
+    throw phm::invalid_argument("simulate: give exactly one of --out FILE.csv and --out-dir DIR");
+  if (!a.out_dir.empty() && !a.all)
+    throw phm::invalid_argument("simulate: --out-dir needs --all (use --out for one mode)");
+
+  const std::vector<dyn::ModeRecord> records = simulate_selected(a, cfg);
+  write_records(a, records);
+  write_stats(a, cfg.scenario, records);
 }
 
 void setup_simulate(CLI::App& app) {

@@ -297,14 +297,8 @@ std::vector<plot::Panel> fig_frames(const Results& r) {
   return panels;
 }
 
-}  // namespace
-
-std::vector<std::string> write_report(const Results& r, const fs::path& out_dir) {
-  fs::create_directories(out_dir);
-  Writer w{out_dir, {}, {}, {}};
-  const double fs_hz = pipeline::sample_rate(r);
-
-  // ---- artifacts ---------------------------------------------------------------------------
+/// The data files of the report folder (tables and reloadable model files, pipeline::artifacts).
+void write_artifacts(const Results& r, Writer& w) {
   w.json("config.json", pipeline::config_to_json(r.config));
   w.csv("signals.csv", pipeline::signals_table(r));
   w.csv("features.csv", pipeline::features_table(r));
@@ -316,10 +310,10 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
     w.csv("training_history.csv", pipeline::history_table(r));
   }
   w.json("timings.json", pipeline::timings_json(r));
-  const auto& best = r.selection.candidates[r.selection.best];
+}
 
-  // ---- report ------------------------------------------------------------------------------
-  Markdown md;
+/// Title and the paper's claims checked against this run (pipeline::check_claims).
+void report_claims(Markdown& md, const Results& r) {
   md.line("# phm reproduce — report");
   md.line();
   md.line("Kim, Park, Chun & Lee, *Physics-Aided RUL Prediction of Pick-and-Place Robotic Arm Using Dynamic "
@@ -335,11 +329,15 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
     md.table({"paper", "measured here", "verdict", "reason / caveat"}, rows);
   }
 
+}
+
+/// §3: the simulated (or recorded) signals and the integrator statistics, Fig. 3.
+void report_simulation(Markdown& md, Writer& w, const Results& r) {
   md.line("## §3 Simulation");
   md.line();
   if (r.config.input) {
     md.line("Input: the user's signal `" + r.config.input->csv + "`, column `" + r.config.input->column +
-            "`, segments from column `" + r.config.input->label_column + "` at " + fixed(fs_hz, 1) + " Hz.");
+            "`, segments from column `" + r.config.input->label_column + "` at " + fixed(pipeline::sample_rate(r), 1) + " Hz.");
   } else {
     const auto& sc = r.config.simulation.scenario;
     md.line("Each mode: " + fixed(sc.duration, 1) + " s simulated at " + fixed(sc.sample_rate, 0) + " Hz, the first " +
@@ -370,6 +368,11 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
                    320));
   md.line();
 
+}
+
+/// §4: features, PCA (Fig. 4), the Mahalanobis baseline (Fig. 5).
+void report_features(Markdown& md, Writer& w, const Results& r) {
+  const auto& best = r.selection.candidates[r.selection.best];
   md.line("## §4 Features, PCA and the Mahalanobis baseline");
   md.line();
   md.line(std::to_string(r.feature_names.size()) + " features per window of " +
@@ -396,6 +399,11 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
           std::to_string(best.n_components) + "**.");
   md.line();
 
+}
+
+/// §5: the mixture selected by BIC, the references (Eq. 6), Fig. 6 and 7, indicator quality.
+void report_health(Markdown& md, Writer& w, const Results& r) {
+  const auto& best = r.selection.candidates[r.selection.best];
   md.line("## §5 GMM-NLL health indicator and Normalized-RUL");
   md.line();
   md.line("GMM: " + std::string(gmm::to_string(best.covariance_type)) + " covariances, K = " +
@@ -448,6 +456,10 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
              rows);
   }
 
+}
+
+/// §6: the CWT frames and the LSTM's predictions (Fig. 8).
+void report_prognostics(Markdown& md, Writer& w, const Results& r) {
   md.line("## §6 CWT-LSTM Normalized-RUL regression");
   md.line();
   md.line("CWT: " + r.config.prognostics.cwt.wavelet.name() + " wavelet, " +
@@ -485,6 +497,10 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
     md.line();
   }
 
+}
+
+/// Stage run times and the list of written files.
+void report_times_and_files(Markdown& md, const Writer& w, const Results& r) {
   md.line("## Run times");
   md.line();
   md.table({"stage", "wall time [s]"}, {{"§3 simulation / input", fixed(r.times.simulate, 3)},
@@ -500,6 +516,21 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
   md.line("## Files");
   md.line();
   for (const auto& f : w.written) md.line("- [" + f + "](" + f + ")");
+}
+
+}  // namespace
+
+std::vector<std::string> write_report(const Results& r, const fs::path& out_dir) {
+  fs::create_directories(out_dir);
+  Writer w{out_dir, {}, {}, {}};
+  write_artifacts(r, w);
+  Markdown md;
+  report_claims(md, r);
+  report_simulation(md, w, r);
+  report_features(md, w, r);
+  report_health(md, w, r);
+  report_prognostics(md, w, r);
+  report_times_and_files(md, w, r);
   w.text("report.md", md.str());
   return w.written;
 }

@@ -78,6 +78,27 @@ nlohmann::json to_json(const Model<Scalar>& model) {
           {"state_dict", std::move(sd)}};
 }
 
+namespace {
+
+/// The model is never larger than the file that describes it: count the numbers of the tensors
+/// before the parameters are allocated (a 200-byte file may claim 10^7 layers).
+void check_parameter_budget(const nlohmann::json& sd, const ModelConfig& cfg, const char* where) {
+  double numbers = 0;
+  for (const auto& t : sd.items())
+    if (t.value().is_array() && !t.value().empty())
+      numbers += static_cast<double>(t.value().size()) *
+                 (t.value().front().is_array() ? static_cast<double>(t.value().front().size()) : 1.0);
+  const double h = static_cast<double>(cfg.hidden_size), f = static_cast<double>(cfg.input_size);
+  const double needed = 4 * h * (f + h + 2) + (static_cast<double>(cfg.num_layers) - 1) * 4 * h * (2 * h + 2) + h + 1;
+  // The slack leaves a few missing numbers to the tensor-by-tensor checks of model_from_json, which name the
+  // tensor; the allocation stays bounded by the size of the file.
+  PHM_CHECK(cfg.hidden_size >= 1 && cfg.input_size >= 1 && cfg.num_layers >= 1 && needed <= 2 * numbers + 4096, where,
+            "config (input_size ", cfg.input_size, ", hidden_size ", cfg.hidden_size, ", num_layers ", cfg.num_layers,
+            ") needs ", needed, " parameters but the tensors hold ", numbers, " numbers");
+}
+
+}  // namespace
+
 template <class Scalar>
 Model<Scalar> model_from_json(const nlohmann::json& doc, Activation activation) {
   constexpr const char* where = "phm::lstm::model_from_json";
@@ -121,22 +142,7 @@ Model<Scalar> model_from_json(const nlohmann::json& doc, Activation activation) 
     while (lookup(doc, "lstm.weight_ih_l" + std::to_string(cfg.num_layers)) != nullptr) ++cfg.num_layers;
     cfg.output_activation = activation;
   }
-  {
-    // The model is never larger than the file that describes it: count the numbers of the
-    // tensors before the parameters are allocated (a 200-byte file may claim 10^7 layers).
-    double numbers = 0;
-    for (const auto& t : sd->items())
-      if (t.value().is_array() && !t.value().empty())
-        numbers += static_cast<double>(t.value().size()) *
-                   (t.value().front().is_array() ? static_cast<double>(t.value().front().size()) : 1.0);
-    const double h = static_cast<double>(cfg.hidden_size), f = static_cast<double>(cfg.input_size);
-    const double needed = 4 * h * (f + h + 2) + (static_cast<double>(cfg.num_layers) - 1) * 4 * h * (2 * h + 2) + h + 1;
-    // The slack leaves a few missing numbers to the tensor-by-tensor checks below, which name the
-    // tensor; the allocation stays bounded by the size of the file.
-    PHM_CHECK(cfg.hidden_size >= 1 && cfg.input_size >= 1 && cfg.num_layers >= 1 && needed <= 2 * numbers + 4096, where,
-              "config (input_size ", cfg.input_size, ", hidden_size ", cfg.hidden_size, ", num_layers ", cfg.num_layers,
-              ") needs ", needed, " parameters but the tensors hold ", numbers, " numbers");
-  }
+  check_parameter_budget(*sd, cfg, where);
   Model<Scalar> model(cfg, 0);
   for (const auto& p : model.parameter_info()) {
     const auto& t = require(*sd, p.name, where);
