@@ -96,3 +96,14 @@ if(PHM_BUILD_TOOLS)
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/features_io.cmake")
   set_tests_properties("cli: features from a CWRU-style .mat, by name, several channels" PROPERTIES LABELS cli)
 endif()
+
+# Style: no function over 80 lines in the library and the tool (scripts/check-function-length,
+# a brace-matching scan; docs/architecture.md). Source text only, so once (not again under ASan).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND AND NOT PHM_SANITIZE)
+  add_test(NAME "style: no function over 80 lines in include/, src/, examples/phm/"
+    COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/scripts/check-function-length" --max 80
+      --root "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/include" "${PROJECT_SOURCE_DIR}/src"
+      "${PROJECT_SOURCE_DIR}/examples/phm")
+  set_tests_properties("style: no function over 80 lines in include/, src/, examples/phm/" PROPERTIES LABELS style)
+endif()
