@@ -4,6 +4,7 @@
 #define PHM_LSTM_ADAM_HPP
 
 #include <phm/core.hpp>
+#include <phm/lstm/detail/option_checks.hpp>
 #include <phm/lstm/model.hpp>
 
 #include <cmath>
@@ -35,12 +36,11 @@ class Adam {
 
   explicit Adam(const AdamOptions& options = {}) : options_(options) {
     constexpr const char* where = "phm::lstm::Adam";
-    PHM_CHECK(options.learning_rate >= 0.0 && std::isfinite(options.learning_rate), where,
-              "learning_rate must be finite and >= 0, got ", options.learning_rate);
-    PHM_CHECK(options.beta1 >= 0.0 && options.beta1 < 1.0, where, "beta1 must be in [0, 1), got ", options.beta1);
-    PHM_CHECK(options.beta2 >= 0.0 && options.beta2 < 1.0, where, "beta2 must be in [0, 1), got ", options.beta2);
-    PHM_CHECK(options.eps >= 0.0, where, "eps must be >= 0, got ", options.eps);
-    PHM_CHECK(options.weight_decay >= 0.0, where, "weight_decay must be >= 0, got ", options.weight_decay);
+    detail::check_finite_non_negative(where, "learning_rate", options.learning_rate);
+    detail::check_unit_interval(where, "beta1", options.beta1);
+    detail::check_unit_interval(where, "beta2", options.beta2);
+    detail::check_finite_non_negative(where, "eps", options.eps);
+    detail::check_finite_non_negative(where, "weight_decay", options.weight_decay);
   }
 
   [[nodiscard]] const AdamOptions& options() const noexcept { return options_; }

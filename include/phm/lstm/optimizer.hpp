@@ -46,13 +46,10 @@ class Sgd {
 
   explicit Sgd(const SgdOptions& options = {}) : options_(options) {
     constexpr const char* where = "phm::lstm::Sgd";
-    PHM_CHECK(options.learning_rate >= 0.0 && std::isfinite(options.learning_rate), where,
-              "learning_rate must be finite and >= 0, got ", options.learning_rate);
-    PHM_CHECK(options.momentum >= 0.0 && std::isfinite(options.momentum), where,
-              "momentum must be finite and >= 0, got ", options.momentum);
-    PHM_CHECK(options.weight_decay >= 0.0 && std::isfinite(options.weight_decay), where,
-              "weight_decay must be finite and >= 0, got ", options.weight_decay);
-    PHM_CHECK(std::isfinite(options.dampening), where, "dampening must be finite, got ", options.dampening);
+    detail::check_finite_non_negative(where, "learning_rate", options.learning_rate);
+    detail::check_finite_non_negative(where, "momentum", options.momentum);
+    detail::check_finite_non_negative(where, "weight_decay", options.weight_decay);
+    check_finite(options.dampening, where, "dampening");
     PHM_CHECK(!options.nesterov || (options.momentum > 0.0 && options.dampening == 0.0), where,
               "nesterov needs momentum > 0 and dampening = 0");
   }
