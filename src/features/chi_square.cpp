@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace phm::features {
 
@@ -13,8 +14,21 @@ namespace {
 
 constexpr double eps = std::numeric_limits<double>::epsilon();
 
+/// "<what> must be positive and finite, got <values>": shapes and degrees of freedom.
+template <class... Rest> void check_positive_finite(const char* where, const char* what, double first, Rest... rest) {
+  if ((std::isfinite(first) && first > 0.0) && ((std::isfinite(rest) && rest > 0.0) && ...)) return;
+  std::string got = ::phm::detail::concat(first);
+  ((got += ", " + ::phm::detail::concat(rest)), ...);
+  ::phm::detail::raise<invalid_argument>(where, ": ", what, " must be positive and finite, got ", got);
+}
+
+/// "<what> must be in [0, 1], got <p>": probabilities and the argument of the incomplete beta.
+void check_unit_interval(const char* where, const char* what, double p) {
+  PHM_CHECK(p >= 0.0 && p <= 1.0, where, what, " must be in [0, 1], got ", p);
+}
+
 void check_gamma_args(double a, double x, const char* where) {
-  PHM_CHECK(std::isfinite(a) && a > 0.0, where, "shape a must be positive and finite, got ", a);
+  check_positive_finite(where, "shape a", a);
   PHM_CHECK(!std::isnan(x) && x >= 0.0, where, "x must be >= 0, got ", x);
 }
 
@@ -73,7 +87,7 @@ double regularized_gamma_q(double a, double x) {
 
 double chi_square_cdf(double x, double dof) {
   constexpr const char* where = "phm::features::chi_square_cdf";
-  PHM_CHECK(std::isfinite(dof) && dof > 0.0, where, "degrees of freedom must be positive and finite, got ", dof);
+  check_positive_finite(where, "degrees of freedom", dof);
   PHM_CHECK(!std::isnan(x), where, "x must not be NaN");
   if (x <= 0.0) return 0.0;
   return regularized_gamma_p(dof / 2.0, x / 2.0);
@@ -81,8 +95,8 @@ double chi_square_cdf(double x, double dof) {
 
 double chi_square_quantile(double p, double dof) {
   constexpr const char* where = "phm::features::chi_square_quantile";
-  PHM_CHECK(std::isfinite(dof) && dof > 0.0, where, "degrees of freedom must be positive and finite, got ", dof);
-  PHM_CHECK(p >= 0.0 && p <= 1.0, where, "probability p must be in [0, 1], got ", p);
+  check_positive_finite(where, "degrees of freedom", dof);
+  check_unit_interval(where, "probability p", p);
   if (p == 0.0) return 0.0;
   if (p == 1.0) return std::numeric_limits<double>::infinity();
   const double a = dof / 2.0;
@@ -160,9 +174,8 @@ double log_beta_prefactor(double a, double b, double x) {
 
 double regularized_beta(double a, double b, double x) {
   constexpr const char* where = "phm::features::regularized_beta";
-  PHM_CHECK(std::isfinite(a) && a > 0.0 && std::isfinite(b) && b > 0.0, where,
-            "shapes a, b must be positive and finite, got ", a, ", ", b);
-  PHM_CHECK(x >= 0.0 && x <= 1.0, where, "x must be in [0, 1], got ", x);
+  check_positive_finite(where, "shapes a, b", a, b);
+  check_unit_interval(where, "x", x);
   if (x == 0.0) return 0.0;
   if (x == 1.0) return 1.0;
   const double front = std::exp(log_beta_prefactor(a, b, x));
@@ -172,9 +185,8 @@ double regularized_beta(double a, double b, double x) {
 
 double beta_quantile(double p, double a, double b) {
   constexpr const char* where = "phm::features::beta_quantile";
-  PHM_CHECK(std::isfinite(a) && a > 0.0 && std::isfinite(b) && b > 0.0, where,
-            "shapes a, b must be positive and finite, got ", a, ", ", b);
-  PHM_CHECK(p >= 0.0 && p <= 1.0, where, "probability p must be in [0, 1], got ", p);
+  check_positive_finite(where, "shapes a, b", a, b);
+  check_unit_interval(where, "probability p", p);
   if (p == 0.0) return 0.0;
   if (p == 1.0) return 1.0;
   const double log_norm = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b);
@@ -196,8 +208,7 @@ double beta_quantile(double p, double a, double b) {
 
 double f_quantile(double p, double d1, double d2) {
   constexpr const char* where = "phm::features::f_quantile";
-  PHM_CHECK(std::isfinite(d1) && d1 > 0.0 && std::isfinite(d2) && d2 > 0.0, where,
-            "degrees of freedom must be positive and finite, got ", d1, ", ", d2);
+  check_positive_finite(where, "degrees of freedom", d1, d2);
   const double q = beta_quantile(p, d1 / 2.0, d2 / 2.0);
   if (q >= 1.0) return std::numeric_limits<double>::infinity();
   return d2 * q / (d1 * (1.0 - q));
