@@ -398,33 +398,40 @@ Matrix component_covariance(const Matrix& S_k, const Eigen::Ref<const Vector>& d
   return C;
 }
 
-/// K x d variances S/n − δ², for diag and spherical.
-Matrix component_variances(const Matrix& S0, const Matrix& delta, const Vector& nk, bool& cancellation) {
+/// K x d variances S/n − δ² + reg, for diag and spherical.
+Matrix component_variances(const Matrix& S0, const Matrix& delta, const Vector& nk, double reg, bool& cancellation) {
   Matrix V = (S0.array().rowwise() / nk.transpose().array() - delta.array().square()).transpose();  // K x d
   for (Index k = 0; k < V.rows(); ++k)
     if (delta.col(k).squaredNorm() > 1e4 * std::max(V.row(k).sum(), 0.0)) cancellation = true;
+  V.array() += reg;
   return V;
 }
 
+/// The K per-component covariances S_k/n_k − δ_k δ_kᵀ (no regularisation), for full and tied.
+std::vector<Matrix> component_covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
+                                          bool& cancellation) {
+  std::vector<Matrix> cov;
+  for (Index k = 0; k < nk.size(); ++k)
+    cov.push_back(component_covariance(S[static_cast<std::size_t>(k)], delta.col(k), nk[k], cancellation));
+  return cov;
+}
+
+// The covariance-type policies of the M-step (scikit-learn _estimate_gaussian_covariances_*).
 struct FullCovariancePolicy {
   static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
                                          double reg, bool& cancellation) {
-    std::vector<Matrix> cov;
-    for (Index k = 0; k < nk.size(); ++k) {
-      Matrix C = component_covariance(S[static_cast<std::size_t>(k)], delta.col(k), nk[k], cancellation);
-      C.diagonal().array() += reg;
-      cov.push_back(std::move(C));
-    }
+    std::vector<Matrix> cov = component_covariances(S, delta, nk, cancellation);
+    for (Matrix& C : cov) C.diagonal().array() += reg;
     return cov;
   }
 };
 
-struct TiedCovariancePolicy {
+struct TiedCovariancePolicy {  // Σ = Σ_k n_k C_k / Σ_k n_k
   static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
                                          double reg, bool& cancellation) {
+    const std::vector<Matrix> cov = component_covariances(S, delta, nk, cancellation);
     Matrix tied_sum = Matrix::Zero(delta.rows(), delta.rows());
-    for (Index k = 0; k < nk.size(); ++k)
-      tied_sum += nk[k] * component_covariance(S[static_cast<std::size_t>(k)], delta.col(k), nk[k], cancellation);
+    for (Index k = 0; k < nk.size(); ++k) tied_sum += nk[k] * cov[static_cast<std::size_t>(k)];
     tied_sum /= nk.sum();
     tied_sum.diagonal().array() += reg;
     return {std::move(tied_sum)};
@@ -434,18 +441,14 @@ struct TiedCovariancePolicy {
 struct DiagCovariancePolicy {
   static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
                                          double reg, bool& cancellation) {
-    Matrix V = component_variances(S[0], delta, nk, cancellation);
-    V.array() += reg;
-    return {std::move(V)};
+    return {component_variances(S[0], delta, nk, reg, cancellation)};
   }
 };
 
-struct SphericalCovariancePolicy {
+struct SphericalCovariancePolicy {  // σ²_k = mean over the d variances
   static std::vector<Matrix> covariances(const std::vector<Matrix>& S, const Matrix& delta, const Vector& nk,
                                          double reg, bool& cancellation) {
-    Matrix V = component_variances(S[0], delta, nk, cancellation);
-    V.array() += reg;
-    return {Matrix(V.rowwise().mean())};
+    return {Matrix(component_variances(S[0], delta, nk, reg, cancellation).rowwise().mean())};
   }
 };
 
