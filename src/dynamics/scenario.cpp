@@ -2,12 +2,14 @@
 #include <phm/dynamics/scenario.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 namespace phm::dynamics {
 
@@ -83,19 +85,23 @@ ModeRecord simulate_mode(const Drivetrain& base, const Mode& mode, std::size_t m
 }
 
 io::Table to_table(const ModeRecord& r) {
+  // The CSV layout of `phm simulate` (docs/file_formats.md), in column order.
+  static constexpr std::array<std::pair<const char*, Vector ModeRecord::*>, 12> columns{{
+      {"t", &ModeRecord::t},
+      {"phi", &ModeRecord::phi},
+      {"omega", &ModeRecord::omega},
+      {"alpha", &ModeRecord::alpha},
+      {"alpha_clean", &ModeRecord::alpha_clean},
+      {"motor_phi", &ModeRecord::motor_phi},
+      {"motor_omega", &ModeRecord::motor_omega},
+      {"motor_alpha", &ModeRecord::motor_alpha},
+      {"drive_torque", &ModeRecord::drive_torque},
+      {"friction_torque", &ModeRecord::friction_torque},
+      {"disturbance_torque", &ModeRecord::disturbance_torque},
+      {"friction_mode", &ModeRecord::friction_mode},
+  }};
   io::Table t;
-  t.add_column("t", r.t);
-  t.add_column("phi", r.phi);
-  t.add_column("omega", r.omega);
-  t.add_column("alpha", r.alpha);
-  t.add_column("alpha_clean", r.alpha_clean);
-  t.add_column("motor_phi", r.motor_phi);
-  t.add_column("motor_omega", r.motor_omega);
-  t.add_column("motor_alpha", r.motor_alpha);
-  t.add_column("drive_torque", r.drive_torque);
-  t.add_column("friction_torque", r.friction_torque);
-  t.add_column("disturbance_torque", r.disturbance_torque);
-  t.add_column("friction_mode", r.friction_mode);
+  for (const auto& [name, member] : columns) t.add_column(name, r.*member);
   return t;
 }
 
