@@ -27,5 +27,10 @@ install(FILES
 # they include only <phm/...> headers and take their data paths as arguments.
 install(FILES "${PROJECT_SOURCE_DIR}/examples/quickstart.cpp" "${PROJECT_SOURCE_DIR}/examples/cwru_health_indicator.cpp"
         DESTINATION "${CMAKE_INSTALL_DATADIR}/phm/examples" COMPONENT phm_development)
+# User extensions in user code (a wavelet, a feature, an indicator; a dynamics component), built
+# and run from the install by tests/package: extension points work without the source tree.
+install(FILES "${PROJECT_SOURCE_DIR}/examples/extending/user_extensions.cpp"
+              "${PROJECT_SOURCE_DIR}/examples/extending/custom_component.cpp"
+        DESTINATION "${CMAKE_INSTALL_DATADIR}/phm/examples/extending" COMPONENT phm_development)
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/examples/data/cwru"
         DESTINATION "${CMAKE_INSTALL_DATADIR}/phm/examples/data" COMPONENT phm_development)

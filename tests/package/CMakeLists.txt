@@ -9,3 +9,8 @@ foreach(example quickstart cwru_health_indicator)
   add_executable(${example} "${PHM_INSTALLED_EXAMPLES}/${example}.cpp")
   target_link_libraries(${example} PRIVATE phm::phm)
 endforeach()
+# The extension examples: user-defined wavelet, feature, indicator and dynamics component.
+foreach(example user_extensions custom_component)
+  add_executable(${example} "${PHM_INSTALLED_EXAMPLES}/extending/${example}.cpp")
+  target_link_libraries(${example} PRIVATE phm::phm)
+endforeach()

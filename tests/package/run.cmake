@@ -11,7 +11,8 @@ endif()
 set(examples "${prefix}/share/phm/examples")
 foreach(file include/phm/phm.hpp lib/cmake/phm/phmConfig.cmake lib/cmake/phm/phmConfigVersion.cmake bin/phm
              share/phm/examples/quickstart.cpp share/phm/examples/cwru_health_indicator.cpp
-             share/phm/examples/data/cwru/cwru_48k_drive_end_1hp_features.csv)
+             share/phm/examples/data/cwru/cwru_48k_drive_end_1hp_features.csv
+             share/phm/examples/extending/user_extensions.cpp share/phm/examples/extending/custom_component.cpp)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "the install tree lacks ${file}")
   endif()
@@ -23,7 +24,7 @@ execute_process(COMMAND "${CMAKE_COMMAND}" -S "${PHM_CONSUMER_SOURCE}" -B "${PHM
 if(rc)
   message(FATAL_ERROR "configuring the consumer failed (${rc})")
 endif()
-execute_process(COMMAND "${CMAKE_COMMAND}" --build "${PHM_WORK_DIR}/build" RESULT_VARIABLE rc)
+execute_process(COMMAND "${CMAKE_COMMAND}" --build "${PHM_WORK_DIR}/build" --parallel 2 RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "building the consumer failed (${rc})")
 endif()
@@ -46,4 +47,15 @@ endif()
 execute_process(COMMAND "${PHM_WORK_DIR}/build/cwru_health_indicator" RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "usage: cwru_health_indicator")
   message(FATAL_ERROR "cwru_health_indicator without a data path: rc ${rc}, ${err}")
+endif()
+# User extensions through the installed package: the concepts' own checks (each line "ok"/"FAIL",
+# non-zero exit on a failure) and a user-defined dynamics component simulated to the end.
+execute_process(COMMAND "${PHM_WORK_DIR}/build/user_extensions" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc OR out MATCHES "FAIL")
+  message(FATAL_ERROR "the installed user_extensions failed (${rc}): ${out}${err}")
+endif()
+execute_process(COMMAND "${PHM_WORK_DIR}/build/custom_component" "${PHM_WORK_DIR}/custom_component.csv"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc OR NOT out MATCHES "^status ok" OR NOT EXISTS "${PHM_WORK_DIR}/custom_component.csv")
+  message(FATAL_ERROR "the installed custom_component failed (${rc}): ${out}${err}")
 endif()
