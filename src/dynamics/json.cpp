@@ -24,25 +24,6 @@ std::string type_of(const json& j) { return j.is_null() ? "null" : j.type_name()
 /// The shared configuration reader (unknown keys rejected, key named in every message).
 using Reader = io::JsonReader;
 
-/// An array of [x, y] pairs (a time table).
-TimeTable rows_from_json(const json& v, const std::string& where) {
-  if (!v.is_array()) phm::detail::raise<invalid_argument>(where, ": must be an array of [x, y] pairs, got ", Reader::shown(v));
-  TimeTable t;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const json& row = v[i];
-    if (!row.is_array() || row.size() != 2 || !row[0].is_number() || !row[1].is_number())
-      phm::detail::raise<invalid_argument>(where, "[", i, "]: must be a pair of numbers [x, y], got ", Reader::shown(row));
-    t.push_back({row[0].get<double>(), row[1].get<double>()});
-  }
-  return t;
-}
-
-json rows_to_json(const TimeTable& t) {
-  json a = json::array();
-  for (const auto& r : t) a.push_back({r[0], r[1]});
-  return a;
-}
-
 template <class Enum, std::size_t N>
 Enum parse_enum(const std::string& s, const std::array<Enum, N>& values, const std::string& where) {
   std::string list;
@@ -81,7 +62,7 @@ struct FieldReader {
     if (r.find(key)) x = parse_enum(r.text(key, ""), readable, r.at(key));
   }
   void table(const char* key, TimeTable& t, TableRule, bool) {
-    if (const json* v = r.find(key)) t = rows_from_json(*v, r.at(key));
+    if (const json* v = r.find(key)) t = time_table_from_json(*v, r.at(key));
   }
   template <class T> void object(const char* key, T& sub, bool) {
     if (const json* v = r.find(key)) read_object(*v, r.at(key), sub);
@@ -107,7 +88,7 @@ struct FieldWriter {
     j[key] = std::string(to_string(x));
   }
   void table(const char* key, const TimeTable& t, TableRule, bool written) {
-    if (written) j[key] = rows_to_json(t);
+    if (written) j[key] = time_table_to_json(t);
   }
   template <class T> void object(const char* key, const T& sub, bool written) {
     if (written) j[key] = write_object(sub, key);
@@ -140,6 +121,24 @@ template <class T> T from_json(const json& j, std::string_view path_view) {
 }
 
 }  // namespace
+
+TimeTable time_table_from_json(const json& v, const std::string& where) {
+  if (!v.is_array()) phm::detail::raise<invalid_argument>(where, ": must be an array of [x, y] pairs, got ", Reader::shown(v));
+  TimeTable t;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const json& row = v[i];
+    if (!row.is_array() || row.size() != 2 || !row[0].is_number() || !row[1].is_number())
+      phm::detail::raise<invalid_argument>(where, "[", i, "]: must be a pair of numbers [x, y], got ", Reader::shown(row));
+    t.push_back({row[0].get<double>(), row[1].get<double>()});
+  }
+  return t;
+}
+
+json time_table_to_json(const TimeTable& t) {
+  json a = json::array();
+  for (const auto& r : t) a.push_back({r[0], r[1]});
+  return a;
+}
 
 json drivetrain_to_json(const Drivetrain& p) { return write_object(p, "drivetrain"); }
 Drivetrain drivetrain_from_json(const json& j, std::string_view path) { return from_json<Drivetrain>(j, path); }

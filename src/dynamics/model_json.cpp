@@ -3,6 +3,7 @@
 #include <phm/dynamics/model_json.hpp>
 
 #include <phm/dynamics/detail/component_fields.hpp>
+#include <phm/dynamics/json.hpp>
 #include <phm/io.hpp>
 
 #include <cstdint>
@@ -77,24 +78,6 @@ template <> constexpr std::string_view signal_type<Trapezoid<double>>() { return
 template <> constexpr std::string_view signal_type<Pulse<double>>() { return "Pulse"; }
 template <> constexpr std::string_view signal_type<TableSignal>() { return "Table"; }
 
-json rows_json(const TimeTable& t) {
-  json a = json::array();
-  for (const auto& r : t) a.push_back({r[0], r[1]});
-  return a;
-}
-
-TimeTable rows_read(const json& v, const std::string& where) {
-  if (!v.is_array()) phm::detail::raise<invalid_argument>(where, ": must be an array of [x, y] pairs, got ", io::JsonReader::shown(v));
-  TimeTable t;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const json& row = v[i];
-    if (!row.is_array() || row.size() != 2 || !row[0].is_number() || !row[1].is_number())
-      phm::detail::raise<invalid_argument>(where, "[", i, "]: must be a pair of numbers [x, y], got ", io::JsonReader::shown(row));
-    t.push_back({row[0].get<double>(), row[1].get<double>()});
-  }
-  return t;
-}
-
 // ---- Visitors ------------------------------------------------------------------------------
 
 /// JSON → value: every field optional (the C++ default), unknown keys refused by finish().
@@ -109,7 +92,7 @@ struct Reader {
   void integer(const std::string& key, int& x) { x = static_cast<int>(r.integer(key, x, -1'000'000'000, 1'000'000'000)); }
   void boolean(const std::string& key, bool& x) { x = r.boolean(key, x); }
   void rows(const std::string& key, TimeTable& t) {
-    if (const json* v = r.find(key)) t = rows_read(*v, r.at(key));
+    if (const json* v = r.find(key)) t = time_table_from_json(*v, r.at(key));
   }
   void table(const std::string& key, TimeTable& t) {
     rows(key, t);
@@ -126,8 +109,8 @@ struct Writer {
   void number(const std::string& key, double x, Rule) { j[key] = x; }
   void integer(const std::string& key, int x) { j[key] = x; }
   void boolean(const std::string& key, bool x) { j[key] = x; }
-  void rows(const std::string& key, const TimeTable& t) { j[key] = rows_json(t); }
-  void table(const std::string& key, const TimeTable& t) { j[key] = rows_json(t); }
+  void rows(const std::string& key, const TimeTable& t) { j[key] = time_table_to_json(t); }
+  void table(const std::string& key, const TimeTable& t) { j[key] = time_table_to_json(t); }
   void signal(const std::string& key, const Signal&);
 };
 

@@ -10,10 +10,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
 #include <string_view>
 #include <vector>
 
 namespace phm::dynamics {
+
+/// A time table as JSON rows [[x, y], ...], the form of every table in the dynamics files.
+[[nodiscard]] nlohmann::json time_table_to_json(const TimeTable& table);
+/// @throws phm::invalid_argument "<where>: must be an array of [x, y] pairs, got ..." or
+/// "<where>[i]: must be a pair of numbers [x, y], got ..."; values are checked by validate().
+[[nodiscard]] TimeTable time_table_from_json(const nlohmann::json& rows, const std::string& where);
 
 /// @throws phm::invalid_argument for a user callable (drive or disturbance kind custom).
 [[nodiscard]] nlohmann::json drivetrain_to_json(const Drivetrain& drivetrain);
