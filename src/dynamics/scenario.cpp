@@ -2,32 +2,16 @@
 #include <phm/dynamics/scenario.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 namespace phm::dynamics {
-
-void validate(const ScenarioOptions& o, std::string_view path) {
-  SimulationOptions s;
-  s.duration = o.duration;
-  s.sample_rate = o.sample_rate;
-  s.integrator = o.integrator;
-  validate(s, path);
-  const std::string p(path);
-  if (!std::isfinite(o.transient) || o.transient < 0)
-    phm::detail::raise<invalid_argument>(p, ".transient: must be finite and non-negative, got ", o.transient);
-  if (!(o.transient < o.duration))
-    phm::detail::raise<invalid_argument>(p, ".transient: must be shorter than the duration ", o.duration, ", got ",
-                                    o.transient);
-  if (!std::isfinite(o.alpha_noise) || o.alpha_noise < 0)
-    phm::detail::raise<invalid_argument>(p, ".alpha_noise: must be finite and non-negative, got ", o.alpha_noise);
-  if (!std::isfinite(o.friction_jitter) || o.friction_jitter < 0 || o.friction_jitter >= 0.5)
-    phm::detail::raise<invalid_argument>(p, ".friction_jitter: must be in [0, 0.5), got ", o.friction_jitter);
-}
 
 namespace {
 
@@ -101,19 +85,23 @@ ModeRecord simulate_mode(const Drivetrain& base, const Mode& mode, std::size_t m
 }
 
 io::Table to_table(const ModeRecord& r) {
+  // The CSV layout of `phm simulate` (docs/file_formats.md), in column order.
+  static constexpr std::array<std::pair<const char*, Vector ModeRecord::*>, 12> columns{{
+      {"t", &ModeRecord::t},
+      {"phi", &ModeRecord::phi},
+      {"omega", &ModeRecord::omega},
+      {"alpha", &ModeRecord::alpha},
+      {"alpha_clean", &ModeRecord::alpha_clean},
+      {"motor_phi", &ModeRecord::motor_phi},
+      {"motor_omega", &ModeRecord::motor_omega},
+      {"motor_alpha", &ModeRecord::motor_alpha},
+      {"drive_torque", &ModeRecord::drive_torque},
+      {"friction_torque", &ModeRecord::friction_torque},
+      {"disturbance_torque", &ModeRecord::disturbance_torque},
+      {"friction_mode", &ModeRecord::friction_mode},
+  }};
   io::Table t;
-  t.add_column("t", r.t);
-  t.add_column("phi", r.phi);
-  t.add_column("omega", r.omega);
-  t.add_column("alpha", r.alpha);
-  t.add_column("alpha_clean", r.alpha_clean);
-  t.add_column("motor_phi", r.motor_phi);
-  t.add_column("motor_omega", r.motor_omega);
-  t.add_column("motor_alpha", r.motor_alpha);
-  t.add_column("drive_torque", r.drive_torque);
-  t.add_column("friction_torque", r.friction_torque);
-  t.add_column("disturbance_torque", r.disturbance_torque);
-  t.add_column("friction_mode", r.friction_mode);
+  for (const auto& [name, member] : columns) t.add_column(name, r.*member);
   return t;
 }
 
