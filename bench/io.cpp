@@ -44,13 +44,19 @@ void BM_read_npy(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(phm::io::read_table(path));
 }
 
-void BM_read_femto_folder(benchmark::State& state) {
-  const std::string dir = env_file("PHM_FEMTO_DIR", state);
-  if (dir.empty()) return;
+/// The acc_*.csv snapshot files of a FEMTO bearing folder, in time order (their names count up).
+std::vector<std::filesystem::path> femto_files(const std::string& dir) {
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().filename().string().starts_with("acc_")) files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+void BM_read_femto_folder(benchmark::State& state) {
+  const std::string dir = env_file("PHM_FEMTO_DIR", state);
+  if (dir.empty()) return;
+  const auto files = femto_files(dir);
   std::size_t bytes = 0;
   for (auto _ : state) {
     bytes = 0;
@@ -82,10 +88,7 @@ const std::vector<std::string>& femto_feature_names() {
 void BM_femto_read_and_features(benchmark::State& state) {
   const std::string dir = env_file("PHM_FEMTO_DIR", state);
   if (dir.empty()) return;
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().filename().string().starts_with("acc_")) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const auto files = femto_files(dir);
   phm::features::SpectralOptions o;
   o.sampling_rate = 25600.0;
   o.bearing = phm::features::BearingGeometry{13, 3.5, 25.6, 0.0};

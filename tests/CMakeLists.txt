@@ -95,4 +95,8 @@ if(PHM_BUILD_TOOLS)
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/features_io_work
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/features_io.cmake")
   set_tests_properties("cli: features from a CWRU-style .mat, by name, several channels" PROPERTIES LABELS cli)
+  add_test(NAME "cli: cwt frames streamed in chunks and blocks"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cwt_stream_work
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/cwt_stream.cmake")
+  set_tests_properties("cli: cwt frames streamed in chunks and blocks" PROPERTIES LABELS cli)
 endif()

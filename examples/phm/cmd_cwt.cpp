@@ -18,6 +18,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <functional>
+#include <map>
+#include <optional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -46,6 +49,9 @@ struct CwtArgs {
   phm::Index window = 100;
   phm::Index hop = 100;
   phm::Index threads = 1;
+  long chunk_rows = 65536;
+  double resample = 0.0;  // --resample HZ (0: the recording's own rate)
+  phm::Index block_windows = 0;  // 0: chosen from the padding (StreamedFrames)
   bool quiet = false;
 };
 
@@ -67,6 +73,174 @@ phm::cwt::Padding parse_padding(const std::string& text) {
   if (text == "zero") return phm::cwt::Padding::zero;
   if (text == "periodic") return phm::cwt::Padding::periodic;
   throw phm::invalid_argument("phm cwt: --padding must be reflect, symmetric, zero or periodic, got '" + text + "'");
+}
+
+phm::cwt::CwtOptions transform_options(const CwtArgs& a) {
+  phm::cwt::CwtOptions options;
+  options.sampling_rate = a.fs;
+  options.wavelet = phm::cwt::Wavelet::parse(a.wavelet);
+  if (a.norm == "l1") options.normalization = phm::cwt::Normalization::l1;
+  else if (a.norm == "l2") options.normalization = phm::cwt::Normalization::l2;
+  else throw phm::invalid_argument("phm cwt: --norm must be l1 or l2, got '" + a.norm + "'");
+  options.padding = parse_padding(a.padding);
+  options.remove_mean = a.remove_mean;
+  options.threads = a.threads;
+  return options;
+}
+
+/**
+ * Frames of a signal that arrives in pieces (overlap-save over blocks of windows), so that the
+ * memory is one block whatever the signal length. Block b holds the windows [w0, w0 + B); its
+ * transform is taken over the samples [w0·hop − m, (w0 + B − 1)·hop + L + m) clipped to the signal,
+ * where the margin m is the transform's own edge padding (CwtOptions::pad_efolding_times e-folding
+ * times of the largest scale) rounded up to whole hops, so the windows stay on the whole-file grid
+ * and the kernels see real samples (not a reflection) as far as the whole-file transform pads.
+ * The result differs from the whole-file frames only by the kernel tails beyond m (e^-16 of the
+ * Morlet envelope for the default 4 e-folding times) and rounding: docs/cwt.md gives the measured
+ * difference. Blocks depend only on sample positions, never on how the input was chunked, so any
+ * --chunk-rows gives the same bytes; a signal shorter than one block is one whole-file transform.
+ */
+template <class Scalar>
+class StreamedFrames {
+ public:
+  using Sink = std::function<void(const phm::cwt::Frames<Scalar>&, phm::Index first, phm::Index count, phm::Index offset)>;
+  StreamedFrames(const CwtArgs& a, Sink sink) : a_(a), options_(transform_options(a)), sink_(std::move(sink)) {
+    PHM_CHECK(a.window >= 1 && a.hop >= 1, "phm cwt", "--window and --hop must be >= 1, got ", a.window, " and ", a.hop);
+    scales_ = phm::cwt::scales_from_frequency_range(options_.wavelet, a.fmin, a.fmax, a.voices, a.fs);
+    const phm::Index pad = phm::cwt::Cwt<Scalar>(std::max<phm::Index>(a.window, 8), scales_, options_).pad_left();
+    margin_ = (pad + a.hop - 1) / a.hop * a.hop;
+    block_ = a.block_windows > 0 ? a.block_windows
+                                 : std::max<phm::Index>(1, (std::max<phm::Index>(32 * margin_, 65536) + a.hop - 1) / a.hop);
+  }
+  /// Append samples; transforms every block whose samples are all there.
+  void push(const phm::Vector& x) {
+    buffer_.insert(buffer_.end(), x.data(), x.data() + x.size());
+    while (true) {
+      const phm::Index begin = segment_begin(), end = (next_ + block_ - 1) * a_.hop + a_.window + margin_;
+      if (start_ + static_cast<phm::Index>(buffer_.size()) < end) return;
+      transform(begin, end, block_);
+    }
+  }
+  /// The last windows, once the signal length is known. @throws when the signal is shorter than a window.
+  void finish() {
+    const phm::Index n = start_ + static_cast<phm::Index>(buffer_.size());
+    PHM_CHECK(n >= a_.window, "phm cwt", "--frames needs at least --window = ", a_.window, " samples, the signal has ", n);
+    const phm::Index windows = (n - a_.window) / a_.hop + 1;
+    if (next_ < windows) transform(segment_begin(), n, windows - next_);
+  }
+  [[nodiscard]] const phm::Vector& frequencies() const noexcept { return frequencies_; }
+
+ private:
+  phm::Index segment_begin() const { return std::max<phm::Index>(0, next_ * a_.hop - margin_); }
+  void transform(phm::Index begin, phm::Index end, phm::Index count) {
+    const phm::Index length = end - begin;
+    auto it = plans_.find(length);
+    if (it == plans_.end()) {
+      if (plans_.size() > 3) plans_.clear();  // first, interior and last lengths; a stale one is rebuilt
+      it = plans_.emplace(length, phm::cwt::Cwt<Scalar>(length, scales_, options_)).first;
+    }
+    const phm::VectorX<Scalar> x =
+        Eigen::Map<const phm::Vector>(buffer_.data() + (begin - start_), length).template cast<Scalar>();
+    const auto frames = it->second.frames(x, {a_.window, a_.hop, !a_.exact});
+    frequencies_ = frames.frequencies;
+    sink_(frames, (next_ * a_.hop - begin) / a_.hop, count, begin);
+    next_ += count;
+    const phm::Index keep_from = segment_begin();  // samples before the next segment are done with
+    buffer_.erase(buffer_.begin(), buffer_.begin() + (keep_from - start_));
+    start_ = keep_from;
+  }
+
+  const CwtArgs& a_;
+  phm::cwt::CwtOptions options_;
+  Sink sink_;
+  phm::Vector scales_, frequencies_;
+  phm::Index margin_ = 0, block_ = 0, next_ = 0, start_ = 0;
+  std::vector<double> buffer_;  // samples [start_, start_ + size)
+  std::map<phm::Index, phm::cwt::Cwt<Scalar>> plans_;
+};
+
+/// The frame rows [first, first + count) of a block as a table: window_start_s, then f<frequency>.
+template <class Scalar>
+phm::io::Table frames_table(const phm::cwt::Frames<Scalar>& frames, phm::Index first, phm::Index count,
+                            phm::Index offset, double fs) {
+  phm::io::Table t;
+  phm::Vector start(count);
+  for (phm::Index w = 0; w < count; ++w) start[w] = static_cast<double>(frames.window_start[first + w] + offset) / fs;
+  t.add_column("window_start_s", start);
+  for (phm::Index j = 0; j < frames.values.cols(); ++j)
+    t.add_column(frequency_name(frames.frequencies[j]), frames.values.col(j).segment(first, count).template cast<double>());
+  return t;
+}
+
+/// The sampling rate for a streamed input: --fs, else the file's own rate (whole-file formats),
+/// else the first rows of the time column "t" (io::StreamedTimeAxis, checked chunk by chunk).
+std::optional<phm::io::StreamedTimeAxis> streamed_rate(CwtArgs& a, const phm::io::ReadOptions& read) {
+  phm::io::ChunkReader lead(a.in, read, phm::io::StreamedTimeAxis::lead_rows);
+  phm::io::Table first;
+  const bool any = lead.next(first);
+  phm::io::Recording r;
+  r.sample_rate = lead.sample_rate();
+  r.rate_origin = "the file";
+  if (a.fs > 0.0 || r.sample_rate || !any || !first.has("t")) {
+    a.fs = phm::io::sample_rate(r, a.fs, "t", "phm cwt");
+    return std::nullopt;
+  }
+  phm::io::StreamedTimeAxis axis(first.column("t"), "t", "phm cwt");
+  a.fs = axis.rate();
+  return axis;
+}
+
+/// The whole input column (the rate: --fs, the file's, or a uniform time column t), converted to
+/// --resample HZ when given (then a.fs is that rate).
+phm::Vector whole_signal(CwtArgs& a) {
+  const phm::io::Recording recording = phm::cli::read_input(a.in, a.input, {a.column});
+  const std::string column = phm::io::resolve_column(recording.table, a.column, "phm cwt: --column");
+  a.fs = phm::io::sample_rate(recording, a.fs, "t", "phm cwt");
+  if (a.resample == 0.0) return recording.table.column(column);
+  const phm::io::Table r = phm::cli::resample_input(recording.table, {column}, a.fs, a.resample, "t", "phm cwt");
+  a.fs = a.resample;
+  return r.column(column);
+}
+
+/// --frames: the input read in chunks (--chunk-rows), the frames written block by block (.csv or .npy).
+template <class Scalar>
+void streamed_frames(CwtArgs& a, const phm::cli::Progress& progress) {
+  if (a.resample != 0.0) {  // libsamplerate is given the whole signal
+    const phm::Vector x = whole_signal(a);
+    phm::io::write_file_streamed(a.out, [&](phm::io::OutputStream& stream) {
+      phm::io::ChunkWriter writer(stream, phm::io::format_of(a.out));
+      StreamedFrames<Scalar> frames(a, [&](const auto& f, phm::Index first, phm::Index count, phm::Index offset) {
+        writer.write(frames_table(f, first, count, offset, a.fs));
+      });
+      frames.push(x);
+      frames.finish();
+      writer.finish();
+    });
+    return;
+  }
+  const phm::io::ReadOptions read = phm::cli::input_read_options(a.in, a.input, {a.column});
+  auto axis = streamed_rate(a, read);
+  phm::io::ChunkReader reader(a.in, read, static_cast<std::size_t>(a.chunk_rows));
+  const phm::cli::Stopwatch clock;
+  phm::io::write_file_streamed(a.out, [&](phm::io::OutputStream& stream) {
+    phm::io::ChunkWriter writer(stream, phm::io::format_of(a.out));
+    StreamedFrames<Scalar> frames(a, [&](const auto& f, phm::Index first, phm::Index count, phm::Index offset) {
+      writer.write(frames_table(f, first, count, offset, a.fs));
+    });
+    phm::io::Table chunk;
+    std::string column;
+    while (reader.next(chunk)) {
+      if (column.empty()) column = phm::io::resolve_column(chunk, a.column, "phm cwt: --column");
+      if (axis) axis->check(chunk.column("t"));
+      frames.push(chunk.column(column));
+    }
+    if (column.empty()) throw phm::invalid_argument("phm cwt: " + a.in + " has no rows");
+    frames.finish();
+    std::vector<std::string> names{"window_start_s"};
+    for (phm::Index j = 0; j < frames.frequencies().size(); ++j) names.push_back(frequency_name(frames.frequencies()[j]));
+    writer.finish(names);
+  });
+  progress.stage_done("cwt frames of " + std::to_string(reader.rows_read()) + " samples", clock.seconds());
 }
 
 /// |W| or |W|² of the signal in the chosen layout, as CSV text.
@@ -122,42 +296,16 @@ std::string scalogram_csv(const phm::cwt::Cwt<Scalar>& cwt, const phm::Vector& x
 }
 
 template <class Scalar>
-std::string frames_csv(const phm::cwt::Cwt<Scalar>& cwt, const phm::Vector& x, const CwtArgs& a) {
-  const auto frames = cwt.frames(x.cast<Scalar>(), {a.window, a.hop, !a.exact});
-  std::string csv = "window_start_s";
-  for (phm::Index j = 0; j < frames.frequencies.size(); ++j) csv += ',' + frequency_name(frames.frequencies[j]);
-  csv += '\n';
-  for (phm::Index w = 0; w < frames.values.rows(); ++w) {
-    append_number(csv, static_cast<double>(frames.window_start[w]) / a.fs);
-    for (phm::Index j = 0; j < frames.values.cols(); ++j) {
-      csv += ',';
-      append_number(csv, static_cast<double>(frames.values(w, j)));
-    }
-    csv += '\n';
-  }
-  return csv;
-}
-
-template <class Scalar>
 std::string run(const phm::Vector& x, const CwtArgs& a) {
-  phm::cwt::CwtOptions options;
-  options.sampling_rate = a.fs;
-  options.wavelet = phm::cwt::Wavelet::parse(a.wavelet);
-  if (a.norm == "l1") options.normalization = phm::cwt::Normalization::l1;
-  else if (a.norm == "l2") options.normalization = phm::cwt::Normalization::l2;
-  else throw phm::invalid_argument("phm cwt: --norm must be l1 or l2, got '" + a.norm + "'");
-  options.padding = parse_padding(a.padding);
-  options.remove_mean = a.remove_mean;
-  options.threads = a.threads;
-  if (!a.frames) {  // before any allocation: the coefficients and their CSV text
-    const double scales = static_cast<double>(
-        phm::cwt::scales_from_frequency_range(options.wavelet, a.fmin, a.fmax, a.voices, a.fs).size());
-    phm::check_memory(static_cast<double>(x.size()) * scales * (3.0 * sizeof(Scalar) + 24.0),
-                      "the scalogram of " + std::to_string(x.size()) + " samples x " + phm::io::format_number(scales) + " scales",
-                      "use --frames, fewer --voices, a narrower --fmin..--fmax or a shorter signal");
-  }
+  const phm::cwt::CwtOptions options = transform_options(a);
+  // before any allocation: the coefficients and their CSV text
+  const double scales = static_cast<double>(
+      phm::cwt::scales_from_frequency_range(options.wavelet, a.fmin, a.fmax, a.voices, a.fs).size());
+  phm::check_memory(static_cast<double>(x.size()) * scales * (3.0 * sizeof(Scalar) + 24.0),
+                    "the scalogram of " + std::to_string(x.size()) + " samples x " + phm::io::format_number(scales) + " scales",
+                    "use --frames, fewer --voices, a narrower --fmin..--fmax or a shorter signal");
   const auto cwt = phm::cwt::Cwt<Scalar>::from_frequency_range(x.size(), a.fmin, a.fmax, a.voices, options);
-  return a.frames ? frames_csv(cwt, x, a) : scalogram_csv(cwt, x, a);
+  return scalogram_csv(cwt, x, a);
 }
 
 void setup_cwt(CLI::App& app) {
@@ -166,7 +314,7 @@ void setup_cwt(CLI::App& app) {
   cmd->add_option("--in", args->in, "input recording (.csv, .npy, .npz, .mat, .h5, .wav, .flac)")->required();
   cmd->add_option("--column", args->column, "column, .mat variable or HDF5 dataset to transform (name or suffix)")
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "output CSV")->required();
+  cmd->add_option("--out", args->out, "output .csv (--frames: .csv or .npy, written as it is computed)")->required();
   cmd->add_option("--fs", args->fs, "sampling rate [Hz]; default: the file's own rate, else a uniform time column t");
   phm::cli::add_input_options(cmd, args->input);
   cmd->add_option("--wavelet", args->wavelet, "morlet[:w0], morse[:gamma,beta], paul[:m], dog[:m], mexh")
@@ -189,16 +337,31 @@ void setup_cwt(CLI::App& app) {
   cmd->add_option("--layout", args->layout, "scales (row per scale) or time (row per sample)")->capture_default_str();
   cmd->add_flag("--float", args->single, "compute in single precision");
   cmd->add_option("--threads", args->threads, "threads over scales (0 = all cores)")->capture_default_str();
+  phm::cli::add_resample_option(cmd, args->resample);
+  cmd->add_option("--chunk-rows", args->chunk_rows, "frames: input rows read at a time (0 = the whole file)")
+      ->capture_default_str();
+  cmd->add_option("--block-windows", args->block_windows,
+                  "frames: windows per transformed block (0 = 32 edge paddings or 65536 samples, whichever is more)")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   cmd->callback([args] {
     CwtArgs& a = *args;
     if (a.layout != "scales" && a.layout != "time")
       throw phm::invalid_argument("phm cwt: --layout must be scales or time, got '" + a.layout + "'");
     const phm::cli::Progress progress(a.quiet);
+    if (a.chunk_rows < 0) throw phm::invalid_argument("phm cwt: --chunk-rows must be >= 0, got " + std::to_string(a.chunk_rows));
+    if (a.frames && a.remove_mean) throw phm::invalid_argument("phm cwt: --remove-mean needs the whole signal's mean; it is not available with --frames");
+    if (a.frames) {
+      if (a.padding == "periodic") throw phm::invalid_argument("phm cwt: --padding periodic wraps the whole signal; it is not available with --frames");
+      if (a.chunk_rows == 0) a.chunk_rows = std::numeric_limits<long>::max() / 2;  // 0: the whole file in one chunk
+      if (a.single) streamed_frames<float>(a, progress);
+      else streamed_frames<double>(a, progress);
+      return;
+    }
+    if (const auto f = phm::io::format_of(a.out); f != phm::io::Format::csv)
+      throw phm::invalid_argument(a.out + ": the scalogram is written as .csv (only --frames writes .npy too)");
     phm::cli::Stopwatch clock;
-    const phm::io::Recording recording = phm::cli::read_input(a.in, a.input, {a.column});
-    const phm::Vector x = recording.table.column(phm::io::resolve_column(recording.table, a.column, "phm cwt: --column"));
-    a.fs = phm::io::sample_rate(recording, a.fs, "t", "phm cwt");
+    const phm::Vector x = whole_signal(a);
     PHM_CHECK(x.size() >= 1, "phm cwt", "column '", a.column, "' of ", a.in, " is empty");
     progress.stage_done("read " + std::to_string(x.size()) + " samples", clock.seconds());
     phm::cli::Stopwatch transform_clock;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +38,7 @@ struct FeaturesArgs {
   double half_width = 0.0;
   bool quiet = false;
   long chunk_rows = 65536;
+  double resample = 0.0;  ///< --resample HZ (0: the recording's own rate)
   phm::cli::InputOptions input;
 };
 
@@ -255,7 +257,7 @@ class RunWindows {
 /// the rows of the whole-file computation. Returns false (nothing done) where it does not apply.
 bool run_streamed(const FeaturesArgs& a) {
   using namespace phm;
-  if (!(a.sampling_rate > 0.0) || a.chunk_rows == 0) return false;  // a rate from a time axis needs the whole axis
+  if (a.chunk_rows == 0 || a.resample != 0.0 || a.sampling_rate < 0.0 || !std::isfinite(a.sampling_rate)) return false;
   const bool npy_out = io::format_of(a.out) == io::Format::npy;
   if (npy_out && !a.label_column.empty()) return false;  // a text column's .npy width is known at the end
   const cli::Stopwatch clock;
@@ -264,13 +266,21 @@ bool run_streamed(const FeaturesArgs& a) {
   io::ChunkReader reader(a.in, cli::input_read_options(a.in, a.input, selectors),
                          static_cast<std::size_t>(std::max(1L, a.chunk_rows)));
   if (!reader.streamed() || reader.sample_rate()) return false;
+  // Without --fs, a uniform time column: its first rows give the rate, every chunk is checked.
+  std::optional<io::StreamedTimeAxis> axis;
+  if (!(a.sampling_rate > 0.0)) {
+    io::ChunkReader lead(a.in, cli::input_read_options(a.in, a.input, selectors), io::StreamedTimeAxis::lead_rows);
+    io::Table first;
+    if (!lead.next(first) || !first.has(a.time_column) || !first.is_numeric(first.index(a.time_column))) return false;
+    axis.emplace(first.column(a.time_column), a.time_column, "phm features");
+  }
   io::Table chunk;
   if (!reader.next(chunk)) return false;
   std::vector<std::string> channels;
   for (const auto& sel : selectors) channels.push_back(io::resolve_column(chunk, sel, "phm features: --column"));
   if (!a.label_column.empty()) (void)chunk.index(a.label_column);
   const bool has_time = chunk.has(a.time_column);
-  const double fs = a.sampling_rate;
+  const double fs = axis ? axis->rate() : a.sampling_rate;
   const Plan plan = make_plan(a, fs, channels);
   RunWindows run(plan, channels);
   Index total = 0;
@@ -294,6 +304,7 @@ bool run_streamed(const FeaturesArgs& a) {
     do {
       const Matrix signals = chunk.matrix(channels);
       const Vector time = has_time ? chunk.column(a.time_column) : Vector();
+      if (axis) axis->check(time);
       std::vector<std::string> labels;
       if (!a.label_column.empty()) labels = chunk.text(a.label_column);
       Index r0 = 0;
@@ -333,16 +344,21 @@ void run(const FeaturesArgs& a) {
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const std::vector<std::string> selectors = split_list(a.column);
-  const io::Recording recording = cli::read_input(a.in, a.input, selectors);
+  io::Recording recording = cli::read_input(a.in, a.input, selectors);
   const io::Table& table = recording.table;
   std::vector<std::string> channels;
   for (const auto& sel : selectors) channels.push_back(io::resolve_column(table, sel, "phm features: --column"));
+  // --fs, else the file's own rate, else a uniform time column; never a silent default.
+  double fs = io::sample_rate(recording, a.sampling_rate, a.time_column, "phm features");
+  if (a.resample != 0.0) {
+    if (!a.label_column.empty())
+      throw invalid_argument("phm features: --resample cannot convert the labels of --label-column; resample each run");
+    recording.table = cli::resample_input(table, channels, fs, a.resample, a.time_column, "phm features");
+    fs = a.resample;
+  }
   const Matrix signals = table.matrix(channels);
   const auto signal = signals.col(0);
-
-  // --fs, else the file's own rate, else a uniform time column; never a silent default.
   const bool has_time = table.has(a.time_column);
-  const double fs = io::sample_rate(recording, a.sampling_rate, a.time_column, "phm features");
 
   const Plan plan = make_plan(a, fs, channels);
   if (plan.skip_samples > static_cast<double>(signal.size()))
@@ -441,6 +457,7 @@ void setup_features(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--half-width", args->half_width,
                   "bearing energies: half width of each band [Hz] (default 0: one bin, fs/window)");
+  phm::cli::add_resample_option(cmd, args->resample);
   cmd->add_option("--chunk-rows", args->chunk_rows,
                   "rows read at a time when the input is streamed (.csv with a header or .npy, with --fs); 0: read "
                   "the whole input at once")

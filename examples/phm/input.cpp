@@ -1,6 +1,8 @@
 // Shared input options of the `phm` tool (input.hpp).
 #include "input.hpp"
 
+#include <cmath>
+
 namespace phm::cli {
 
 void add_input_options(CLI::App* cmd, InputOptions& o) {
@@ -33,6 +35,22 @@ io::ReadOptions input_read_options(const std::string& path, const InputOptions& 
   const io::Format f = io::format_of(path, r.format);
   if (f == io::Format::mat || f == io::Format::npz || f == io::Format::hdf5 || f == io::Format::npy) r.variables = variables;
   return r;
+}
+
+io::Table resample_input(const io::Table& table, const std::vector<std::string>& channels, double fs, double to_hz,
+                         const std::string& time_column, const std::string& where) {
+  if (!(to_hz > 0.0) || !std::isfinite(to_hz))
+    throw invalid_argument(where + ": --resample must be a positive number of Hz, got " + io::format_number(to_hz));
+  io::Table picked;
+  if (table.has(time_column)) picked.add_column(time_column, table.column(time_column));
+  for (const auto& c : channels)
+    if (c != time_column) picked.add_column(c, table.column(c));
+  return io::resample_table(picked, fs, to_hz, time_column, where);
+}
+
+void add_resample_option(CLI::App* cmd, double& to_hz) {
+  cmd->add_option("--resample", to_hz,
+                  "convert the recording to this rate [Hz] first (libsamplerate, best sinc; the whole file is read)");
 }
 
 }  // namespace phm::cli

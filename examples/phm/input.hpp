@@ -31,6 +31,14 @@ void add_input_options(CLI::App* cmd, InputOptions& options);
 [[nodiscard]] io::Recording read_input(const std::string& path, const InputOptions& options,
                                        const std::vector<std::string>& variables);
 
+/// --resample HZ on a command that reads a recording (io::resample_table, libsamplerate): the
+/// `channels` and the time column `time_column` (if the table has it, rebuilt at the new rate) of
+/// `table`, converted from `fs` to `to_hz`. A label column is refused (labels cannot be resampled).
+[[nodiscard]] io::Table resample_input(const io::Table& table, const std::vector<std::string>& channels, double fs,
+                                       double to_hz, const std::string& time_column, const std::string& where);
+/// Adds --resample HZ to `cmd` (0 = keep the recording's rate).
+void add_resample_option(CLI::App* cmd, double& to_hz);
+
 }  // namespace phm::cli
 
 #endif  // PHM_EXAMPLES_PHM_INPUT_HPP

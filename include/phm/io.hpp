@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,6 +42,9 @@ class Table {
 
   /// Values of numeric column `name`. @throws phm::invalid_argument if missing or text.
   [[nodiscard]] Vector column(std::string_view name) const;
+  /// The values of numeric column number `column`, without a copy (valid while the table lives).
+  /// @throws phm::invalid_argument if it holds text.
+  [[nodiscard]] std::span<const double> values(std::size_t column) const;
   /// Cells of column `name` as text. A column read from CSV keeps its cells' original text
   /// (`007` stays `007`); a numeric column added in memory is formatted (format_number).
   [[nodiscard]] std::vector<std::string> text(std::string_view name) const;
@@ -152,6 +156,7 @@ int check_format(const nlohmann::json& doc, std::string_view format, int max_ver
 
 #include <phm/io/formats.hpp>
 #include <phm/io/npy.hpp>
+#include <phm/io/resample.hpp>
 #include <phm/io/stream.hpp>
 
 #endif  // PHM_IO_HPP

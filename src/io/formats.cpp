@@ -483,6 +483,25 @@ double rate_from_time_axis(const Eigen::Ref<const Vector>& t, std::string_view n
   return static_cast<double>(n - 1) / (t[n - 1] - t[0]);
 }
 
+StreamedTimeAxis::StreamedTimeAxis(const Eigen::Ref<const Vector>& lead, std::string name, std::string where)
+    : name_(std::move(name)), where_(std::move(where)) {
+  rate_ = rate_from_time_axis(lead, name_, where_);
+  step_ = 1.0 / rate_;
+}
+
+void StreamedTimeAxis::check(const Eigen::Ref<const Vector>& t) {
+  for (Index i = 0; i < t.size(); ++i, ++rows_) {
+    if (rows_ > 0) {
+      const double step = t[i] - last_;
+      if (!(std::abs(step - step_) <= 1e-6 * step_))
+        detail::raise<invalid_argument>(where_, ": time column '", name_, "' is not uniformly sampled: the step from data row ",
+                                        rows_, " to row ", rows_ + 1, " is ", step, " s but the step of the first rows is ",
+                                        step_, " s (give --fs and drop the time column, or split the recording)");
+    }
+    last_ = t[i];
+  }
+}
+
 double sample_rate(const Recording& r, double given, std::string_view time_column, std::string_view where) {
   if (given != 0.0 && !(given > 0.0 && std::isfinite(given)))
     detail::raise<invalid_argument>(where, ": --fs must be a positive number of Hz, got ", given);

@@ -126,6 +126,13 @@ Vector Table::column(std::string_view name) const {
   return Eigen::Map<const Vector>(c.values.data(), static_cast<Index>(c.values.size()));
 }
 
+std::span<const double> Table::values(std::size_t column) const {
+  PHM_CHECK(column < columns_.size(), "phm::io::Table::values", "column ", column, " of ", columns_.size());
+  const Column& c = columns_[column];
+  PHM_CHECK(c.numeric, "phm::io::Table::values", "column '", names_[column], "' is not numeric");
+  return c.values;
+}
+
 std::vector<std::string> Table::text(std::string_view name) const {
   const Column& c = get(name);
   if (!c.numeric) return c.cells;

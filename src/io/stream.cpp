@@ -6,6 +6,7 @@
 #include <bit>
 #include <cerrno>
 #include <cstring>
+#include <span>
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -37,6 +38,13 @@ struct InputFile {
     if (got < n && std::ferror(f)) detail::raise<runtime_error>("cannot read '", source, "': ", std::strerror(errno));
     return got;
   }
+  /// Fill `out` with exactly out.size() bytes. @throws phm::invalid_argument if the file ends first.
+  void read_exact(std::string& out, const std::string& source) {
+    const std::size_t got = out.empty() ? 0 : std::fread(out.data(), 1, out.size(), f);
+    if (got < out.size() && std::ferror(f)) detail::raise<runtime_error>("cannot read '", source, "': ", std::strerror(errno));
+    if (got < out.size())
+      detail::raise<invalid_argument>(source, ": .npy data is truncated (the file shrank while it was read)");
+  }
 };
 
 /// `h` with field `f` only (still named, so decoded as a structured field of h's records).
@@ -48,6 +56,67 @@ NpyHeader single_field(const NpyHeader& h, const NpyField& f) {
   one.itemsize = h.itemsize;
   one.fields.push_back(f);
   return one;
+}
+
+/// A little-endian float64 item on a little-endian host: its bytes are the double.
+bool native_f8(const NpyField& f) {
+  return f.kind == 'f' && f.size == 8 && !f.big_endian && std::endian::native == std::endian::little;
+}
+
+/// Copy the float64 at byte `offsets[j]` of each of `n` records of `stride` bytes into `out[j][k]`.
+/// The records are walked in blocks that stay in the L2 cache and every field is taken from the
+/// block before the next one is read, so the input is streamed from memory once whatever the number
+/// of fields (one field at a time over the whole input would stream it once per field: a record of
+/// 8 fields is one cache line, so each pass reads every line).
+void gather_f8(const unsigned char* data, std::size_t n, std::size_t stride, const std::vector<std::size_t>& offsets,
+               const std::vector<double*>& out) {
+  constexpr std::size_t block = 2048;
+  for (std::size_t begin = 0; begin < n; begin += block) {
+    const std::size_t end = std::min(n, begin + block);
+    for (std::size_t j = 0; j < offsets.size(); ++j) {
+      const unsigned char* in = data + offsets[j];
+      double* o = out[j];
+      for (std::size_t k = begin; k < end; ++k) std::memcpy(o + k, in + k * stride, 8);
+    }
+  }
+}
+
+/// `n` records along the first axis of a .npy array starting at `data`, as a table (the columns of
+/// table_from_npy()). Structured '<f8' fields and plain 2-D '<f8' columns are gathered in one pass
+/// (gather_f8); other items are decoded by decode_npy_records().
+Table records_table(const NpyHeader& h, const unsigned char* data, std::size_t n, const std::string& name,
+                    std::string_view source) {
+  const bool structured = !h.fields.front().name.empty();
+  const bool plain_2d = !structured && h.shape.size() == 2 && !h.fortran && native_f8(h.fields.front());
+  if (!(structured && h.shape.size() == 1) && !plain_2d)
+    return table_from_npy(decode_npy_records(h, data, n, source), h.shape.size() == 1 ? name : "", source);
+  const std::size_t cols = plain_2d ? h.shape[1] : h.fields.size();
+  std::vector<std::vector<double>> columns(cols);
+  std::vector<std::size_t> offsets;
+  std::vector<double*> targets;
+  for (std::size_t j = 0; j < cols; ++j) {
+    if (!plain_2d && !native_f8(h.fields[j])) continue;  // decoded below
+    columns[j].resize(n);
+    offsets.push_back(plain_2d ? 8 * j : h.fields[j].offset);
+    targets.push_back(columns[j].data());
+  }
+  gather_f8(data, n, plain_2d ? 8 * cols : h.itemsize, offsets, targets);
+  Table t;
+  for (std::size_t j = 0; j < cols; ++j) {
+    if (plain_2d) {
+      t.add_numeric_column(name.empty() ? std::to_string(j + 1) : name + ":" + std::to_string(j + 1), std::move(columns[j]));
+      continue;
+    }
+    const NpyField& f = h.fields[j];
+    if (native_f8(f)) {
+      t.add_numeric_column(f.name, std::move(columns[j]));
+    } else if (f.kind == 'U') {
+      t.add_column(f.name, std::move(decode_npy_records(single_field(h, f), data, n, source).text[0]));
+    } else {
+      t.add_numeric_column(f.name, std::move(decode_npy_records(single_field(h, f), data, n, source).values));
+    }
+  }
+  return t;
 }
 
 constexpr std::size_t read_block = std::size_t{1} << 20;
@@ -204,11 +273,9 @@ struct ChunkReader::Impl {
   bool next_npy(Table& chunk) {
     const std::size_t n = std::min(chunk_rows, npy_rows - rows_read);
     if (n == 0) return false;
-    buffer.clear();
-    if (file->append(buffer, n * row_bytes, source) != n * row_bytes)
-      detail::raise<invalid_argument>(source, ": .npy data is truncated (the file shrank while it was read)");
-    const NpyArray a = decode_npy_records(npy, reinterpret_cast<const unsigned char*>(buffer.data()), n, source);
-    chunk = table_from_npy(a, npy_name, source);
+    buffer.resize(n * row_bytes);  // the same size chunk after chunk: no refill, no new pages
+    file->read_exact(buffer, source);
+    chunk = records_table(npy, reinterpret_cast<const unsigned char*>(buffer.data()), n, npy_name, source);
     return true;
   }
 };
@@ -289,11 +356,11 @@ void ChunkWriter::write(const Table& chunk) {
   }
   static_assert(std::endian::native == std::endian::little, "the .npy writer assumes a little-endian host");
   const std::size_t cols = names_.size(), rows = chunk.rows();
-  std::vector<Vector> columns(cols);
+  std::vector<std::span<const double>> columns(cols);
   for (std::size_t j = 0; j < cols; ++j) {
     PHM_CHECK(chunk.is_numeric(j), "phm::io::ChunkWriter::write", "column '", names_[j],
               "' holds text, which a streamed .npy cannot (write .csv)");
-    columns[j] = chunk.column(names_[j]);
+    columns[j] = chunk.values(j);
   }
   buffer_.resize(rows * cols * 8);
   char* p = buffer_.data();
@@ -335,30 +402,17 @@ Table read_npy_table(const std::filesystem::path& path, const std::string& name)
   const std::string_view bytes(static_cast<const char*>(map), size);
   const NpyHeader h = parse_npy_header(bytes, path.string());
   const bool structured = !h.fields.front().name.empty();
-  if (!structured || h.shape.size() != 1 || size != h.data_offset + h.shape[0] * h.itemsize) {
+  const bool gathered = (structured && h.shape.size() == 1) ||
+                        (!structured && h.shape.size() == 2 && !h.fortran && native_f8(h.fields.front()));
+  const std::size_t row_bytes = h.itemsize * (h.shape.size() == 2 ? h.shape[1] : 1);
+  const bool exact = gathered && h.data_offset <= size && (row_bytes == 0 || h.shape[0] <= (size - h.data_offset) / row_bytes) &&
+                     size == h.data_offset + h.shape[0] * row_bytes;
+  if (!exact) {
     const NpyArray a = parse_npy(bytes, path.string());  // plain arrays, and the size errors
     return table_from_npy(a, a.shape.size() == 1 ? name : "", path.string());
   }
-  // Structured 1-D: each field straight into its column, one pass over the mapped records.
-  const std::size_t n = h.shape[0];
-  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data()) + h.data_offset;
-  Table t;
-  for (const NpyField& f : h.fields) {
-    if (f.kind == 'U') {
-      const NpyArray a = decode_npy_records(single_field(h, f), data, n, path.string());
-      t.add_column(f.name, a.text[0]);
-      continue;
-    }
-    std::vector<double> column(n);
-    if (f.kind == 'f' && f.size == 8 && !f.big_endian && std::endian::native == std::endian::little) {
-      const unsigned char* in = data + f.offset;
-      for (std::size_t k = 0; k < n; ++k) std::memcpy(column.data() + k, in + k * h.itemsize, 8);
-    } else {
-      column = decode_npy_records(single_field(h, f), data, n, path.string()).values;
-    }
-    t.add_numeric_column(f.name, std::move(column));
-  }
-  return t;
+  return records_table(h, reinterpret_cast<const unsigned char*>(bytes.data()) + h.data_offset, h.shape[0], name,
+                       path.string());
 }
 
 }  // namespace phm::io

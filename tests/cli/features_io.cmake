@@ -92,3 +92,46 @@ if(n LESS 10)
 endif()
 phm_fails("streamed reject" "leave .* samples over" bad.csv features --in long.csv --column alpha --label-column mode
           --fs 1000 --window 64 --remainder reject --chunk-rows 7 --quiet --out bad.csv)
+
+# Streaming without --fs: the rate from the first rows of the uniform time column t (600 rows here,
+# all within the first 1024, so the rate is the whole-file one and the bytes are the same).
+foreach(rows 0 1 7 64 1000)
+  phm_ok("time axis chunks ${rows}" features --in long.csv --column alpha,beta --label-column mode --window 64
+         --hop 40 --extended --chunk-rows ${rows} --quiet --out axis.csv)
+  file(READ "${dir}/axis.csv" axis)
+  if(rows EQUAL 0)
+    set(axis_whole "${axis}")
+  elseif(NOT axis STREQUAL axis_whole)
+    message(FATAL_ERROR "phm features without --fs, --chunk-rows ${rows}: output differs from the whole-file run")
+  endif()
+endforeach()
+# A gap after the first 1024 rows is found in the chunk that holds it, named by its rows.
+set(csv "t,x\n")
+foreach(i RANGE 0 1499)
+  set(t ${i})
+  if(i GREATER 1299)
+    math(EXPR t "${i} + 1")
+  endif()
+  math(EXPR v "(${i} * 37) % 101")
+  string(APPEND csv "${t}e-3,${v}e-2\n")
+endforeach()
+file(WRITE "${dir}/gap.csv" "${csv}")
+foreach(rows 0 64)
+  phm_fails("gap chunks ${rows}" "time column 't' is not uniformly sampled: the step from data row 1300 to row 1301"
+            bad.csv features --in gap.csv --column x --window 50 --chunk-rows ${rows} --quiet --out bad.csv)
+endforeach()
+
+# --resample: gap.csv's first 1300 rows (uniform), 1 kHz -> 2.5 kHz, are 3250 samples: 13 windows of 250.
+string(REGEX MATCH "^t,x\n([^\n]*\n)+1299e-3,[^\n]*\n" head "${csv}")
+file(WRITE "${dir}/short.csv" "${head}")
+phm_ok("resample" features --in short.csv --column x --fs 1000 --resample 2500 --window 250 --features rms
+       --quiet --out resampled.csv)
+file(STRINGS "${dir}/resampled.csv" resampled)
+list(LENGTH resampled n)
+if(NOT n EQUAL 14)  # 1300 samples -> 3250: 13 windows and the header
+  message(FATAL_ERROR "resampled.csv has ${n} lines: ${resampled}")
+endif()
+phm_fails("resample labels" "--resample cannot convert the labels" bad.csv features --in long.csv --column alpha
+          --label-column mode --fs 1000 --resample 2000 --window 64 --quiet --out bad.csv)
+phm_fails("resample rate" "--resample must be a positive number" bad.csv features --in short.csv --column x
+          --fs 1000 --resample -5 --window 64 --quiet --out bad.csv)

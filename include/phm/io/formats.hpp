@@ -70,6 +70,32 @@ void write_table(const std::filesystem::path& path, const Table& table, Format f
 [[nodiscard]] double rate_from_time_axis(const Eigen::Ref<const Vector>& t, std::string_view name,
                                          std::string_view where);
 
+/**
+ * @brief A uniform time axis checked as it is read in chunks (docs/io.md, "Sampling rate").
+ *
+ * The rate is fixed by the first rows (rate_from_time_axis() of `lead` stamps: the first
+ * `lead_rows` of the file, or all of it when shorter), so that a command can start before the end
+ * of the axis; check() is then given every row from the first one on, chunk by chunk, and refuses a
+ * step off the reference step 1 / rate() by more than 1e-6 relative (the tolerance of
+ * rate_from_time_axis) naming the data rows, as the whole-file check does. The rate can differ from
+ * the whole-file rate (the mean step of the whole axis) within that tolerance.
+ */
+class StreamedTimeAxis {
+ public:
+  static constexpr Index lead_rows = 1024;
+  /// @throws phm::invalid_argument as rate_from_time_axis() for the lead stamps.
+  StreamedTimeAxis(const Eigen::Ref<const Vector>& lead, std::string name, std::string where);
+  [[nodiscard]] double rate() const noexcept { return rate_; }
+  /// The next stamps of the axis (the first call starts at data row 1).
+  /// @throws phm::invalid_argument for a step that is not uniform, naming its rows.
+  void check(const Eigen::Ref<const Vector>& stamps);
+
+ private:
+  std::string name_, where_;
+  double rate_ = 0.0, step_ = 0.0, last_ = 0.0;
+  std::size_t rows_ = 0;
+};
+
 }  // namespace phm::io
 
 #endif  // PHM_IO_FORMATS_HPP
