@@ -201,7 +201,8 @@ inline bool render_png(const std::vector<Panel>& panels, const std::filesystem::
   if (!gnuplot_available()) return fail("gnuplot not found (Debian package gnuplot-nox)");
   const auto tmp_png = std::filesystem::path(path.string() + ".tmp.png");
   const auto script = std::filesystem::path(path.string() + ".gp");
-  std::string gp = "set terminal pngcairo size " + std::to_string(width) + "," +
+  // noenhanced: text from data stays literal ("Ball_007" would print 007 as a subscript).
+  std::string gp = "set terminal pngcairo noenhanced size " + std::to_string(width) + "," +
                    std::to_string(panel_height * static_cast<int>(panels.size())) + " font 'Sans,10'\n";
   gp += "set output " + detail::quote(tmp_png.string()) + "\nset grid\nset key outside right top\n";
   gp += "set multiplot layout " + std::to_string(panels.size()) + ",1\n";

@@ -109,12 +109,31 @@ std::vector<std::vector<std::string>> mode_rows(const Results& r) {
   return rows;
 }
 
-/// gnuplot xtics naming mode k at x = k.
+/// Whether mode k of n gets a tic label or a legend entry: all of up to 12 modes, else every
+/// ceil(n / 12)-th and the last, so that 50 segments of a user's recording stay readable.
+bool labelled(std::size_t k, std::size_t n) {
+  const std::size_t step = (n + 11) / 12;
+  return n <= 12 || k % step == 0 || k + 1 == n;
+}
+
+/// A legend entry for mode k (empty = none, see labelled()).
+std::string legend_name(const Results& r, std::size_t k) { return labelled(k, r.modes.size()) ? r.modes[k].name : ""; }
+
+/// gnuplot xtics naming mode k at x = k (thinned by labelled()).
 std::string mode_tics(const Results& r) {
   std::string tics = "set xtics (";
-  for (std::size_t k = 0; k < r.modes.size(); ++k)
-    tics += (k ? ", " : "") + plot::detail::quote(r.modes[k].name) + " " + std::to_string(k);  // names from data
+  bool first = true;
+  for (std::size_t k = 0; k < r.modes.size(); ++k) {
+    if (!labelled(k, r.modes.size())) continue;
+    tics += (first ? "" : ", ") + plot::detail::quote(r.modes[k].name) + " " + std::to_string(k);  // names from data
+    first = false;
+  }
   return tics + ")";
+}
+
+/// The signal's name in titles and labels: the user's column, or the simulated load acceleration.
+std::string signal_title(const Results& r) {
+  return r.config.input ? "Signal '" + r.config.input->column + "'" : std::string("Load angular acceleration");
 }
 
 std::vector<plot::Panel> fig3(const Results& r) {
@@ -123,9 +142,9 @@ std::vector<plot::Panel> fig3(const Results& r) {
   for (const ModeResult* m : chosen) {
     const Index n = std::min<Index>(m->t.size(), 1200);  // three drive periods at 1 kHz
     plot::Figure f;
-    f.title = "Load angular acceleration, " + m->name + (m->healthy ? " (healthy)" : "");
+    f.title = signal_title(r) + ", " + m->name + (m->healthy ? " (healthy)" : "");
     f.xlabel = "t [s]";
-    f.ylabel = "alpha [rad/s^2]";
+    f.ylabel = r.config.input ? r.config.input->column : std::string("alpha [rad/s^2]");  // a user's units are not known
     f.series.push_back({m->name, to_std(m->t.head(n)), to_std(m->alpha.head(n)), "lines lw 1"});
     panels.push_back(f);
   }
@@ -137,9 +156,10 @@ std::vector<plot::Panel> fig4(const Results& r) {
   f.title = "PCA of the standardised features (PCs fitted on the healthy windows)";
   f.xlabel = "PC1";
   f.ylabel = "PC2";
-  for (const auto& m : r.modes) {
+  for (std::size_t k = 0; k < r.modes.size(); ++k) {
+    const auto& m = r.modes[k];
     if (m.pca_scores.cols() < 2) continue;
-    f.series.push_back({m.name, to_std(m.pca_scores.col(0)), to_std(m.pca_scores.col(1)),
+    f.series.push_back({legend_name(r, k), to_std(m.pca_scores.col(0)), to_std(m.pca_scores.col(1)),
                         m.healthy ? "points pt 7 ps 0.5" : "points pt 6 ps 0.5"});
   }
   return {f};
@@ -184,7 +204,7 @@ std::vector<plot::Panel> fig6(const Results& r) {
       x.push_back(static_cast<double>(k) + 0.3 * (static_cast<double>(i % 21) / 20.0 - 0.5));  // deterministic jitter
       y.push_back(track.hi[i] - lo + 1);
     }
-    f.series.push_back({m.name, x, y, "points pt 7 ps 0.3"});
+    f.series.push_back({legend_name(r, k), x, y, "points pt 7 ps 0.3"});
     mx.push_back(static_cast<double>(k));
     my.push_back(track.median_hi - lo + 1);
   }
@@ -239,7 +259,8 @@ std::vector<plot::Panel> fig8(const Results& r) {
       }
     }
     const double span = static_cast<double>(m.frames.rows()) * dt_window;
-    tics += (k ? ", " : "") + plot::detail::quote(m.name) + " " + fixed(offset + span / 2, 2);  // names from data
+    if (labelled(k, r.modes.size()))
+      tics += (tics.back() == '(' ? "" : ", ") + plot::detail::quote(m.name) + " " + fixed(offset + span / 2, 2);  // names from data
     offset += span;
   }
   f.series.push_back({"target (median of per-window Eq. 5)", xt, yt, "lines lw 2 lc rgb 'black'"});
@@ -328,14 +349,18 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
   md.line();
   md.line("## Paper claims against this run");
   md.line();
-  {
+  if (r.config.input) {  // the claims are about the paper's simulated robot, not a user's recording
+    md.line("Not checked: the paper's claims concern its simulated robot (modes M0-M9); this run analyses the "
+            "user's recording `" + r.config.input->csv + "`.");
+    md.line();
+  } else {
     std::vector<std::vector<std::string>> rows;
     for (const auto& c : pipeline::check_claims(r))
       rows.push_back({c.claim, c.measured, c.reproduced ? "**reproduced**" : "**not reproduced**", c.reason});
     md.table({"paper", "measured here", "verdict", "reason / caveat"}, rows);
   }
 
-  md.line("## §3 Simulation");
+  md.line(r.config.input ? "## Input signal" : "## §3 Simulation");
   md.line();
   if (r.config.input) {
     md.line("Input: the user's signal `" + r.config.input->csv + "`, column `" + r.config.input->column +
@@ -361,11 +386,12 @@ std::vector<std::string> write_report(const Results& r, const fs::path& out_dir)
       row.push_back(fixed(m.alpha.cwiseAbs().maxCoeff(), 3));
       rows.push_back(row);
     }
-    md.table({"mode", "healthy", "samples kept", "integrator steps", "friction events", "drive kinks", "max |alpha| [rad/s^2]"},
+    md.table({"mode", "healthy", "samples kept", "integrator steps", "friction events", "drive kinks",
+              r.config.input ? "max |" + r.config.input->column + "|" : std::string("max |alpha| [rad/s^2]")},
              rows);
   }
   md.line(w.figure("fig3_acceleration.png", fig3(r),
-                   "Fig. 3 — angular acceleration, healthy (" + r.modes.front().name + ") and most severe (" +
+                   (r.config.input ? "Fig. 3 — " + signal_title(r) : std::string("Fig. 3 — angular acceleration")) + ", healthy (" + r.modes.front().name + ") and most severe (" +
                        severe_mode(r).name + ")",
                    320));
   md.line();

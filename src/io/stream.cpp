@@ -162,6 +162,7 @@ struct ChunkReader::Impl {
   std::string carry;
   bool eof = false;
   bool has_quotes = false;
+  std::size_t last_block = 0;  // bytes of the previous block (the next text's reserve)
   // npy
   NpyHeader npy;
   std::string npy_name;
@@ -206,6 +207,7 @@ struct ChunkReader::Impl {
     if (!header.empty() && header.back() == '\n') header.pop_back();
     else ++header_lines;
     carry.erase(0, end);
+    has_quotes = carry.find('"') != std::string::npos;  // the data so far; next_csv() watches what follows
     next_line = 1 + header_lines;
     (void)parse_csv(header + "\n", source);  // header errors (empty, duplicate names) now
     kind = Kind::csv;
@@ -242,29 +244,39 @@ struct ChunkReader::Impl {
     return true;
   }
 
+  /// The next block of records, read straight after a copy of the header into the text the chunk
+  /// keeps (only the partial record past the block is copied on, to the next text).
   bool next_csv(Table& chunk) {
     while (true) {
-      std::size_t from = 0, count = 0;
+      auto text = std::make_shared<std::string>();
+      text->reserve(header.size() + 1 + std::max(last_block, carry.size()) + read_block);
+      text->append(header).append("\n").append(carry);
+      carry.clear();
+      const std::size_t base = header.size() + 1;
+      std::size_t from = base, count = 0;
       bool quoted = false;
-      std::size_t end = record_boundary(carry, from, count, quoted, chunk_rows, has_quotes);
+      std::size_t end = record_boundary(*text, from, count, quoted, chunk_rows, has_quotes);
       while (end == std::string::npos && !eof) {
-        const std::size_t old = carry.size();
-        eof = file->append(carry, std::max(read_block, carry.size()), source) == 0;
-        if (!has_quotes && std::memchr(carry.data() + old, '"', carry.size() - old) != nullptr) {
+        const std::size_t old = text->size();
+        eof = file->append(*text, std::max(read_block, old - base), source) == 0;
+        if (!has_quotes && std::memchr(text->data() + old, '"', text->size() - old) != nullptr) {
           has_quotes = true;  // rescan this chunk quote-aware
-          from = count = 0;
+          from = base;
+          count = 0;
           quoted = false;
         }
-        end = record_boundary(carry, from, count, quoted, chunk_rows, has_quotes);
+        end = record_boundary(*text, from, count, quoted, chunk_rows, has_quotes);
       }
-      if (end == std::string::npos) end = carry.size();
-      if (end == 0) return false;
-      auto text = std::make_shared<std::string>();
-      text->reserve(header.size() + 1 + end);
-      text->append(header).append("\n").append(carry, 0, end);
+      if (end == std::string::npos) end = text->size();
+      if (end == base) return false;
+      carry.assign(*text, end, std::string::npos);
+      text->resize(end);
+      last_block = end - base;
       const std::size_t first_line = next_line - header_lines;
-      next_line += static_cast<std::size_t>(std::count(carry.begin(), carry.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
-      carry.erase(0, end);
+      // Without quotes every line end counted by record_boundary is a record end.
+      next_line += has_quotes ? static_cast<std::size_t>(std::count(text->begin() + static_cast<std::ptrdiff_t>(base),
+                                                                     text->end(), '\n'))
+                              : count;
       chunk = parse_csv_owned(std::move(text), source, first_line);
       if (chunk.rows() > 0) return true;  // else only blank lines: read on
     }

@@ -124,7 +124,7 @@ endforeach()
 # --resample: gap.csv's first 1300 rows (uniform), 1 kHz -> 2.5 kHz, are 3250 samples: 13 windows of 250.
 string(REGEX MATCH "^t,x\n([^\n]*\n)+1299e-3,[^\n]*\n" head "${csv}")
 file(WRITE "${dir}/short.csv" "${head}")
-phm_ok("resample" features --in short.csv --column x --fs 1000 --resample 2500 --window 250 --features rms
+phm_ok("resample" features --in short.csv --column x --fs 1000 --resample 2500 --window 250 --hop 250 --features rms
        --quiet --out resampled.csv)
 file(STRINGS "${dir}/resampled.csv" resampled)
 list(LENGTH resampled n)

@@ -44,7 +44,7 @@ TEST_CASE("resample: a 1 kHz sine from 44.1 kHz to 48 kHz matches the closed for
   // left out: there the filter (a few thousand taps for sinc_best) sees the zeros beyond the signal.
   const Index edge = 3000;
   CHECK(interior_error(y.col(0), 1000.0, 48000.0, edge) <= 1e-5);
-  CHECK(interior_error(y.col(1), 7000.0, 48000.0, edge, 0.3) <= 0.5e-5);
+  CHECK(interior_error(2.0 * y.col(1), 7000.0, 48000.0, edge, 0.3) <= 1e-5);
   // Down again, 48 kHz -> 44.1 kHz, and a coarser converter with its looser bound (97 dB ~ 1.4e-5;
   // 1e-4 allows for its 80 % passband edge, which 1 kHz at 48 kHz is far below).
   const phm::Matrix back = phm::io::resample(y.col(0), 48000.0, 44100.0);
