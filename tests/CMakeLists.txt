@@ -99,4 +99,8 @@ if(PHM_BUILD_TOOLS)
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cwt_stream_work
       -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/cwt_stream.cmake")
   set_tests_properties("cli: cwt frames streamed in chunks and blocks" PROPERTIES LABELS cli)
+  add_test(NAME "cli: report on a user's recording"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_user_work
+      -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/pipeline/small.json -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_user.cmake")
+  set_tests_properties("cli: report on a user's recording" PROPERTIES LABELS cli)
 endif()

@@ -15,7 +15,6 @@ Times are CPU times (getrusage: this process for the peer, the finished child fo
 """
 import math
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -23,17 +22,9 @@ import tempfile
 import numpy as np
 import pywt
 
+from io_peer import cpu_children, cpu_self  # the same clocks as the io peer (this folder)
+
 FS, W0 = 1000.0, 6.0
-
-
-def cpu_self():
-    r = resource.getrusage(resource.RUSAGE_SELF)
-    return r.ru_utime + r.ru_stime
-
-
-def cpu_children():
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
 
 
 def best(fn, clock, repeats=3):

@@ -36,3 +36,12 @@ function(phm_check_error name pattern)
     message(FATAL_ERROR "${name}: the message does not say '${pattern}': ${err}")
   endif()
 endfunction()
+
+# A run that must fail by the contract above and leave no `file` behind (nothing half-written).
+function(phm_fails name pattern file)
+  phm_run(${ARGN})
+  phm_check_error("${name}" "${pattern}")
+  if(EXISTS "${dir}/${file}")
+    message(FATAL_ERROR "${name}: a failed run left ${file}")
+  endif()
+endfunction()

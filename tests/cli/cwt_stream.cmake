@@ -7,14 +7,6 @@ cmake_minimum_required(VERSION 3.22)  # script mode
 # (3) .npy output; refusals as one `phm: error:` line.
 include("${CMAKE_CURRENT_LIST_DIR}/common.cmake")
 
-function(phm_fails name pattern file)
-  phm_run(${ARGN})
-  phm_check_error("${name}" "${pattern}")
-  if(EXISTS "${dir}/${file}")
-    message(FATAL_ERROR "${name}: a failed run left ${file}")
-  endif()
-endfunction()
-
 # 3000 samples at 1 kHz: a pseudo-random signal plus a 50 Hz square-ish tone, with a time column.
 set(csv "t,x\n")
 set(seed 777)
