@@ -325,7 +325,8 @@ bool run_streamed(const FeaturesArgs& a) {
         r0 = r1;
       }
       total += signals.rows();
-      progress("features", reader.rows_read(), reader.rows_read());
+      // No progress line per chunk: the total is unknown, and a refusal found at the end (a too long
+      // --skip-seconds) must stay the only line on stderr.
     } while (reader.next(chunk));
     if (plan.skip_samples > static_cast<double>(total))
       throw invalid_argument("phm features: --skip-seconds " + io::format_number(a.skip_seconds) +
