@@ -253,6 +253,24 @@ class RunWindows {
   std::vector<double> time_;
 };
 
+/// The output rows of windows `fm` whose first sample is `first`: label, window_start, time, features.
+phm::io::Table window_rows(const FeaturesArgs& a, const Plan& plan, const RunWindows& run, bool has_time,
+                           const phm::features::FeatureMatrix& fm, phm::Index first) {
+  using namespace phm;
+  io::Table out;
+  const auto n = static_cast<std::size_t>(fm.rows());
+  if (!a.label_column.empty()) out.add_column(a.label_column, std::vector<std::string>(n, run.label()));
+  Vector starts(fm.rows()), times(fm.rows());
+  for (Index k = 0; k < fm.rows(); ++k) {
+    starts[k] = static_cast<double>(first + fm.starts[static_cast<std::size_t>(k)]);
+    if (has_time) times[k] = run.time_at(first + fm.starts[static_cast<std::size_t>(k)]);
+  }
+  out.add_column("window_start", starts);
+  if (has_time) out.add_column(a.time_column, times);
+  out.add_columns(plan.selection.columns, fm.values);
+  return out;
+}
+
 /// `phm features` in chunks (io::ChunkReader) when the rate is given by --fs: bounded memory,
 /// the rows of the whole-file computation. Returns false (nothing done) where it does not apply.
 bool run_streamed(const FeaturesArgs& a) {
@@ -288,18 +306,7 @@ bool run_streamed(const FeaturesArgs& a) {
   io::write_file_streamed(a.out, [&](io::OutputStream& stream) {
     io::ChunkWriter writer(stream, io::format_of(a.out));
     const auto emit = [&](const features::FeatureMatrix& fm, Index first) {
-      io::Table out;
-      const auto n = static_cast<std::size_t>(fm.rows());
-      if (!a.label_column.empty()) out.add_column(a.label_column, std::vector<std::string>(n, run.label()));
-      Vector starts(fm.rows()), times(fm.rows());
-      for (Index k = 0; k < fm.rows(); ++k) {
-        starts[k] = static_cast<double>(first + fm.starts[static_cast<std::size_t>(k)]);
-        if (has_time) times[k] = run.time_at(first + fm.starts[static_cast<std::size_t>(k)]);
-      }
-      out.add_column("window_start", starts);
-      if (has_time) out.add_column(a.time_column, times);
-      out.add_columns(plan.selection.columns, fm.values);
-      writer.write(out);
+      writer.write(window_rows(a, plan, run, has_time, fm, first));
     };
     do {
       const Matrix signals = chunk.matrix(channels);

@@ -244,13 +244,26 @@ struct ScoreLayout {
   std::vector<std::string> keep;   ///< passed through, in order
 };
 
+/// The model's "columns": strings only (a number is not a column name), each bad element named.
+std::vector<std::string> column_names(const nlohmann::json& columns) {
+  using phm::io::JsonReader;
+  if (!columns.is_array()) throw phm::invalid_argument("columns: must be an array of strings, got " + JsonReader::shown(columns));
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (!columns[i].is_string())
+      throw phm::invalid_argument("columns[" + std::to_string(i) + "]: must be a string, got " + JsonReader::shown(columns[i]));
+    names.push_back(columns[i].get<std::string>());
+  }
+  return names;
+}
+
 ScoreLayout score_layout(const ScoreArgs& a, const nlohmann::json& doc, const phm::health::GmmNllIndicator& indicator,
                          const phm::io::Table& table) {
   using namespace phm;
   ScoreLayout l;
   std::vector<std::string>& names = l.names;
   if (doc.contains("columns")) {
-    names = io::in_json_file(a.model, [&] { return io::JsonReader(doc, "").texts("columns", {}); });
+    names = io::in_json_file(a.model, [&] { return column_names(doc["columns"]); });
   } else {
     names = table.numeric_names({"window_start", "t", "time"});
     if (static_cast<Index>(names.size()) != indicator.n_features())
