@@ -4,6 +4,7 @@ include(Catch)
 
 add_library(phm_catch_main STATIC support/catch_main.cpp)
 target_link_libraries(phm_catch_main PUBLIC Catch2::Catch2)
+target_compile_features(phm_catch_main PUBLIC cxx_std_20)  # clang++ defaults to C++14: Catch2 would drop its std::string_view printer
 target_include_directories(phm_catch_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(phm_catch_main PUBLIC PHM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
