@@ -145,7 +145,12 @@ std::vector<double> line_crossing_rul(const BayesianLine& line, const std::vecto
   Rng rng(settings.seed);
   std::vector<double> rul(static_cast<std::size_t>(settings.samples));
   for (auto& r : rul) {
-    const Eigen::Vector2d z(standard_normal(rng), standard_normal(rng));
+    // Two statements, not two constructor arguments: the order in which arguments are evaluated
+    // is unspecified (g++ took the second first, clang++ the first), and the draws must not depend
+    // on the compiler. The order kept is g++'s, so earlier results are unchanged.
+    const double z1 = standard_normal(rng);
+    const double z0 = standard_normal(rng);
+    const Eigen::Vector2d z(z0, z1);
     const Eigen::Vector2d ab = mu + L * z;
     const double level = levels.size() == 1 ? levels[0] : levels[uniform_index(rng, levels.size())];
     const double t_cross = ab[1] > 0 ? line.time_scale() * (level - ab[0]) / ab[1] : infinity;

@@ -230,7 +230,7 @@ TEST_CASE("train(model, data, optimizer, callbacks...): the reference trainer is
   lstm::Adam<double> adam(options.adam);
   std::vector<std::size_t> seen_b;
   const lstm::TrainResult rb = lstm::train(
-      b, lstm::TrainingData{.train = tr, .validation = va, .loop = {.max_epochs = 25, .batch_size = 8}}, adam,
+      b, lstm::TrainingData<>{.train = tr, .validation = va, .loop = {.max_epochs = 25, .batch_size = 8}}, adam,
       lstm::EarlyStopping(3), [&](const lstm::EpochReport& r) { seen_b.push_back(r.epoch); });
   CHECK(a.parameters() == b.parameters());
   REQUIRE(ra.history.size() == rb.history.size());
@@ -256,7 +256,7 @@ TEST_CASE("train: a user lambda, a user loss and a user optimizer; callbacks sto
     void on_end(lstm::TrainState<double>& s) { ends += static_cast<int>(s.result.history.size()); }
   } counter;
   double first = 0.0, last = 0.0;
-  const auto r = lstm::train(model, lstm::TrainingData{.train = tr, .loss = LogCoshLoss{}, .loop = {.max_epochs = 50}},
+  const auto r = lstm::train(model, lstm::TrainingData<LogCoshLoss>{.train = tr, .loss = LogCoshLoss{}, .loop = {.max_epochs = 50}},
                              sign, counter, [&](const lstm::EpochReport& e) {
                                if (e.epoch == 1) first = e.train_loss;
                                last = e.train_loss;
@@ -271,7 +271,7 @@ TEST_CASE("train: a user lambda, a user loss and a user optimizer; callbacks sto
   CHECK(last < first);
   // Plain SGD with the reference loss and no callback runs every epoch.
   lstm::Sgd<double> sgd({.learning_rate = 0.05, .momentum = 0.9});
-  const auto r2 = lstm::train(model, lstm::TrainingData{.train = tr, .loop = {.max_epochs = 4}}, sgd);
+  const auto r2 = lstm::train(model, lstm::TrainingData<>{.train = tr, .loop = {.max_epochs = 4}}, sgd);
   CHECK(r2.reason == lstm::StopReason::max_epochs);
   CHECK(r2.history.size() == 4);
   CHECK(std::isnan(r2.history[0].validation_loss));
