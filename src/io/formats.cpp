@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <cstdint>
+#include <cstring>
 
 #ifdef PHM_HAVE_MATIO
 #include <matio.h>
@@ -157,8 +159,33 @@ Variable mat_variable(mat_t* mat, const std::string& name, std::string_view wher
   return out;
 }
 
+// libmatio trusts the byte count of each top-level element of a v5 file: a corrupt count made it
+// allocate 3 GB before anything could be checked (fuzz_mat, docs/fuzzing.md). So every element of
+// a v5 file (header "IM"/"MI", version 0x0100; v4 and v7.3 files are left to libmatio) must fit in
+// the file before the file is handed to it.
+void check_mat5_elements(const std::string& bytes, const std::string& where) {
+  if (bytes.size() < 128 || bytes.compare(0, 10, "MATLAB 5.0") != 0) return;
+  const bool swap = bytes[126] == 'M' && bytes[127] == 'I';
+  if (!swap && !(bytes[126] == 'I' && bytes[127] == 'M')) return;
+  const auto u32 = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return swap ? __builtin_bswap32(v) : v;
+  };
+  std::size_t offset = 128;
+  while (offset + 8 <= bytes.size()) {
+    const std::uint32_t type = u32(offset), count = u32(offset + 4);
+    const std::size_t left = bytes.size() - offset - 8;
+    if (count > left)
+      detail::raise<invalid_argument>(where, ": corrupt .mat file: the element at byte ", offset, " declares ", count,
+                                      " bytes, the file has ", left, " after it");
+    const std::size_t padded = type == 15 ? count : (static_cast<std::size_t>(count) + 7) / 8 * 8;  // miCOMPRESSED is not padded
+    offset += 8 + std::min(padded, left);
+  }
+}
+
 Table read_mat(const std::filesystem::path& path, const ReadOptions& o) {
-  (void)read_file(path).size();  // the OS reason for a missing file or a folder
+  check_mat5_elements(read_file(path), path.string());  // read_file: the OS reason for a missing file or a folder
   Mat_LogInitFunc("phm", matio_log);
   matio_message.clear();
   mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
