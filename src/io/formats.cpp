@@ -9,6 +9,13 @@
 #include <numeric>
 #include <cstdint>
 #include <cstring>
+#include <atomic>
+#include <cerrno>
+#include <memory>
+#include <span>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 #ifdef PHM_HAVE_MATIO
 #include <matio.h>
@@ -159,37 +166,121 @@ Variable mat_variable(mat_t* mat, const std::string& name, std::string_view wher
   return out;
 }
 
-// libmatio trusts the byte count of each top-level element of a v5 file: a corrupt count made it
-// allocate 3 GB before anything could be checked (fuzz_mat, docs/fuzzing.md). So every element of
-// a v5 file (header "IM"/"MI", version 0x0100; v4 and v7.3 files are left to libmatio) must fit in
-// the file before the file is handed to it.
-void check_mat5_elements(const std::string& bytes, const std::string& where) {
-  if (bytes.size() < 128 || bytes.compare(0, 10, "MATLAB 5.0") != 0) return;
-  const bool swap = bytes[126] == 'M' && bytes[127] == 'I';
-  if (!swap && !(bytes[126] == 'I' && bytes[127] == 'M')) return;
-  const auto u32 = [&](std::size_t at) {
-    std::uint32_t v;
-    std::memcpy(&v, bytes.data() + at, 4);
-    return swap ? __builtin_bswap32(v) : v;
-  };
+// libmatio trusts the sizes a .mat file declares and allocates them before reading (fuzz_mat:
+// 3 GB for a 720-byte file, docs/fuzzing.md). So before the file is handed to it, phm walks its
+// top level the way libmatio tells the versions apart (Mat_Open: the endian indicator "IM"/"MI" at
+// byte 126 and the version at 124, 0x0100 = v5, 0x0200 = v7.3 through HDF5, anything else is tried
+// as v4; the header text is not looked at) and checks that every element fits in the file. The
+// result bounds the data of any one variable: `largest` bytes (a compressed element at most 1032
+// times its size, the deflate bound of RFC 1951).
+struct MatLayout {
+  bool hdf5 = false;        // v7.3: sizes are libhdf5's (checked against memory only)
+  std::size_t largest = 0;  // the most bytes one variable's data can occupy
+};
+
+std::uint32_t mat_u32(std::string_view bytes, std::size_t at, bool swap) {
+  std::uint32_t v;
+  std::memcpy(&v, bytes.data() + at, 4);
+  return swap ? __builtin_bswap32(v) : v;
+}
+
+// The subelements of an uncompressed miMATRIX element (array flags, dimensions, name, data, and
+// the nested miMATRIX of cells and struct fields) must fit in their parent: libmatio allocates a
+// name of the length its tag declares (fuzz_mat: 3.9 GB for a 463-byte file). A tag whose upper 16
+// bits are set is a small element holding at most 4 bytes in the tag itself.
+void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t end, bool swap, int depth,
+                       const std::string& where) {
+  if (depth > 64) detail::raise<invalid_argument>(where, ": corrupt .mat file: arrays nested more than 64 deep");
+  for (std::size_t at = begin; at + 8 <= end;) {
+    const std::uint32_t type = mat_u32(bytes, at, swap);
+    if ((type >> 16) != 0) {
+      if ((type >> 16) > 4)
+        detail::raise<invalid_argument>(where, ": corrupt .mat file: the small element at byte ", at, " declares ",
+                                        type >> 16, " bytes (at most 4)");
+      at += 8;
+      continue;
+    }
+    const std::uint32_t count = mat_u32(bytes, at + 4, swap);
+    const std::size_t left = end - at - 8;
+    if (count > left)
+      detail::raise<invalid_argument>(where, ": corrupt .mat file: the subelement at byte ", at, " declares ", count,
+                                      " bytes, its array has ", left, " after it");
+    if (type == 14) check_mat5_matrix(bytes, at + 8, at + 8 + count, swap, depth + 1, where);
+    at += 8 + std::min<std::size_t>((static_cast<std::size_t>(count) + 7) / 8 * 8, left);
+  }
+}
+
+MatLayout check_mat5_elements(std::string_view bytes, bool swap, const std::string& where) {
+  MatLayout layout;
   std::size_t offset = 128;
   while (offset + 8 <= bytes.size()) {
-    const std::uint32_t type = u32(offset), count = u32(offset + 4);
+    const std::uint32_t type = mat_u32(bytes, offset, swap), count = mat_u32(bytes, offset + 4, swap);
     const std::size_t left = bytes.size() - offset - 8;
     if (count > left)
       detail::raise<invalid_argument>(where, ": corrupt .mat file: the element at byte ", offset, " declares ", count,
                                       " bytes, the file has ", left, " after it");
-    const std::size_t padded = type == 15 ? count : (static_cast<std::size_t>(count) + 7) / 8 * 8;  // miCOMPRESSED is not padded
+    const bool compressed = type == 15;  // miCOMPRESSED, not padded
+    if (type == 14) check_mat5_matrix(bytes, offset + 8, offset + 8 + count, swap, 1, where);
+    layout.largest = std::max(layout.largest, compressed ? 1032 * static_cast<std::size_t>(count) + 1024 : count);
+    const std::size_t padded = compressed ? count : (static_cast<std::size_t>(count) + 7) / 8 * 8;
     offset += 8 + std::min(padded, left);
   }
+  return layout;
 }
 
-Table read_mat(const std::filesystem::path& path, const ReadOptions& o) {
-  check_mat5_elements(read_file(path), path.string());  // read_file: the OS reason for a missing file or a folder
+// A v4 file is a sequence of variables, each a header of five int32 (type MOPT, rows, columns,
+// imaginary flag, name length), the name and rows x columns items (twice if complex). Walked as
+// libmatio walks it: the byte order from the type, and the walk ends at a type it would not accept.
+MatLayout check_mat4_variables(std::string_view bytes, const std::string& where) {
+  MatLayout layout;
+  constexpr std::size_t item_size[] = {8, 4, 4, 2, 2, 1};  // P: double, single, int32, int16, uint16, uint8
+  const auto valid = [](std::uint32_t t) { return t <= 4052 && (t / 100) % 10 == 0 && (t / 10) % 10 <= 5 && t % 10 <= 2; };
+  std::size_t offset = 0;
+  while (offset + 20 <= bytes.size()) {
+    bool swap = false;
+    if (!valid(mat_u32(bytes, offset, false))) {
+      swap = true;
+      if (!valid(mat_u32(bytes, offset, true))) break;
+    }
+    const std::uint32_t type = mat_u32(bytes, offset, swap);
+    const auto field = [&](std::size_t k) { return static_cast<std::int32_t>(mat_u32(bytes, offset + 4 * k, swap)); };
+    const std::int32_t rows = field(1), cols = field(2), imaginary = field(3), name = field(4);
+    const std::size_t left = bytes.size() - offset - 20;
+    const double data = static_cast<double>(rows) * static_cast<double>(cols) *
+                        static_cast<double>(item_size[(type / 10) % 10]) * (imaginary != 0 ? 2.0 : 1.0);
+    if (rows < 0 || cols < 0 || name < 1 || static_cast<std::size_t>(name) > left ||
+        data > static_cast<double>(left - static_cast<std::size_t>(name)))
+      detail::raise<invalid_argument>(where, ": corrupt .mat (v4) file: the variable at byte ", offset, " declares ", rows,
+                                      " x ", cols, " items and a ", name, "-byte name, the file has ", left, " after it");
+    // A sparse variable (T = 2) is stored as N x 3 (or N x 4, complex) triplets whose last row
+    // holds the dimensions; libmatio reads that row while listing, and spent 30 s and 2 GB on a
+    // 0 x 35360 one (fuzz_mat). phm reads no sparse variable, so any other shape is refused.
+    if (type % 10 == 2 && (rows < 1 || (cols != 3 && cols != 4)))
+      detail::raise<invalid_argument>(where, ": corrupt .mat (v4) file: the sparse variable at byte ", offset, " is ",
+                                      rows, " x ", cols, " (triplets are N x 3 or N x 4)");
+    layout.largest = std::max(layout.largest, static_cast<std::size_t>(data));
+    offset += 20 + static_cast<std::size_t>(name) + static_cast<std::size_t>(data);
+  }
+  return layout;
+}
+
+MatLayout check_mat_layout(std::string_view bytes, const std::string& where) {
+  if (bytes.size() >= 128) {
+    const bool native = bytes[126] == 'I' && bytes[127] == 'M', swap = bytes[126] == 'M' && bytes[127] == 'I';
+    std::uint16_t version;
+    std::memcpy(&version, bytes.data() + 124, 2);
+    if (swap) version = __builtin_bswap16(version);
+    if ((native || swap) && version == 0x0100) return check_mat5_elements(bytes, swap, where);
+    if ((native || swap) && version == 0x0200) return MatLayout{true, 0};
+  }
+  return check_mat4_variables(bytes, where);
+}
+
+// The variables of the file libmatio opens by `name` (its layout checked first).
+Table read_mat_checked(const char* name, const MatLayout& layout, const std::string& where, const ReadOptions& o) {
   Mat_LogInitFunc("phm", matio_log);
   matio_message.clear();
-  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
-  const std::string where = path.string();
+  mat_t* mat = Mat_Open(name, MAT_ACC_RDONLY);
   if (mat == nullptr)
     detail::raise<invalid_argument>(where, ": not a MATLAB .mat file (v4, v5 or v7.3) or corrupt",
                                     matio_message.empty() ? "" : ": " + matio_message);
@@ -198,23 +289,64 @@ Table read_mat(const std::filesystem::path& path, const ReadOptions& o) {
     ~Closer() { Mat_Close(m); }
   } closer{mat};
   std::vector<std::string> names, numeric;
+  std::vector<double> items;  // declared items of each name, what Mat_VarRead allocates (x its class size)
   while (matvar_t* info = Mat_VarReadNextInfo(mat)) {
     if (info->name != nullptr) {
       names.emplace_back(info->name);
+      double n = 1;
+      for (int k = 0; k < info->rank; ++k) n *= static_cast<double>(info->dims[k]);
+      items.push_back(info->rank > 0 ? n : 0.0);
       if (numeric_class(info->class_type) && !info->isComplex) numeric.emplace_back(info->name);
     }
     Mat_VarFree(info);
   }
+  // Each stored item takes at least one byte of its element, so a variable declaring more items
+  // than the largest element can hold is corrupt; it is refused before libmatio allocates for it.
+  const auto read = [&](const std::string& n) {
+    const double declared = items[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())];
+    if (!layout.hdf5 && declared > static_cast<double>(layout.largest))
+      detail::raise<invalid_argument>(where, ": corrupt .mat file: variable '", n, "' declares ", declared,
+                                      " items but no element of the file holds more than ", layout.largest, " bytes");
+    check_memory(16.0 * declared, where + ": variable '" + n + "'", "read a smaller variable");
+    return mat_variable(mat, n, where);
+  };
   std::vector<Variable> vars;
-  for (const auto& s : o.variables)
-    vars.push_back(mat_variable(mat, pick(names, variable_of(s), where, "variable"), where));
+  for (const auto& s : o.variables) vars.push_back(read(pick(names, variable_of(s), where, "variable")));
   if (o.variables.empty())
-    for (const auto& n : numeric) vars.push_back(mat_variable(mat, n, where));
+    for (const auto& n : numeric) vars.push_back(read(n));
   return assemble(std::move(vars), o.variables.empty(), where);
+}
+
+Table read_mat(const std::filesystem::path& path, const ReadOptions& o) {
+  const MatLayout layout = check_mat_layout(read_file(path), path.string());  // read_file: the OS reason for a missing file or a folder
+  return read_mat_checked(path.c_str(), layout, path.string(), o);
+}
+
+// libmatio opens by name only: the bytes become an anonymous in-memory file (memfd_create, no
+// file system entry) that it opens through /proc/self/fd.
+Table read_mat_bytes(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
+  const MatLayout layout =
+      check_mat_layout(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
+  const int fd = ::memfd_create("phm-mat", MFD_CLOEXEC);
+  if (fd < 0) detail::raise<runtime_error>(where, ": cannot create an in-memory file: ", std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) detail::raise<runtime_error>(where, ": cannot fill the in-memory file: ", std::strerror(errno));
+    done += static_cast<std::size_t>(n);
+  }
+  return read_mat_checked(("/proc/self/fd/" + std::to_string(fd)).c_str(), layout, where, o);
 }
 #else
 Table read_mat(const std::filesystem::path& path, const ReadOptions&) {
   missing_library(path, "MATLAB .mat files", "libmatio-dev");
+}
+Table read_mat_bytes(std::span<const std::byte>, const std::string& where, const ReadOptions&) {
+  missing_library(where, "MATLAB .mat files", "libmatio-dev");
 }
 #endif
 
@@ -294,13 +426,8 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   return v;
 }
 
-Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
-  (void)read_file(path).size();
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
-  const std::string where = path.string();
-  if (H5Fis_hdf5(path.c_str()) <= 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
-  const H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
-  if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
+// The datasets of an open file, as read_recording() describes.
+Recording read_hdf5_file(const H5Handle& file, const std::string& where, const ReadOptions& o) {
   std::vector<std::string> datasets;
   H5Lvisit(file.id, H5_INDEX_NAME, H5_ITER_NATIVE, collect_dataset, &datasets);
   std::vector<std::string> chosen;
@@ -325,45 +452,77 @@ Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   if (!chosen.empty()) r.sample_rate = h5_rate(file.id, chosen.front(), r.rate_origin);
   return r;
 }
+
+Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
+  (void)read_file(path).size();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
+  const std::string where = path.string();
+  if (H5Fis_hdf5(path.c_str()) <= 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
+  const H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
+  return read_hdf5_file(file, where, o);
+}
+
+// HDF5 from bytes: the core (in-memory) driver opened on a copy of the bytes as its file image,
+// without a backing store, so nothing touches the file system. libhdf5 refuses an image whose
+// name exists as a file and identifies open files by that name, so each open gets a fresh name
+// that cannot exist (nothing can be created under /proc/self).
+Recording read_hdf5_image(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  static std::atomic<unsigned long> opened{0};
+  const std::string name = "/proc/self/phm-hdf5-image-" + std::to_string(++opened);
+  const H5Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  if (fapl.id < 0 || H5Pset_fapl_core(fapl.id, 1 << 16, false) < 0 ||
+      H5Pset_file_image(fapl.id, bytes.empty() ? nullptr : const_cast<std::byte*>(bytes.data()), bytes.size()) < 0)
+    detail::raise<runtime_error>(where, ": libhdf5 refused the in-memory file image");
+  const H5Handle file{H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose};
+  if (file.id < 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt or truncated)");
+  return read_hdf5_file(file, where, o);
+}
 #else
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions&) {
   missing_library(path, "HDF5 files", "libhdf5-dev");
+}
+Recording read_hdf5_image(std::span<const std::byte>, const std::string& where, const ReadOptions&) {
+  missing_library(where, "HDF5 files", "libhdf5-dev");
 }
 #endif
 
 // ---- WAV / FLAC (libsndfile) ---------------------------------------------------------
 #ifdef PHM_HAVE_SNDFILE
-Recording read_sound(const std::filesystem::path& path) {
-  (void)read_file(path).size();
-  SF_INFO info{};
-  SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
-  if (f == nullptr)
-    detail::raise<invalid_argument>(path.string(), ": not a readable sound file: ", sf_strerror(nullptr));
+// The samples of an open sound file (closed here), as read_recording() describes.
+Recording read_sound_open(SNDFILE* f, const SF_INFO& info, const std::string& where) {
   struct Closer {
     SNDFILE* f;
     ~Closer() { sf_close(f); }
   } closer{f};
   const auto channels = static_cast<std::size_t>(info.channels);
   if (channels == 0 || info.frames < 0)
-    detail::raise<invalid_argument>(path.string(), ": sound file header with ", info.channels, " channels and ",
-                                    info.frames, " frames");
+    detail::raise<invalid_argument>(where, ": sound file header with ", info.channels, " channels and ", info.frames,
+                                    " frames");
   // The header's frame count is not trusted for the allocation (a FLAC header may claim 2^36
   // frames in a few bytes, and compressed frames expand): read in blocks, checking the memory the
-  // decoded samples need (as a table of doubles) before each block.
+  // decoded samples need (as a table of doubles) before each block. A block is at most the
+  // header's frame count + 1 and 4 MB: a fixed 65,536-frame block zeroed 512 KB per channel for
+  // every input, most of fuzz_sound's time (docs/fuzzing.md).
   std::vector<double> interleaved;
-  constexpr sf_count_t block = 1 << 16;
+  const auto most = std::max<sf_count_t>(1, (sf_count_t{1} << 19) / static_cast<sf_count_t>(channels));
+  const sf_count_t block =
+      std::clamp<sf_count_t>(std::min<sf_count_t>(info.frames, 65535) + 1, 1, std::min<sf_count_t>(most, 65536));
+  std::vector<double> buffer(static_cast<std::size_t>(block) * channels);
   sf_count_t got = 0;
   for (;;) {
     const double bytes = 8.0 * static_cast<double>(got + block) * static_cast<double>(channels);
-    check_memory(2.0 * bytes, path.string() + ": the decoded sound", "use a shorter recording");
-    interleaved.resize(static_cast<std::size_t>(got + block) * channels);
-    const sf_count_t n = sf_readf_double(f, interleaved.data() + static_cast<std::size_t>(got) * channels, block);
+    check_memory(2.0 * bytes, where + ": the decoded sound", "use a shorter recording");
+    const sf_count_t n = sf_readf_double(f, buffer.data(), block);
     if (n <= 0) break;
+    const auto items = static_cast<std::ptrdiff_t>(n) * static_cast<std::ptrdiff_t>(channels);
+    interleaved.insert(interleaved.end(), buffer.begin(), buffer.begin() + items);
     got += n;
   }
   interleaved.resize(static_cast<std::size_t>(got) * channels);
   if (got != info.frames)
-    detail::raise<invalid_argument>(path.string(), ": truncated sound file (", got, " of ", info.frames, " frames read)");
+    detail::raise<invalid_argument>(where, ": truncated sound file (", got, " of ", info.frames, " frames read)");
   const auto frames = static_cast<std::size_t>(got);
   Recording r;
   Vector column(static_cast<Index>(frames));
@@ -375,31 +534,73 @@ Recording read_sound(const std::filesystem::path& path) {
   r.rate_origin = "the sound file header";
   return r;
 }
+
+Recording read_sound(const std::filesystem::path& path) {
+  (void)read_file(path).size();
+  SF_INFO info{};
+  SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
+  if (f == nullptr)
+    detail::raise<invalid_argument>(path.string(), ": not a readable sound file: ", sf_strerror(nullptr));
+  return read_sound_open(f, info, path.string());
+}
+
+// libsndfile's virtual I/O over bytes in memory: a read-only cursor (sf_open_virtual).
+struct SoundBytes {
+  std::span<const std::byte> bytes;
+  sf_count_t at = 0;
+  static SoundBytes& of(void* user) { return *static_cast<SoundBytes*>(user); }
+  static sf_count_t length(void* user) { return static_cast<sf_count_t>(of(user).bytes.size()); }
+  static sf_count_t seek(sf_count_t offset, int whence, void* user) {
+    SoundBytes& b = of(user);
+    const sf_count_t base = whence == SEEK_CUR ? b.at : whence == SEEK_END ? length(user) : 0;
+    if (offset < -base || offset > length(user) - base) return -1;  // outside the bytes: refused, not clamped
+    return b.at = base + offset;
+  }
+  static sf_count_t read(void* out, sf_count_t count, void* user) {
+    SoundBytes& b = of(user);
+    const sf_count_t n = std::clamp<sf_count_t>(length(user) - b.at, 0, std::max<sf_count_t>(count, 0));
+    if (n > 0) std::memcpy(out, b.bytes.data() + b.at, static_cast<std::size_t>(n));
+    b.at += n;
+    return n;
+  }
+  static sf_count_t write(const void*, sf_count_t, void*) { return 0; }
+  static sf_count_t tell(void* user) { return of(user).at; }
+};
+
+Recording read_sound_bytes(std::span<const std::byte> bytes, const std::string& where) {
+  SF_VIRTUAL_IO io{SoundBytes::length, SoundBytes::seek, SoundBytes::read, SoundBytes::write, SoundBytes::tell};
+  SoundBytes cursor{bytes};
+  SF_INFO info{};
+  SNDFILE* f = sf_open_virtual(&io, SFM_READ, &info, &cursor);
+  if (f == nullptr) detail::raise<invalid_argument>(where, ": not a readable sound file: ", sf_strerror(nullptr));
+  return read_sound_open(f, info, where);
+}
 #else
 Recording read_sound(const std::filesystem::path& path) { missing_library(path, "WAV/FLAC files", "libsndfile1-dev"); }
+Recording read_sound_bytes(std::span<const std::byte>, const std::string& where) {
+  missing_library(where, "WAV/FLAC files", "libsndfile1-dev");
+}
 #endif
 
-Table read_text(const std::filesystem::path& path, const ReadOptions& o) {
-  auto text = std::make_shared<const std::string>(read_file(path));
+Table read_text(std::shared_ptr<const std::string> text, const std::string& where, const ReadOptions& o) {
   const std::string_view body = detail::strip_bom(*text);
   const bool defaults = o.text.header == DelimitedOptions::Header::automatic && o.text.comment == '\0' &&
                         (o.text.delimiter == '\0' || o.text.delimiter == ',');
   if (defaults && !body.empty()) {
-    const detail::DelimitedLayout layout = detail::detect_layout(body, o.text, path.string());
+    const detail::DelimitedLayout layout = detail::detect_layout(body, o.text, where);
     // A comma file with a header keeps its text columns (labels) through io::Table.
-    if (layout.delimiter == ',' && layout.had_header) return parse_csv_owned(std::move(text), path.string());
+    if (layout.delimiter == ',' && layout.had_header) return parse_csv_owned(std::move(text), where);
   }
-  const NumericTable n = parse_delimited(*text, o.text, path.string());
+  const NumericTable n = parse_delimited(*text, o.text, where);
   Table t;
   t.add_columns(n.names, n.values);
   return t;
 }
 
-Table read_npz_table(const std::filesystem::path& path, const ReadOptions& o) {
-  auto arrays = read_npz(path);
+Table read_npz_table(const std::vector<std::pair<std::string, NpyArray>>& arrays, const std::string& where,
+                     const ReadOptions& o) {
   std::vector<std::string> names;
   for (const auto& [name, a] : arrays) names.push_back(name);
-  const std::string where = path.string();
   std::vector<std::string> chosen;
   for (const auto& s : o.variables) chosen.push_back(pick(names, variable_of(s), where, "array"));
   if (o.variables.empty()) {
@@ -469,12 +670,34 @@ Format format_of(const std::filesystem::path& path, Format given) {
 Recording read_recording(const std::filesystem::path& path, const ReadOptions& o) {
   switch (format_of(path, o.format)) {
     case Format::npy: return Recording{read_npy_table(path, o.variables.empty() ? "" : o.variables.front()), std::nullopt, ""};
-    case Format::npz: return Recording{read_npz_table(path, o), std::nullopt, ""};
+    case Format::npz: return Recording{read_npz_table(read_npz(path), path.string(), o), std::nullopt, ""};
     case Format::mat: return Recording{read_mat(path, o), std::nullopt, ""};
     case Format::hdf5: return read_hdf5(path, o);
     case Format::wav:
     case Format::flac: return read_sound(path);
-    default: return Recording{read_text(path, o), std::nullopt, ""};
+    default:
+      return Recording{read_text(std::make_shared<const std::string>(read_file(path)), path.string(), o), std::nullopt, ""};
+  }
+}
+
+Recording read_recording(std::span<const std::byte> bytes, const ReadOptions& o, std::string_view source) {
+  const std::string where(source);
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  switch (o.format) {
+    case Format::automatic:
+      detail::raise<invalid_argument>(where, ": reading bytes in memory needs the format (csv, npy, npz, mat, hdf5, wav "
+                                      "or flac); there is no file extension to take it from");
+    case Format::npy: {
+      const NpyArray a = parse_npy(text, where);
+      return Recording{table_from_npy(a, a.shape.size() == 1 && !o.variables.empty() ? o.variables.front() : "", where),
+                       std::nullopt, ""};
+    }
+    case Format::npz: return Recording{read_npz_table(read_npz(bytes, where), where, o), std::nullopt, ""};
+    case Format::mat: return Recording{read_mat_bytes(bytes, where, o), std::nullopt, ""};
+    case Format::hdf5: return read_hdf5_image(bytes, where, o);
+    case Format::wav:
+    case Format::flac: return read_sound_bytes(bytes, where);
+    default: return Recording{read_text(std::make_shared<const std::string>(text), where, o), std::nullopt, ""};
   }
 }
 

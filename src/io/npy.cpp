@@ -430,19 +430,11 @@ NpyArray parse_npy(std::string_view bytes, std::string_view source) {
 
 NpyArray read_npy(const std::filesystem::path& path) { return parse_npy(read_file(path), path.string()); }
 
-std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::path& path) {
 #ifdef PHM_HAVE_LIBZIP
-  int error = 0;
-  zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY, &error);
-  if (archive == nullptr) {
-    // Tell a missing or unreadable file (OS reason) from one that is not a zip archive.
-    (void)read_file(path);
-    zip_error_t ze;
-    zip_error_init_with_code(&ze, error);
-    const std::string reason = zip_error_strerror(&ze);
-    zip_error_fini(&ze);
-    detail::raise<invalid_argument>(path.string(), ": not a readable .npz (zip) archive: ", reason);
-  }
+namespace {
+
+// The arrays of an open archive (discarded here); `source` names it in messages.
+std::vector<std::pair<std::string, NpyArray>> read_npz_archive(zip_t* archive, const std::string& source) {
   struct Closer {
     zip_t* z;
     ~Closer() { zip_discard(z); }
@@ -454,7 +446,7 @@ std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::pa
     zip_stat_t st;
     if (zip_stat_index(archive, index, 0, &st) != 0) continue;
     std::string name = st.name;
-    const std::string where = path.string() + ":" + name;
+    const std::string where = source + ":" + name;
     // The sizes come from the archive's directory: bounded before anything is allocated. Deflate
     // expands at most 1032:1 (RFC 1951: 258 bytes per 2-bit code), so a larger claim is corrupt.
     if ((st.valid & ZIP_STAT_SIZE) == 0 || (st.valid & ZIP_STAT_COMP_SIZE) == 0)
@@ -474,8 +466,51 @@ std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::pa
     out.emplace_back(name, parse_npy(bytes, where));
   }
   return out;
+}
+
+std::string zip_reason(zip_error_t* error) {
+  std::string reason = zip_error_strerror(error);
+  zip_error_fini(error);
+  return reason;
+}
+
+}  // namespace
+#endif
+
+std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::path& path) {
+#ifdef PHM_HAVE_LIBZIP
+  int error = 0;
+  zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY, &error);
+  if (archive == nullptr) {
+    // Tell a missing or unreadable file (OS reason) from one that is not a zip archive.
+    (void)read_file(path);
+    zip_error_t ze;
+    zip_error_init_with_code(&ze, error);
+    detail::raise<invalid_argument>(path.string(), ": not a readable .npz (zip) archive: ", zip_reason(&ze));
+  }
+  return read_npz_archive(archive, path.string());
 #else
   detail::raise<runtime_error>(path.string(), ": reading .npz needs libzip; this phm was built without it (install "
+                               "the Debian package libzip-dev and rebuild)");
+#endif
+}
+
+std::vector<std::pair<std::string, NpyArray>> read_npz(std::span<const std::byte> bytes, std::string_view source) {
+#ifdef PHM_HAVE_LIBZIP
+  // libzip reads the bytes in place (zip_source_buffer, no copy); the archive owns the source.
+  zip_error_t ze;
+  zip_error_init(&ze);
+  zip_source_t* src = zip_source_buffer_create(bytes.empty() ? nullptr : bytes.data(), bytes.size(), 0, &ze);
+  if (src == nullptr) detail::raise<runtime_error>(source, ": libzip refused the buffer: ", zip_reason(&ze));
+  zip_t* archive = zip_open_from_source(src, ZIP_RDONLY, &ze);
+  if (archive == nullptr) {
+    zip_source_free(src);
+    detail::raise<invalid_argument>(source, ": not a readable .npz (zip) archive: ", zip_reason(&ze));
+  }
+  zip_error_fini(&ze);
+  return read_npz_archive(archive, std::string(source));
+#else
+  detail::raise<runtime_error>(source, ": reading .npz needs libzip; this phm was built without it (install "
                                "the Debian package libzip-dev and rebuild)");
 #endif
 }

@@ -6,8 +6,10 @@
 
 #include <phm/io/delimited.hpp>
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,6 +52,16 @@ struct Recording {
 /// phm::invalid_argument naming the file and the variable.
 [[nodiscard]] Recording read_recording(const std::filesystem::path& path, const ReadOptions& options = {});
 [[nodiscard]] Table read_table(const std::filesystem::path& path, const ReadOptions& options = {});
+
+/// Read a recording from bytes in memory (a download, an archive member, a database blob) with
+/// the same readers, checks and messages as the file version; `source` stands for the file name
+/// in messages. `options.format` must be given (bytes have no extension). Nothing is written to
+/// disk: HDF5 through libhdf5's core driver on a file image, WAV/FLAC through libsndfile's
+/// virtual I/O, .npz through a libzip buffer source, CSV and .npy parsed in place. libmatio opens
+/// files by name only, so a .mat is handed to it as an anonymous in-memory file (memfd_create).
+/// @throws phm::invalid_argument for Format::automatic, and as the file version.
+[[nodiscard]] Recording read_recording(std::span<const std::byte> bytes, const ReadOptions& options,
+                                       std::string_view source = "<memory>");
 
 /// Write a table as CSV or .npy (by extension unless `format` is given).
 void write_table(const std::filesystem::path& path, const Table& table, Format format = Format::automatic);

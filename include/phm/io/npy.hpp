@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -65,6 +66,10 @@ struct NpyHeader {
 /// The arrays of an .npz file (stored or deflate-compressed), by name without ".npy".
 /// @throws phm::runtime_error if phm was built without libzip (naming the package).
 [[nodiscard]] std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::path& path);
+/// The same from the bytes of an archive in memory (libzip reads them in place); `source` names
+/// them in messages.
+[[nodiscard]] std::vector<std::pair<std::string, NpyArray>> read_npz(std::span<const std::byte> bytes,
+                                                                     std::string_view source = "<npz>");
 
 /// A 2-D float64 array, C order, version 1.0 header.
 [[nodiscard]] std::string format_npy(const Eigen::Ref<const Matrix>& values);
