@@ -77,6 +77,10 @@ if(PHM_BUILD_TOOLS)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile.cmake")
   set_tests_properties("cli: hostile input and faults (output policy, usage errors, limits, interrupts)"
                        PROPERTIES LABELS cli)
+  add_test(NAME "cli: every resource limit refused at once with its estimate"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hostile_limits
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_limits.cmake")
+  set_tests_properties("cli: every resource limit refused at once with its estimate" PROPERTIES LABELS cli)
 endif()
 
 # `phm rul`: fit/predict round trips on snapshot folders and long tables, bad input.
