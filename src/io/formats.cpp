@@ -11,6 +11,8 @@
 #include <cstring>
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <span>
 
@@ -212,6 +214,7 @@ void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t en
 
 MatLayout check_mat5_elements(std::string_view bytes, bool swap, const std::string& where) {
   MatLayout layout;
+  std::vector<std::pair<std::size_t, std::size_t>> matrices;  // uncompressed miMATRIX bodies
   std::size_t offset = 128;
   while (offset + 8 <= bytes.size()) {
     const std::uint32_t type = mat_u32(bytes, offset, swap), count = mat_u32(bytes, offset + 4, swap);
@@ -220,11 +223,13 @@ MatLayout check_mat5_elements(std::string_view bytes, bool swap, const std::stri
       detail::raise<invalid_argument>(where, ": corrupt .mat file: the element at byte ", offset, " declares ", count,
                                       " bytes, the file has ", left, " after it");
     const bool compressed = type == 15;  // miCOMPRESSED, not padded
-    if (type == 14) check_mat5_matrix(bytes, offset + 8, offset + 8 + count, swap, 1, where);
+    if (type == 14) matrices.emplace_back(offset + 8, offset + 8 + count);
     layout.largest = std::max(layout.largest, compressed ? 1032 * static_cast<std::size_t>(count) + 1024 : count);
     const std::size_t padded = compressed ? count : (static_cast<std::size_t>(count) + 7) / 8 * 8;
     offset += 8 + std::min(padded, left);
   }
+  // Inside the arrays only once every top-level element fits (that message names the element).
+  for (const auto& [begin, end] : matrices) check_mat5_matrix(bytes, begin, end, swap, 1, where);
   return layout;
 }
 
@@ -281,9 +286,13 @@ Table read_mat_checked(const char* name, const MatLayout& layout, const std::str
   Mat_LogInitFunc("phm", matio_log);
   matio_message.clear();
   mat_t* mat = Mat_Open(name, MAT_ACC_RDONLY);
-  if (mat == nullptr)
+  if (mat == nullptr) {
+    // libmatio's message quotes the name it opened (a /proc/self/fd name for bytes in memory).
+    for (auto at = matio_message.find(name); at != std::string::npos; at = matio_message.find(name, at + where.size()))
+      matio_message.replace(at, std::strlen(name), where);
     detail::raise<invalid_argument>(where, ": not a MATLAB .mat file (v4, v5 or v7.3) or corrupt",
                                     matio_message.empty() ? "" : ": " + matio_message);
+  }
   struct Closer {
     mat_t* m;
     ~Closer() { Mat_Close(m); }
@@ -327,7 +336,16 @@ Table read_mat(const std::filesystem::path& path, const ReadOptions& o) {
 Table read_mat_bytes(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
   const MatLayout layout =
       check_mat_layout(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
-  const int fd = ::memfd_create("phm-mat", MFD_CLOEXEC);
+  // A v7.3 file is reopened by libmatio through libhdf5, which lists nothing through the
+  // /proc/self/fd name: it gets a temporary file instead, removed at once after reading.
+  std::string temporary = (std::filesystem::temp_directory_path() / "phm-mat-XXXXXX").string();
+  const int fd = layout.hdf5 ? ::mkstemp(temporary.data()) : ::memfd_create("phm-mat", MFD_CLOEXEC);
+  struct Remover {
+    const std::string* path;
+    ~Remover() {
+      if (path) std::remove(path->c_str());
+    }
+  } remover{layout.hdf5 && fd >= 0 ? &temporary : nullptr};
   if (fd < 0) detail::raise<runtime_error>(where, ": cannot create an in-memory file: ", std::strerror(errno));
   struct Closer {
     int fd;
@@ -339,7 +357,8 @@ Table read_mat_bytes(std::span<const std::byte> bytes, const std::string& where,
     if (n <= 0) detail::raise<runtime_error>(where, ": cannot fill the in-memory file: ", std::strerror(errno));
     done += static_cast<std::size_t>(n);
   }
-  return read_mat_checked(("/proc/self/fd/" + std::to_string(fd)).c_str(), layout, where, o);
+  const std::string name = layout.hdf5 ? temporary : "/proc/self/fd/" + std::to_string(fd);
+  return read_mat_checked(name.c_str(), layout, where, o);
 }
 #else
 Table read_mat(const std::filesystem::path& path, const ReadOptions&) {
@@ -475,8 +494,13 @@ Recording read_hdf5_image(std::span<const std::byte> bytes, const std::string& w
   if (fapl.id < 0 || H5Pset_fapl_core(fapl.id, 1 << 16, false) < 0 ||
       H5Pset_file_image(fapl.id, bytes.empty() ? nullptr : const_cast<std::byte*>(bytes.data()), bytes.size()) < 0)
     detail::raise<runtime_error>(where, ": libhdf5 refused the in-memory file image");
+  // The messages of the file reader: H5Fis_hdf5 looks for the signature at byte 0, 512, 1024, ...
+  bool signature = false;
+  for (std::size_t at = 0; at + 8 <= bytes.size() && !signature; at = at == 0 ? 512 : 2 * at)
+    signature = std::memcmp(bytes.data() + at, "\x89HDF\r\n\x1a\n", 8) == 0;
+  if (!signature) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
   const H5Handle file{H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose};
-  if (file.id < 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt or truncated)");
+  if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
   return read_hdf5_file(file, where, o);
 }
 #else

@@ -441,6 +441,7 @@ std::vector<std::pair<std::string, NpyArray>> read_npz_archive(zip_t* archive, c
   } closer{archive};
   std::vector<std::pair<std::string, NpyArray>> out;
   const zip_int64_t n = zip_get_num_entries(archive, 0);
+  if (n <= 0) detail::raise<invalid_argument>(source, ": empty .npz archive (no arrays)");
   for (zip_int64_t i = 0; i < n; ++i) {
     const auto index = static_cast<zip_uint64_t>(i);
     zip_stat_t st;
@@ -498,6 +499,8 @@ std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::pa
 std::vector<std::pair<std::string, NpyArray>> read_npz(std::span<const std::byte> bytes, std::string_view source) {
 #ifdef PHM_HAVE_LIBZIP
   // libzip reads the bytes in place (zip_source_buffer, no copy); the archive owns the source.
+  // No bytes: the file reader's message (libzip opens an empty source as an empty archive).
+  if (bytes.empty()) detail::raise<invalid_argument>(source, ": not a readable .npz (zip) archive: Not a zip archive");
   zip_error_t ze;
   zip_error_init(&ze);
   zip_source_t* src = zip_source_buffer_create(bytes.empty() ? nullptr : bytes.data(), bytes.size(), 0, &ze);

@@ -112,8 +112,32 @@ TEST_CASE("in-memory reader: corrupt and truncated buffers are refused with a me
     const std::vector<std::byte> half(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(whole.size() / 2));
     for (const auto& bad : {std::vector<std::byte>{}, garbage, half}) {
       INFO(c.file.filename().string() << " " << bad.size() << " bytes");
-      REQUIRE_THROWS_AS(io::read_recording(bad, o, "in-memory"), phm::invalid_argument);
-      REQUIRE_THROWS_WITH(io::read_recording(bad, o, "in-memory"), Catch::StartsWith("in-memory"));
+      // The file reader on the same bytes decides: both refuse with the same message after the
+      // source name, or both read the same recording (libsndfile reads the frames a cut WAV holds).
+      const std::filesystem::path copy =
+          std::filesystem::temp_directory_path() / ("phm-memory-test" + c.file.extension().string());
+      io::write_file_atomic(copy, std::string(reinterpret_cast<const char*>(bad.data()), bad.size()));
+      std::string from_file, from_memory;
+      try {
+        const io::Recording r = io::read_recording(copy, o);
+        check_same(r, io::read_recording(bad, o, "in-memory"));
+        from_memory = from_file = "read";
+      } catch (const phm::invalid_argument& e) {
+        from_file = e.what();
+        // The source name stands where the file reader names the file (also inside libmatio's text).
+        for (auto at = from_file.find(copy.string()); at != std::string::npos; at = from_file.find(copy.string()))
+          from_file.replace(at, copy.string().size(), "in-memory");
+        REQUIRE_THROWS_AS(io::read_recording(bad, o, "in-memory"), phm::invalid_argument);
+        try {
+          (void)io::read_recording(bad, o, "in-memory");
+        } catch (const phm::invalid_argument& m) {
+          REQUIRE_THAT(m.what(), Catch::StartsWith("in-memory: "));
+          from_memory = m.what();
+        }
+      }
+      std::filesystem::remove(copy);
+      CHECK(from_memory == from_file);
+      if (bad.empty() || bad.size() == garbage.size()) CHECK(from_file != "read");
     }
   }
 }
