@@ -24,9 +24,9 @@ endfunction()
 phm_ok(sim simulate --mode M0 --duration 3 --quiet --out sim.csv)
 phm_ok(features features --in sim.csv --column alpha --quiet --out f.csv)
 
-# LSTM weights: the parameters the config declares against the numbers the file holds.
+# LSTM weights: the tensors the config declares against those the file holds.
 file(WRITE "${dir}/layers.json" "{\"format\": \"phm.lstm\", \"version\": 1, \"config\": {\"input_size\": 1, \"hidden_size\": 1, \"num_layers\": 10000000, \"output_activation\": \"sigmoid\"}, \"state_dict\": {}}")
-refused(lstm_layers "layers.json: config \\(input_size 1, hidden_size 1, num_layers 10000000\\) needs [0-9.e+]+ parameters but the tensors hold 0 numbers"
+refused(lstm_layers "layers.json: .*config.num_layers = 10000000 needs 40000000 tensors but \"state_dict\" has 0"
         lstm predict --weights layers.json --in f.csv --out u.csv)
 # Declared sizes of binary inputs: an HDF5 dataset of 10^6 x 10^6 doubles in a 1,400-byte file.
 refused(hdf5_shape "huge_shape.h5: dataset '/x' would need 16.0 TB but this machine has"
