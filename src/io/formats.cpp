@@ -415,6 +415,24 @@ std::optional<double> h5_rate(hid_t file, const std::string& path, std::string& 
   }
 }
 
+// A recording is data the file holds. A dataset whose chunks were never written reads as its fill
+// value, so a few kB can declare hundreds of MB that libhdf5 would fill and phm transpose (the
+// fuzz_hdf5 timeout): the declared bytes must be stored, or, through a filter pipeline, be within
+// deflate's largest compression ratio of what is stored (1032:1, RFC 1951: a 258-byte match per
+// 2-bit code at best).
+void check_stored_size(hid_t dataset, hid_t type, double elements, const std::string& path, std::string_view where) {
+  if (elements == 0) return;
+  const double declared = elements * static_cast<double>(H5Tget_size(type));
+  const double stored = static_cast<double>(H5Dget_storage_size(dataset));
+  const H5Handle plist{H5Dget_create_plist(dataset), H5Pclose};
+  const bool filtered = plist.id >= 0 && H5Pget_nfilters(plist.id) > 0;
+  const double reach = filtered ? 1032.0 * stored + 1024.0 : stored;
+  if (declared > reach)
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' declares ", format_bytes(declared), " but the file stores ",
+                                    format_bytes(stored), filtered ? " (compressed)" : "",
+                                    ": chunks never written or a truncated file");
+}
+
 Variable h5_variable(hid_t file, const std::string& path, std::string_view where) {
   const H5Handle d{H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose};
   if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "' (corrupt or truncated file)");
@@ -432,6 +450,7 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   // the fill value): the size is checked before the allocation, as a table of doubles (two copies).
   check_memory(16.0 * static_cast<double>(dims[0]) * static_cast<double>(dims[1]),
                std::string(where) + ": dataset '" + path + "'", "read a smaller dataset");
+  check_stored_size(d.id, type.id, static_cast<double>(dims[0]) * static_cast<double>(dims[1]), path, where);
   std::vector<double> rowmajor(static_cast<std::size_t>(dims[0] * dims[1]));
   if (H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data()) < 0)
     detail::raise<invalid_argument>(where, ": cannot read dataset '", path, "' (corrupt or truncated file)");
