@@ -399,6 +399,13 @@ bool DrivetrainRun<N, Fixed>::step() {
     st.status = Status::step_failure;
     return false;
   }
+  // A NaN error estimate passes odeint's test (NaN > 1 is false): an input that overflows would
+  // otherwise be sampled as NaN under Status::ok.
+  const State& reached = stepper_.current_state();
+  if (!std::all_of(reached.begin(), reached.end(), [](double v) { return std::isfinite(v); })) {
+    st.status = Status::step_failure;
+    return false;
+  }
   if (++st.steps > io_.max_steps) {
     st.status = Status::step_limit;
     return false;

@@ -38,7 +38,8 @@ struct IntegratorOptions {
 enum class Status {
   ok,            ///< reached the end time
   step_limit,    ///< IntegratorOptions::max_steps exceeded; the trajectory is truncated
-  step_failure,  ///< the step-size control failed (odeint gave up after 500 rejections)
+  step_failure,  ///< the step-size control failed (odeint gave up after 500 rejections) or a step
+                 ///< produced a non-finite state (an input that overflows); truncated
   chattering,    ///< too many events at one instant (a Zeno-like situation); truncated
   event_failure, ///< an event could not be located (the root finder failed); truncated
 };
