@@ -334,7 +334,10 @@ void setup_cwt(CLI::App& app) {
   cmd->add_option("--window", args->window, "frames: window length [samples]")->capture_default_str();
   cmd->add_option("--hop", args->hop, "frames: hop between windows [samples]")->capture_default_str();
   cmd->add_flag("--exact", args->exact, "frames: full-resolution path instead of the multi-rate one");
-  cmd->add_option("--layout", args->layout, "scales (row per scale) or time (row per sample)")->capture_default_str();
+  cmd->add_option("--layout", args->layout, "scales (row per scale) or time (row per sample); not with --frames "
+                                           "(always a row per window)")
+      ->capture_default_str()
+      ->excludes(frames);
   cmd->add_flag("--float", args->single, "compute in single precision");
   cmd->add_option("--threads", args->threads, "threads over scales (0 = all cores)")->capture_default_str();
   phm::cli::add_resample_option(cmd, args->resample);

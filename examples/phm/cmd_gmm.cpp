@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -121,6 +122,17 @@ void check_parameter_count(phm::gmm::CovarianceType type, Index k, Index d, Inde
                                 " samples; use fewer components, another --covariance, or --force");
 }
 
+/// A NaN or infinite feature value, named by file, data row (1 = the first row after any
+/// header) and column, before the library's whole-matrix check could only say "X".
+void check_finite_features(const std::string& file, const phm::Matrix& X, const std::vector<std::string>& names) {
+  for (phm::Index r = 0; r < X.rows(); ++r)
+    for (phm::Index c = 0; c < X.cols(); ++c)
+      if (!std::isfinite(X(r, c)))
+        throw phm::invalid_argument("phm gmm fit: " + file + ": data row " + std::to_string(r + 1) + ", column '" +
+                                    names[static_cast<std::size_t>(c)] + "': " + phm::io::format_number(X(r, c)) +
+                                    " is not a finite number");
+}
+
 /// --healthy: the rows whose label is one of the healthy labels (each label must occur).
 phm::Matrix healthy_rows(const FitArgs& a, const phm::io::Table& table, const phm::Matrix& X) {
   using namespace phm;
@@ -175,6 +187,7 @@ void run_fit(const FitArgs& a) {
   const io::Table table = cli::read_input(a.in, a.input, a.columns).table;
   const auto names = feature_columns(table, a.columns, a.exclude, a.label_column);
   Matrix X = table.matrix(names);
+  check_finite_features(a.in, X, names);
   if (!a.healthy.empty()) X = healthy_rows(a, table, X);
   const gmm::FitOptions fo = fit_options(a);
 

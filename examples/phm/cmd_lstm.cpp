@@ -209,13 +209,15 @@ void run_predict(const std::string& weights, const std::string& in, const std::s
   const auto doc = phm::io::read_json(weights);
   const auto model = phm::io::in_json_file(weights, [&] { return lstm::model_from_json<double>(doc); });
   auto data = lstm::read_sequence_csv(in, false);
+  if (doc.contains("features")) {  // by name first, so that the message names the column
+    const auto names = phm::io::in_json_file(weights, [&] { return doc["features"].get<std::vector<std::string>>(); });
+    for (std::size_t j = 0; j < names.size(); ++j)
+      PHM_CHECK(j < data.features.size() && data.features[j] == names[j], "phm lstm predict", "the feature columns of ",
+                in, " differ from those the model was trained on: feature ", j + 1, " is '", names[j], "' in ", weights,
+                j < data.features.size() ? " but '" + data.features[j] + "' in " + in : " and missing in " + in);
+  }
   PHM_CHECK(data.set.feature_count() == model.config().input_size, "phm lstm predict", in, " has ",
             data.set.feature_count(), " features but the model expects ", model.config().input_size);
-  if (doc.contains("features")) {
-    const auto names = phm::io::in_json_file(weights, [&] { return doc["features"].get<std::vector<std::string>>(); });
-    PHM_CHECK(names == data.features, "phm lstm predict", "the feature columns of ", in,
-              " differ from those the model was trained on");
-  }
   lstm::SequenceSet set = data.set;
   if (doc.contains("standardizer")) {
     const auto scaler =

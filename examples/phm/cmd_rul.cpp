@@ -209,6 +209,14 @@ void write_loo(const std::string& path, const prog::LooReport& report) {
 void run_fit(const FitArgs& a) {
   using namespace phm;
   const auto options = estimator_options(a);  // parse every option before reading any data
+  // --loo writes the predictions of the leave-one-unit-out evaluation; a fixed model without
+  // calibration runs none, so the option would be ignored: a usage error (docs/fleet.md).
+  const bool evaluated = options.model == prog::ModelKind::automatic || options.model == prog::ModelKind::ensemble ||
+                         options.calibration != prog::CalibrationKind::none;
+  if (!a.loo_out.empty() && !evaluated)
+    throw CLI::ValidationError("--loo", "needs the leave-one-unit-out evaluation, which --model " + a.model +
+                                            " with --calibration none does not run (use --model automatic or "
+                                            "ensemble, or a --calibration)");
   const prog::Fleet fleet = read_fleet(a.input, "phm rul fit");
   const cli::Progress progress(a.input.quiet);
   const cli::Stopwatch clock;

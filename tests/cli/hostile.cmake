@@ -5,12 +5,13 @@ cmake_minimum_required(VERSION 3.22)
 include("${CMAKE_CURRENT_LIST_DIR}/common.cmake")
 
 # fails(name status pattern args...): exit `status`, one line "phm: error: ..." matching `pattern`,
-# no run of 30 digits, and done in under 2 s (refusals allocate nothing large).
+# no run of 30 digits, and fast: the run gets a CPU-time limit of 10 s (RLIMIT_CPU, `ulimit -t`;
+# a refusal takes milliseconds, the work it refuses minutes or hours). CPU time, unlike the wall
+# clock, does not grow with the machine's load; a run killed by the limit (SIGXCPU) has no
+# `phm: error:` line and fails the checks below.
 function(fails name status pattern)
-  string(TIMESTAMP t0 "%s")
-  phm_run(${ARGN})
-  string(TIMESTAMP t1 "%s")
-  math(EXPR took "${t1} - ${t0}")
+  execute_process(COMMAND sh -c "ulimit -t 10 && exec \"$0\" \"$@\"" "${PHM}" ${ARGN} WORKING_DIRECTORY "${dir}"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL status)
     message(FATAL_ERROR "${name}: `phm ${ARGN}` exited ${rc}, expected ${status}: ${err}")
   endif()
@@ -18,9 +19,6 @@ function(fails name status pattern)
   phm_check_error("${name}" "${pattern}")
   if(err MATCHES "[0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9]")
     message(FATAL_ERROR "${name}: the message prints a huge number: ${err}")
-  endif()
-  if(took GREATER 2)
-    message(FATAL_ERROR "${name}: the refusal took ${took} s")
   endif()
 endfunction()
 
