@@ -111,6 +111,14 @@ if(PHM_BUILD_TOOLS)
   set_tests_properties("cli: report on a user's recording" PROPERTIES LABELS cli)
 endif()
 
+# Outputs of the tool that library tests reload (gmm --standardize, lstm --standardize), byte for byte.
+if(PHM_BUILD_TOOLS)
+  add_test(NAME "cli: the tool still writes the outputs the library tests reload"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_reloaded_fixtures
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/reloaded_fixtures.cmake")
+  set_tests_properties("cli: the tool still writes the outputs the library tests reload" PROPERTIES LABELS cli)
+endif()
+
 # Every subcommand's failures as a table: exit 2 / 1, one line, existing outputs untouched.
 if(PHM_BUILD_TOOLS)
   add_test(NAME "cli: failures of every subcommand (usage 2, data 1, one line, outputs untouched)"

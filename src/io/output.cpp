@@ -363,6 +363,24 @@ bool exchange(const fs::path& a, const fs::path& b) {
                                e.shown.string(), "': ", reason);
 }
 
+// The target may have changed since it was staged: a file output whose target became a folder
+// (rename(2) would fail, but RENAME_EXCHANGE would swap the folder out and delete it) and a
+// folder output whose target became a folder phm did not make are refused, as at staging.
+void check_target_at_commit(const OutputSet::Impl::Entry& e) {
+  std::error_code ec;
+  const auto status = fs::status(e.target, ec);
+  if (!fs::exists(status)) return;
+  if (e.kind == OutputSet::Impl::Kind::file && fs::is_directory(status))
+    detail::raise<invalid_argument>("output '", e.shown.string(), "' is a folder; give a file name");
+  if (e.kind != OutputSet::Impl::Kind::folder) return;
+  if (!fs::is_directory(status))
+    detail::raise<invalid_argument>("output folder '", e.shown.string(), "' exists and is not a folder; phm replaces "
+                                    "only folders it made (choose another name or remove it)");
+  if (!fs::is_empty(e.target, ec) && !fs::exists(e.target / folder_marker, ec))
+    detail::raise<invalid_argument>("output folder '", e.shown.string(), "' exists and was not made by phm (no ",
+                                    folder_marker, " inside); choose another name or remove it yourself");
+}
+
 // Move one staged file or folder into place. The previous version (if any) is kept at
 // `previous` until the whole commit succeeds, so that a later failure can put it back.
 // Returns whether a previous version was kept.
@@ -456,6 +474,8 @@ void OutputSet::commit() {
   for (const auto& e : entries)
     if (e.kind == Impl::Kind::file || e.kind == Impl::Kind::direct) impl_->check_not_input(e.shown, e.target);
     else if (e.kind == Impl::Kind::folder) impl_->check_no_input_inside(e.shown, e.target);
+  for (const auto& e : entries)
+    if (e.kind == Impl::Kind::file || e.kind == Impl::Kind::folder) check_target_at_commit(e);
   for (const auto& e : entries)
     if (e.kind == Impl::Kind::direct || e.kind == Impl::Kind::standard_output) write_direct(e);
   // Renames last, all or nothing: a failing rename restores the outputs already moved.

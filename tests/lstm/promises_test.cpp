@@ -43,8 +43,8 @@ TEST_CASE("train: without a validation set the model keeps the weights of its la
   const auto r = lstm::train(model, data, lstm::SequenceSet(), opt);
   REQUIRE(r.history.size() == 3);
   for (const auto& e : r.history) CHECK(std::isnan(e.validation_loss));
-  // best_epoch is the epoch whose weights the model holds: the last one (trainer.hpp's comment
-  // "0: initial weights / no validation" does not match this; the code's behaviour is the promise).
+  // best_epoch is the epoch whose weights the model holds: without validation the last one
+  // (TrainResult::best_epoch in trainer.hpp).
   CHECK(r.best_epoch == 3);
   CHECK(r.reason == lstm::StopReason::max_epochs);
   REQUIRE(after_last_epoch.size() == initial.size());

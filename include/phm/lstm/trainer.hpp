@@ -56,7 +56,10 @@ struct TrainOptions {
 
 struct TrainResult {
   std::vector<EpochReport> history;
-  std::size_t best_epoch = 0;      ///< epoch whose weights the model holds (0: initial weights / no validation)
+  /// Epoch whose weights the model holds: the best validation epoch when EarlyStopping restored
+  /// it (a validation set and restore_best), otherwise the last epoch run, also without a
+  /// validation set (0 only if no epoch ran).
+  std::size_t best_epoch = 0;
   double best_validation_loss = std::numeric_limits<double>::quiet_NaN();
   StopReason reason = StopReason::max_epochs;
 };
