@@ -109,6 +109,10 @@ if(PHM_BUILD_TOOLS)
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_user_work
       -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/pipeline/small.json -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_user.cmake")
   set_tests_properties("cli: report on a user's recording" PROPERTIES LABELS cli)
+  add_test(NAME "cli: report figures of 50 segments: literal text, thinned tics and legends"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_gnuplot_work
+      -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/pipeline/small.json -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_gnuplot.cmake")
+  set_tests_properties("cli: report figures of 50 segments: literal text, thinned tics and legends" PROPERTIES LABELS cli)
 endif()
 
 # Every subcommand's failures as a table: exit 2 / 1, one line, existing outputs untouched.
