@@ -23,6 +23,7 @@
 #include <optional>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <string>
 
 namespace {
@@ -91,14 +92,17 @@ phm::cwt::CwtOptions transform_options(const CwtArgs& a) {
 /**
  * Frames of a signal that arrives in pieces (overlap-save over blocks of windows), so that the
  * memory is one block whatever the signal length. Block b holds the windows [w0, w0 + B); its
- * transform is taken over the samples [w0·hop − m, (w0 + B − 1)·hop + L + m) clipped to the signal,
- * where the margin m is the transform's own edge padding (CwtOptions::pad_efolding_times e-folding
- * times of the largest scale) rounded up to whole hops, so the windows stay on the whole-file grid
- * and the kernels see real samples (not a reflection) as far as the whole-file transform pads.
- * The result differs from the whole-file frames only by the kernel tails beyond m (e^-16 of the
- * Morlet envelope for the default 4 e-folding times) and rounding: docs/cwt.md gives the measured
- * difference. Blocks depend only on sample positions, never on how the input was chunked, so any
- * --chunk-rows gives the same bytes; a signal shorter than one block is one whole-file transform.
+ * transform is taken over the samples [g, g + T) clipped to the signal, where g is w0·hop − p (p:
+ * the transform's own edge padding, CwtOptions::pad_efolding_times e-folding times of the largest
+ * scale) rounded down to a multiple of G = lcm(hop, D) and T = (B − 1)·hop + L + m + p + G (m: p
+ * rounded up to whole hops) is the same for every block but the last. So the windows stay on the
+ * whole-file grid, every kernel sees real samples (not a reflection) at least as far as the
+ * whole-file transform pads, and on the multi-rate path every block evaluates each scale at the
+ * same factor and on the same decimated sample grid as the whole-file transform: D is the largest
+ * multirate_decimation() of the scales and every FFT length a multiple of it. What remains is what
+ * lies beyond the margin (docs/io.md, "Streaming", gives the bound and the measured difference).
+ * Blocks depend only on sample positions, never on how the input was chunked, so any --chunk-rows
+ * gives the same bytes; a signal shorter than one block is one whole-file transform.
  */
 template <class Scalar>
 class StreamedFrames {
@@ -107,16 +111,23 @@ class StreamedFrames {
   StreamedFrames(const CwtArgs& a, Sink sink) : a_(a), options_(transform_options(a)), sink_(std::move(sink)) {
     PHM_CHECK(a.window >= 1 && a.hop >= 1, "phm cwt", "--window and --hop must be >= 1, got ", a.window, " and ", a.hop);
     scales_ = phm::cwt::scales_from_frequency_range(options_.wavelet, a.fmin, a.fmax, a.voices, a.fs);
-    const phm::Index pad = phm::cwt::Cwt<Scalar>(std::max<phm::Index>(a.window, 8), scales_, options_).pad_left();
-    margin_ = (pad + a.hop - 1) / a.hop * a.hop;
+    phm::Index decimation = 1;
+    if (!a.exact)
+      for (phm::Index j = 0; j < scales_.size(); ++j)
+        decimation = std::max(decimation, phm::cwt::multirate_decimation(scales_[j], options_));
+    options_.fft_length_multiple = decimation;
+    align_ = std::lcm(a.hop, decimation);
+    pad_ = phm::cwt::Cwt<Scalar>(std::max<phm::Index>(a.window, 8), scales_, options_).pad_left();
+    margin_ = (pad_ + a.hop - 1) / a.hop * a.hop;
     block_ = a.block_windows > 0 ? a.block_windows
                                  : std::max<phm::Index>(1, (std::max<phm::Index>(32 * margin_, 65536) + a.hop - 1) / a.hop);
+    span_ = (block_ - 1) * a.hop + a.window + margin_ + pad_ + align_;
   }
   /// Append samples; transforms every block whose samples are all there.
   void push(const phm::Vector& x) {
     buffer_.insert(buffer_.end(), x.data(), x.data() + x.size());
     while (true) {
-      const phm::Index begin = segment_begin(), end = (next_ + block_ - 1) * a_.hop + a_.window + margin_;
+      const phm::Index begin = segment_begin(), end = begin + span_;
       if (start_ + static_cast<phm::Index>(buffer_.size()) < end) return;
       transform(begin, end, block_);
     }
@@ -131,7 +142,10 @@ class StreamedFrames {
   [[nodiscard]] const phm::Vector& frequencies() const noexcept { return frequencies_; }
 
  private:
-  phm::Index segment_begin() const { return std::max<phm::Index>(0, next_ * a_.hop - margin_); }
+  phm::Index segment_begin() const {
+    const phm::Index want = next_ * a_.hop - pad_;
+    return want <= 0 ? 0 : want / align_ * align_;
+  }
   void transform(phm::Index begin, phm::Index end, phm::Index count) {
     const phm::Index length = end - begin;
     auto it = plans_.find(length);
@@ -154,7 +168,7 @@ class StreamedFrames {
   phm::cwt::CwtOptions options_;
   Sink sink_;
   phm::Vector scales_, frequencies_;
-  phm::Index margin_ = 0, block_ = 0, next_ = 0, start_ = 0;
+  phm::Index pad_ = 0, align_ = 1, margin_ = 0, block_ = 0, span_ = 0, next_ = 0, start_ = 0;
   std::vector<double> buffer_;  // samples [start_, start_ + size)
   std::map<phm::Index, phm::cwt::Cwt<Scalar>> plans_;
 };

@@ -48,6 +48,20 @@ Index efficient_fft_length(Index n) {
   return best;
 }
 
+Index multirate_decimation(double scale, const CwtOptions& options) {
+  const Wavelet& wavelet = options.wavelet;
+  if (!wavelet.analytic()) return 1;  // |W| of a real wavelet oscillates through zeros at the carrier
+  const Wavelet::Band significant = wavelet.band(1e-4);
+  // Band edges in cycles per sample: u / (2π s f_s); M/(2d) >= oversampling·width_bins with
+  // width_bins = width·M is this inequality divided by M.
+  const double per_unit = 1.0 / (2.0 * std::numbers::pi * scale * options.sampling_rate);
+  const double width = std::min(significant.hi * per_unit, 0.5) - significant.lo * per_unit;
+  const double limit = 1.0 / (options.multirate_oversampling * width);
+  Index d = 1;
+  while (static_cast<double>(2 * d) <= limit && d < (Index{1} << 30)) d *= 2;
+  return d;
+}
+
 namespace {
 
 using detail::AlignedArray;
@@ -375,6 +389,11 @@ void Cwt<Scalar>::Impl::validate() const {
             "options.band_tolerance must be in (0, 1e-3), got ", options.band_tolerance);
   PHM_CHECK(std::isfinite(options.multirate_oversampling) && options.multirate_oversampling >= 1.0, where,
             "options.multirate_oversampling must be finite and >= 1, got ", options.multirate_oversampling);
+  const Index multiple = options.fft_length_multiple;
+  PHM_CHECK(multiple >= 1 && multiple <= (Index{1} << 24) && (multiple & (multiple - 1)) == 0, where,
+            "options.fft_length_multiple must be a power of two in [1, 2^24], got ", multiple);
+  PHM_CHECK(multiple == 1 || options.padding != Padding::periodic, where,
+            "options.fft_length_multiple must be 1 with periodic padding (M = N), got ", multiple);
   PHM_CHECK(options.threads >= 0, where, "options.threads must be >= 0 (0 = hardware), got ", options.threads);
   const Wavelet& wavelet = options.wavelet;
   const double min_scale = wavelet.peak_frequency() / (std::numbers::pi * fs);  // peak at Nyquist
@@ -408,6 +427,8 @@ void Cwt<Scalar>::Impl::plan_padding() {
               f_lowest * p / p_limit, " Hz or a longer signal");
     pad = static_cast<Index>(p);
     m = efficient_fft_length(n + 2 * pad);
+    // Efficient lengths are m·2^k with m <= 15, so a multiple of a power of two is near.
+    while (m % options.fft_length_multiple != 0) m = efficient_fft_length(m + 1);
   }
   PHM_CHECK(m <= std::numeric_limits<int>::max(), where, "FFT length ", m, " exceeds FFTW's int range");
 
@@ -424,7 +445,6 @@ void Cwt<Scalar>::Impl::build_bands(unsigned flags, std::complex<double> ph) {
   const double fs = options.sampling_rate;
   const Wavelet& wavelet = options.wavelet;
   const Wavelet::Band stored = wavelet.band(options.band_tolerance);
-  const Wavelet::Band significant = wavelet.band(1e-4);
   const double bins_per_u = static_cast<double>(m) / (2.0 * std::numbers::pi * fs);  // k = u·M/(2π s f_s)
   const double nyquist_bin = static_cast<double>(m / 2);
   bands.resize(static_cast<std::size_t>(scales.size()));
@@ -444,14 +464,11 @@ void Cwt<Scalar>::Impl::build_bands(unsigned flags, std::complex<double> ph) {
       }
       band.filter.push_back(static_cast<Scalar>(value));
     }
-    // Multi-rate decimation from the significant bandwidth (in bins).
-    const double width = analytic ? (std::min(significant.hi * per_unit, nyquist_bin) - significant.lo * per_unit)
-                                  : 2.0 * std::min(significant.hi * per_unit, nyquist_bin);
-    const double needed = std::max(1.0, options.multirate_oversampling * width);
-    // Real wavelets (DOG) are not decimated: their |W| oscillates through zeros at the
-    // carrier, so no interpolation between decimated samples can follow it.
+    // Multi-rate decimation: the wanted factor (a property of the scale, not of M), as far as
+    // M divides by it.
+    const Index wanted = multirate_decimation(s, options);
     Index d = 1;
-    while (analytic && m % (2 * d) == 0 && static_cast<double>(m / (2 * d)) >= needed) d *= 2;
+    while (2 * d <= wanted && m % (2 * d) == 0) d *= 2;
     band.decimation = d;
     band.plan_slot = plan_for(m / d, flags);
   }

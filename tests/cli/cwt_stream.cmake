@@ -2,8 +2,9 @@ cmake_minimum_required(VERSION 3.22)  # script mode
 # `phm cwt --frames` streamed (docs/io.md, "Streaming"): the input read in chunks and the frames
 # transformed block by block. (1) Any --chunk-rows gives the same bytes as the whole file read at
 # once, for one block and for many; (2) many blocks agree with one block (the whole-file
-# transform) within 1e-3 with --exact (docs/io.md, "Streaming": what lies beyond the margin still
-# reaches the frames through the spectra cut at 0 Hz and at Nyquist; measured 3.9e-4 here);
+# transform) within 1e-3 on both paths (docs/io.md, "Streaming": what lies beyond the margin still
+# reaches the frames through the spectra cut at 0 Hz and at Nyquist; measured 1.7e-4 here), and
+# within 4e-9 for scales whose band lies below Nyquist;
 # (3) .npy output; refusals as one `phm: error:` line.
 include("${CMAKE_CURRENT_LIST_DIR}/common.cmake")
 
@@ -99,11 +100,25 @@ foreach(mode "--exact" "")
       endif()
     endforeach()
   endforeach()
-  # ref.csv is the 3-window-block run here. The multi-rate path is not compared: its decimation
-  # grid moves with the block (docs/io.md gives the measured difference).
-  if(mode STREQUAL "--exact")
-    expect_close(ref.csv whole.csv 1000000 "19 blocks vs whole, exact")
-  endif()
+  # ref.csv is the 3-window-block run here; the multi-rate path evaluates every block on the
+  # whole-file decimation grid, so it agrees as closely as the exact one (measured 1.7e-4, at the
+  # scales whose band reaches Nyquist).
+  expect_close(ref.csv whole.csv 1000000 "19 blocks vs whole ${mode}")
+endforeach()
+
+# Scales whose band lies below Nyquist (20-250 Hz, where |psi^| >= 1e-4 of its peak): the
+# kernels' tails are the wavelet's cut at 0 Hz (1.5e-8 of the peak for Morlet 6) and many blocks
+# agree with one block within 4e-9 (docs/io.md; measured 1.0e-9), on both paths, for blocks of 3,
+# 5, 7 and 16 windows of hop 50 (150 to 800 samples; 150, 250 and 350 are not multiples of the
+# factor 4 that the 20 Hz scale gets; the blocks are aligned to it internally).
+set(low --column x --fmin 20 --fmax 250 --voices 4 --window 100 --hop 50 --quiet)
+foreach(mode "--exact" "")
+  phm_ok("whole low ${mode}" cwt --in sig.csv ${low} ${mode} --frames --chunk-rows 0 --out whole_low.csv)
+  foreach(blocks 3 5 7 16)
+    phm_ok("low blocks ${blocks} ${mode}" cwt --in sig.csv ${low} ${mode} --frames --chunk-rows 97
+           --block-windows ${blocks} --out blocks_low.csv)
+    expect_close(blocks_low.csv whole_low.csv 4 "20-250 Hz, blocks of ${blocks} windows vs whole ${mode}")
+  endforeach()
 endforeach()
 phm_ok("default block is whole" cwt --in sig.csv ${common} --frames --out default.csv)
 file(READ "${dir}/default.csv" d)

@@ -55,6 +55,10 @@ struct CwtOptions {
   /// |ψ̂| >= 1e-4·peak). Larger = more accurate and slower (see docs/cwt.md for the error).
   /// Real wavelets (DOG) are always evaluated at full rate.
   double multirate_oversampling = 3.0;
+  /// The FFT length M is made a multiple of this power of two (1 = any efficient length). Blocked
+  /// frames set it to the largest multirate_decimation() of their scales, so that every block,
+  /// whatever its length, evaluates each scale at the same factor D (docs/io.md, "Streaming").
+  Index fft_length_multiple = 1;
   Index threads = 1;                         ///< threads over scales; 0 = hardware concurrency
   PlannerEffort planner = PlannerEffort::estimate;
 };
@@ -149,6 +153,14 @@ class Cwt {
 
 extern template class Cwt<double>;
 extern template class Cwt<float>;
+
+/// The multi-rate factor D that scale `scale` [s] gets when the FFT length allows it (a multiple
+/// of D): the largest power of two with D·oversampling·w <= 1, where w is the width in cycles
+/// per sample of the band where |ψ̂| >= 1e-4·peak (clipped at Nyquist), so that the decimated
+/// rate M/D keeps `multirate_oversampling` samples per significant bin. 1 for real wavelets (DOG)
+/// and when the band is wider than half the rate. Independent of the FFT length, so equal for
+/// every block of a blocked transform.
+[[nodiscard]] Index multirate_decimation(double scale, const CwtOptions& options);
 
 /// Smallest length >= n of the form m·2^k with m in {8, 9, 10, 12, 14, 15} (or n itself when
 /// n < 8): fast for FFTW and divisible by a large power of two (for the multi-rate frames).
