@@ -219,6 +219,7 @@ phm::Vector whole_signal(CwtArgs& a) {
 /// --frames: the input read in chunks (--chunk-rows), the frames written block by block (.csv or .npy).
 template <class Scalar>
 void streamed_frames(CwtArgs& a, const phm::cli::Progress& progress) {
+  phm::cli::reuse_freed_chunk_buffers();
   if (a.resample != 0.0) {  // libsamplerate is given the whole signal
     const phm::Vector x = whole_signal(a);
     phm::io::write_file_streamed(a.out, [&](phm::io::OutputStream& stream) {

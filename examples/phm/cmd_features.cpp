@@ -278,6 +278,7 @@ bool run_streamed(const FeaturesArgs& a) {
   if (a.chunk_rows == 0 || a.resample != 0.0 || a.sampling_rate < 0.0 || !std::isfinite(a.sampling_rate)) return false;
   const bool npy_out = io::format_of(a.out) == io::Format::npy;
   if (npy_out && !a.label_column.empty()) return false;  // a text column's .npy width is known at the end
+  cli::reuse_freed_chunk_buffers();
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const std::vector<std::string> selectors = split_list(a.column);

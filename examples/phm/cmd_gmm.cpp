@@ -334,6 +334,7 @@ phm::io::Table concatenate(const std::vector<phm::io::Table>& parts) {
 /// memory stays bounded. A .npy output with a text column is gathered and written at the end.
 void run_score(const ScoreArgs& a) {
   using namespace phm;
+  cli::reuse_freed_chunk_buffers();
   const cli::Stopwatch clock;
   const cli::Progress progress(a.quiet);
   const nlohmann::json doc = io::read_json(a.model);

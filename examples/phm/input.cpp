@@ -1,6 +1,10 @@
 // Shared input options of the `phm` tool (input.hpp).
 #include "input.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <cmath>
 
 namespace phm::cli {
@@ -51,6 +55,13 @@ io::Table resample_input(const io::Table& table, const std::vector<std::string>&
 void add_resample_option(CLI::App* cmd, double& to_hz) {
   cmd->add_option("--resample", to_hz,
                   "convert the recording to this rate [Hz] first (libsamplerate, best sinc; the whole file is read)");
+}
+
+void reuse_freed_chunk_buffers() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // blocks up to 256 MiB come from the heap
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);  // and the heap top is kept up to 512 MiB
+#endif
 }
 
 }  // namespace phm::cli

@@ -39,6 +39,12 @@ void add_input_options(CLI::App* cmd, InputOptions& options);
 /// Adds --resample HZ to `cmd` (0 = keep the recording's rate).
 void add_resample_option(CLI::App* cmd, double& to_hz);
 
+/// For a command that streams its input in chunks: freed chunk buffers stay in the heap (glibc
+/// malloc would return every block above 128 KiB to the kernel with munmap, so each chunk's
+/// buffers were fresh pages, zero-filled by the kernel on first touch: 1,300 page faults per
+/// 1e6 rows of `gmm score`, docs/io.md). The peak resident memory is unchanged; a no-op off glibc.
+void reuse_freed_chunk_buffers();
+
 }  // namespace phm::cli
 
 #endif  // PHM_EXAMPLES_PHM_INPUT_HPP
