@@ -3,6 +3,7 @@
 #include <phm/io/stream.hpp>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cerrno>
 #include <cstring>
@@ -163,6 +164,10 @@ struct ChunkReader::Impl {
   bool eof = false;
   bool has_quotes = false;
   std::size_t last_block = 0;  // bytes of the previous block (the next text's reserve)
+  // The texts of the last two chunks. The caller holds the newest chunk while asking for the next;
+  // the older text is reused (its pages already touched) once no table refers to it any more.
+  std::array<std::shared_ptr<std::string>, 2> texts;
+  std::size_t text_slot = 0;
   // npy
   NpyHeader npy;
   std::string npy_name;
@@ -248,7 +253,11 @@ struct ChunkReader::Impl {
   /// keeps (only the partial record past the block is copied on, to the next text).
   bool next_csv(Table& chunk) {
     while (true) {
-      auto text = std::make_shared<std::string>();
+      text_slot ^= 1;
+      std::shared_ptr<std::string>& slot = texts[text_slot];
+      if (slot == nullptr || slot.use_count() > 1) slot = std::make_shared<std::string>();
+      std::shared_ptr<std::string> text = slot;
+      text->clear();
       text->reserve(header.size() + 1 + std::max(last_block, carry.size()) + read_block);
       text->append(header).append("\n").append(carry);
       carry.clear();
