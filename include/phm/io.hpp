@@ -17,6 +17,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -75,8 +77,12 @@ class Table {
   void check_new_column(const std::string& name, std::size_t length) const;
   const Column& get(std::string_view name) const;
 
+  void append_name(std::string name);
+
   std::size_t rows_ = 0;
   std::vector<std::string> names_;
+  // Column position by name: has()/index() in log time (a (0, N) `.npy` declares N columns).
+  std::map<std::string, std::size_t, std::less<>> positions_;
   std::vector<Column> columns_;
   // The CSV text this table was parsed from (shared, never copied): text() of a numeric
   // column reads its cells back from it, so labels keep their exact spelling.

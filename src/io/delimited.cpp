@@ -3,6 +3,8 @@
 // one of fast_float), so no cell is copied; only a cell that fails the fast path is looked
 // at again, by the full grammar, to produce the error message.
 #include <phm/io.hpp>
+
+#include "column_names.hpp"
 #include <phm/io/delimited.hpp>
 
 #include <charconv>
@@ -290,14 +292,12 @@ DelimitedLayout detect_layout(std::string_view text, const DelimitedOptions& opt
       detail::raise<invalid_argument>(source, ": the header (line ", first_line, ") is not valid UTF-8: byte 0x",
                                       printable(sample.front().substr(bad, 1)).substr(2), " at byte offset ",
                                       first_offset + bad, " of the file (re-save it as UTF-8)");
-    for (std::size_t j = 0; j < first.size(); ++j) {
+    for (std::size_t j = 0; j < first.size(); ++j)
       if (first[j].empty())
         detail::raise<invalid_argument>(source, ": header column ", j + 1, " (line ", first_line, ") has no name");
-      for (std::size_t i = 0; i < j; ++i)
-        if (first[i] == first[j])
-          detail::raise<invalid_argument>(source, ": duplicate column name '", first[j], "' (columns ", i + 1, " and ",
-                                          j + 1, ")");
-    }
+    if (const auto dup = detail::first_duplicate(first))
+      detail::raise<invalid_argument>(source, ": duplicate column name '", first[dup->second], "' (columns ",
+                                      dup->first + 1, " and ", dup->second + 1, ")");
     layout.names = std::move(first);
     layout.data_offset = first_next;
     layout.data_line = first_line + 1;

@@ -1,6 +1,8 @@
 // Implementation of phm::io (CSV tables, atomic writes, JSON files).
 #include <phm/io.hpp>
 
+#include "column_names.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -98,18 +100,21 @@ std::string format_number(double value) {
   return std::string(buffer, result.ptr);
 }
 
-bool Table::has(std::string_view name) const noexcept {
-  return std::find(names_.begin(), names_.end(), name) != names_.end();
-}
+bool Table::has(std::string_view name) const noexcept { return positions_.find(name) != positions_.end(); }
 
 std::size_t Table::index(std::string_view name) const {
-  const auto it = std::find(names_.begin(), names_.end(), name);
-  if (it == names_.end()) {
+  const auto it = positions_.find(name);
+  if (it == positions_.end()) {
     std::string available;
     for (const auto& n : names_) available += (available.empty() ? "" : ", ") + n;
     detail::raise<invalid_argument>("phm::io::Table: no column named '", name, "' (columns: ", available, ")");
   }
-  return static_cast<std::size_t>(it - names_.begin());
+  return it->second;
+}
+
+void Table::append_name(std::string name) {
+  positions_.emplace(name, names_.size());
+  names_.push_back(std::move(name));
 }
 
 bool Table::is_numeric(std::size_t column) const {
@@ -172,7 +177,7 @@ void Table::add_column(std::string name, const Eigen::Ref<const Vector>& values)
   Column c;
   c.values.assign(values.data(), values.data() + values.size());
   rows_ = c.values.size();
-  names_.push_back(std::move(name));
+  append_name(std::move(name));
   columns_.push_back(std::move(c));
 }
 
@@ -181,7 +186,7 @@ void Table::add_numeric_column(std::string name, std::vector<double>&& values) {
   Column c;
   c.values = std::move(values);
   rows_ = c.values.size();
-  names_.push_back(std::move(name));
+  append_name(std::move(name));
   columns_.push_back(std::move(c));
 }
 
@@ -191,7 +196,7 @@ void Table::add_column(std::string name, std::vector<std::string> cells) {
   c.numeric = false;
   c.cells = std::move(cells);
   rows_ = c.cells.size();
-  names_.push_back(std::move(name));
+  append_name(std::move(name));
   columns_.push_back(std::move(c));
 }
 
@@ -291,11 +296,10 @@ std::vector<std::string> read_header(std::string_view text, std::size_t& pos, st
     detail::raise<invalid_argument>(source, ": the header row is not valid UTF-8 (byte ", static_cast<unsigned>(
                                         static_cast<unsigned char>(text[bad])), " at byte offset ", bad,
                                     " of the text after any BOM; re-save the file as UTF-8)");
-  for (std::size_t j = 0; j < header.size(); ++j) {
+  for (std::size_t j = 0; j < header.size(); ++j)
     if (header[j].empty()) detail::raise<invalid_argument>(source, ": header column ", j + 1, " has no name");
-    for (std::size_t i = 0; i < j; ++i)
-      if (header[i] == header[j]) detail::raise<invalid_argument>(source, ": duplicate column name '", header[j], "'");
-  }
+  if (const auto dup = detail::first_duplicate(header))
+    detail::raise<invalid_argument>(source, ": duplicate column name '", header[dup->second], "'");
   return header;
 }
 
@@ -354,7 +358,7 @@ Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view
     if (columns[j].numeric && !overflow[j].empty()) detail::raise<invalid_argument>(source, ": ", overflow[j]);
   Table table;
   table.rows_ = n_rows;
-  table.names_ = header;
+  for (auto& name : header) table.append_name(std::move(name));
   for (std::size_t j = 0; j < n_cols; ++j) columns[j].source_field = j;
   table.columns_ = std::move(columns);
   table.source_text_ = std::move(owned);

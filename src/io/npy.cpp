@@ -620,6 +620,10 @@ Table table_from_npy(const NpyArray& a, const std::string& name, std::string_vie
   const auto rows = static_cast<Index>(a.shape[0]), cols = static_cast<Index>(a.shape[1]);
   const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> m(a.values.data(), rows,
                                                                                                    cols);
+  // A (0, N) array declares N columns in a few bytes: each costs a name and its bookkeeping (about
+  // 256 bytes) besides its values, so the table is checked against memory first.
+  check_memory(static_cast<double>(cols) * (8.0 * static_cast<double>(rows) + 256.0),
+               std::string(source) + ": a table of " + std::to_string(cols) + " columns", "read fewer columns");
   // A (0, N) array has no storage (data() may be null); Eigen may not offset a null pointer per column.
   for (Index j = 0; j < cols; ++j)
     t.add_column(name.empty() ? std::to_string(j + 1) : name + ":" + std::to_string(j + 1),

@@ -1,0 +1,59 @@
+// Tables with very many columns (the fuzz_npy campaign's timeout: a 128-byte `.npy` of shape
+// (0, 74745), whose columns were checked for duplicate names pair by pair, 2.8e9 comparisons). Name
+// lookups and duplicate checks are now linear or log-linear in the number of columns; at 300,000
+// columns the pairwise versions would need 4.5e10 comparisons (minutes, past ctest's timeout).
+#include <phm/io.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+namespace io = phm::io;
+
+namespace {
+
+// A (0, cols) float64 array in NumPy's format, header padded to a multiple of 64 bytes.
+std::string empty_npy(std::size_t cols) {
+  std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (0, " + std::to_string(cols) + "), }";
+  const std::size_t total = (10 + dict.size() + 1 + 63) / 64 * 64;
+  dict.append(total - 10 - dict.size() - 1, ' ').push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out.push_back(static_cast<char>(dict.size() & 0xff));
+  out.push_back(static_cast<char>(dict.size() >> 8));
+  return out + dict;
+}
+
+}  // namespace
+
+TEST_CASE("a (0, N) .npy with 300,000 columns becomes a table, named and indexed", "[io][npy][wide]") {
+  const io::NpyArray a = io::parse_npy(empty_npy(300000), "wide.npy");
+  const io::Table t = io::table_from_npy(a, "x", "wide.npy");
+  REQUIRE(t.cols() == 300000);
+  CHECK(t.rows() == 0);
+  CHECK(t.index("x:1") == 0);
+  CHECK(t.index("x:300000") == 299999);
+  CHECK(t.has("x:150000"));
+  CHECK_FALSE(t.has("x:300001"));
+}
+
+TEST_CASE("a (0, N) .npy declaring more columns than memory holds is refused before any is made", "[io][npy][wide]") {
+  const io::NpyArray a = io::parse_npy(empty_npy(1'000'000'000'000ULL), "huge.npy");
+  REQUIRE_THROWS_WITH(io::table_from_npy(a, "x", "huge.npy"),
+                      Catch::Contains("huge.npy: a table of 1000000000000 columns would need") &&
+                          Catch::Contains("read fewer columns"));
+}
+
+TEST_CASE("a CSV header of 300,000 names is checked for duplicates in one pass", "[io][csv][wide]") {
+  std::string text, row;
+  for (int j = 1; j <= 300000; ++j) {
+    text += (j > 1 ? "," : "") + ("c" + std::to_string(j));
+    row += j > 1 ? ",0" : "0";
+  }
+  const std::string csv = text + "\n" + row + "\n";
+  const io::Table t = io::parse_csv(csv, "wide.csv");
+  CHECK(t.cols() == 300000);
+  CHECK(t.index("c300000") == 299999);
+  // the last name repeated: the message names it, as before
+  const std::string dup = text + ",c7\n" + row + ",0\n";
+  REQUIRE_THROWS_WITH(io::parse_csv(dup, "dup.csv"), Catch::Contains("dup.csv: duplicate column name 'c7'"));
+}
