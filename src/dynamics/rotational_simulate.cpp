@@ -653,6 +653,13 @@ bool Run::advance() {
     result_.status = Status::step_failure;
     return false;
   }
+  // An input that overflows makes the error estimate NaN, which odeint's step control accepts:
+  // stop at the last finite state rather than sample NaN (docs/dynamics.md §9).
+  const State& reached = stepper_.current_state();
+  if (!std::all_of(reached.begin(), reached.end(), [](double v) { return std::isfinite(v); })) {
+    result_.status = Status::step_failure;
+    return false;
+  }
   if (++result_.steps > o_.max_steps) {
     result_.status = Status::step_limit;
     return false;
