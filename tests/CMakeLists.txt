@@ -117,6 +117,10 @@ if(PHM_BUILD_TOOLS)
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_gnuplot_work
       -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/pipeline/small.json -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_gnuplot.cmake")
   set_tests_properties("cli: report figures of 50 segments: literal text, thinned tics and legends" PROPERTIES LABELS cli)
+  add_test(NAME "cli: Ctrl-C while gnuplot renders a figure: exit 130, nothing left"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/interrupt_gnuplot_work
+      -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/data/pipeline/small.json -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_gnuplot.cmake")
+  set_tests_properties("cli: Ctrl-C while gnuplot renders a figure: exit 130, nothing left" PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
 # Outputs of the tool that library tests reload (gmm --standardize, lstm --standardize), byte for byte.

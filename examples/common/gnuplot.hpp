@@ -226,6 +226,11 @@ inline bool render_png(const std::vector<Panel>& panels, const std::filesystem::
     std::filesystem::remove(script.string() + ".log", ignored);
     return fail(failure + (last_line.empty() ? std::string() : ": " + last_line));
   }
+  if (!std::filesystem::exists(tmp_png, ignored)) {  // exit 0 without a figure: a failure, not a crash
+    std::filesystem::remove(script, ignored);
+    std::filesystem::remove(script.string() + ".log", ignored);
+    return fail("gnuplot exited without writing the figure");
+  }
   std::filesystem::rename(tmp_png, path);
   std::filesystem::remove(script, ignored);
   std::filesystem::remove(script.string() + ".log", ignored);
