@@ -46,8 +46,13 @@ TEST_CASE("a (0, N) .npy declaring more columns than memory holds is refused bef
 TEST_CASE("a CSV header of 300,000 names is checked for duplicates in one pass", "[io][csv][wide]") {
   std::string text, row;
   for (int j = 1; j <= 300000; ++j) {
-    text += (j > 1 ? "," : "") + ("c" + std::to_string(j));
-    row += j > 1 ? ",0" : "0";
+    if (j > 1) {
+      text.push_back(',');
+      row.push_back(',');
+    }
+    text.push_back('c');
+    text.append(std::to_string(j));
+    row.push_back('0');
   }
   const std::string csv = text + "\n" + row + "\n";
   const io::Table t = io::parse_csv(csv, "wide.csv");
