@@ -31,6 +31,18 @@ if(PkgConfig_FOUND)
   endforeach()
 endif()
 
+# zlib (zlib1g-dev, which libzip and libmatio need anyway): with libmatio, phm inflates the header
+# of each compressed .mat variable itself and refuses sizes libmatio would allocate unchecked
+# (docs/error_handling.md, "Limits"). Only src/io/formats.cpp uses it.
+if(phm_MATIO_FOUND)
+  pkg_check_modules(phm_ZLIB QUIET IMPORTED_TARGET GLOBAL zlib)
+  if(phm_ZLIB_FOUND)
+    list(APPEND phm_optional_io_libs PkgConfig::phm_ZLIB)
+    list(APPEND phm_optional_io_modules "ZLIB:zlib")
+    set_source_files_properties("${PROJECT_SOURCE_DIR}/src/io/formats.cpp" PROPERTIES COMPILE_DEFINITIONS PHM_HAVE_ZLIB)
+  endif()
+endif()
+
 # ---- Optional MPI for `phm sweep` across ranks (docs/sweep.md) ---------------------------
 # Found (Debian: libopenmpi-dev) -> the phm_mpi library and the MPI executor of the tool;
 # not found (or -DPHM_WITH_MPI=OFF) -> sweeps run on threads only, as `phm --version` says.

@@ -22,6 +22,9 @@
 #ifdef PHM_HAVE_MATIO
 #include <matio.h>
 #endif
+#ifdef PHM_HAVE_ZLIB
+#include <zlib.h>
+#endif
 #ifdef PHM_HAVE_HDF5
 #include <hdf5.h>
 #endif
@@ -186,13 +189,76 @@ std::uint32_t mat_u32(std::string_view bytes, std::size_t at, bool swap) {
   return swap ? __builtin_bswap32(v) : v;
 }
 
+// The number of fields of a struct whose name tag is at `at`: the field name length (an int32
+// element) and the names that follow (mat5.c ReadNextStructField: names bytes / name length).
+double mat5_struct_fields(std::string_view bytes, std::size_t at, std::size_t end, bool swap) {
+  const auto element = [&](std::size_t& p, std::uint32_t& type, std::uint32_t& count, std::size_t& data) {
+    if (p + 8 > end) return false;
+    type = mat_u32(bytes, p, swap);
+    const bool small = (type >> 16) != 0;
+    count = small ? type >> 16 : mat_u32(bytes, p + 4, swap);
+    data = small ? p + 4 : p + 8;
+    p = small ? p + 8 : p + 8 + (static_cast<std::size_t>(count) + 7) / 8 * 8;
+    type &= 0xffff;
+    return true;
+  };
+  std::uint32_t type = 0, count = 0;
+  std::size_t data = 0, p = at;
+  if (!element(p, type, count, data)) return 0;  // the struct's own name
+  if (!element(p, type, count, data) || type != 5 || data + 4 > end) return 0;
+  const std::uint32_t name_length = mat_u32(bytes, data, swap);
+  if (name_length == 0 || !element(p, type, count, data) || type != 1) return 0;
+  return static_cast<double>(count / name_length);
+}
+
+// What libmatio reads of an array's header is fixed, not walked by the tags (mat5.c,
+// Mat_VarReadNextInfo5 and ReadNextCell of 1.5.23): the array flags tag and 8 bytes whatever the tag
+// declares, the dimensions tag, the dimensions only if that tag says miINT32 (rank = bytes / 4, padded
+// to 8), then the name tag. A dimensions tag of any other type leaves the dimensions unread and their
+// bytes are taken for the name's tag (fuzz_mat: a 4.3 GB name from the dimensions 1 x 4278190086).
+// So the header must be laid out the way libmatio reads it. The element counts libmatio allocates
+// pointers for while listing (cells, struct fields, function handles: 8 bytes each, mat5.c
+// ReadNextCell/ReadNextStructField) must fit in the array, since each is at least an 8-byte tag.
+// `begin`/`end` bound the array body; `body` is the size it declares (larger than end - begin when
+// only a prefix of an inflated element is at hand).
+void check_mat5_header(std::string_view bytes, std::size_t begin, std::size_t end, std::size_t body, bool swap,
+                       const std::string& where) {
+  const auto refuse = [&](std::size_t at, const auto&... what) {
+    detail::raise<invalid_argument>(where, ": corrupt .mat file: the array at byte ", at, " ", what...);
+  };
+  if (end - begin < 32) refuse(begin, "has ", end - begin, " bytes, less than its flags, dimensions and name tags");
+  const std::uint32_t flags_type = mat_u32(bytes, begin, swap), flags_count = mat_u32(bytes, begin + 4, swap);
+  if ((flags_type >> 16) != 0 || flags_count != 8)
+    refuse(begin, "has array flags of ", (flags_type >> 16) != 0 ? flags_type >> 16 : flags_count, " bytes (8)");
+  const std::uint32_t cls = mat_u32(bytes, begin + 8, swap) & 0xff;
+  const std::uint32_t dims_type = mat_u32(bytes, begin + 16, swap), dims_count = mat_u32(bytes, begin + 20, swap);
+  double elements = 1;
+  std::size_t name_at = begin + 24;  // a small dimensions element: no dimensions read, the name follows
+  if ((dims_type >> 16) == 0) {
+    if (dims_type != 5 || dims_count % 4 != 0)
+      refuse(begin, "has dimensions of type ", dims_type, " and ", dims_count,
+             " bytes (libmatio reads miINT32 dimensions, 4 bytes each)");
+    if (dims_count > end - begin - 24) refuse(begin, "declares ", dims_count, " bytes of dimensions, it has ", end - begin - 24);
+    for (std::size_t k = 0; k < dims_count / 4; ++k) elements *= mat_u32(bytes, begin + 24 + 4 * k, swap);
+    name_at += (static_cast<std::size_t>(dims_count) + 7) / 8 * 8;
+  }
+  if (cls != 1 && cls != 2 && cls != 16) return;  // only cells, structs and function handles list elements
+  double listed = elements;
+  if (cls == 2 && name_at + 8 <= end) listed *= mat5_struct_fields(bytes, name_at, end, swap);
+  if (8.0 * listed > static_cast<double>(body))
+    refuse(begin, "declares ", listed < 1e18 ? std::to_string(static_cast<std::uint64_t>(listed)) : std::to_string(listed),
+           cls == 2 ? " struct fields" : " elements", " in ", body, " bytes");
+}
+
 // The subelements of an uncompressed miMATRIX element (array flags, dimensions, name, data, and
 // the nested miMATRIX of cells and struct fields) must fit in their parent: libmatio allocates a
 // name of the length its tag declares (fuzz_mat: 3.9 GB for a 463-byte file). A tag whose upper 16
-// bits are set is a small element holding at most 4 bytes in the tag itself.
+// bits are set is a small element holding at most 4 bytes in the tag itself. An empty nested array
+// (0 bytes: an empty cell) is skipped by libmatio.
 void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t end, bool swap, int depth,
                        const std::string& where) {
   if (depth > 64) detail::raise<invalid_argument>(where, ": corrupt .mat file: arrays nested more than 64 deep");
+  if (depth > 1 && begin == end) return;
   for (std::size_t at = begin; at + 8 <= end;) {
     const std::uint32_t type = mat_u32(bytes, at, swap);
     if ((type >> 16) != 0) {
@@ -210,11 +276,53 @@ void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t en
     if (type == 14) check_mat5_matrix(bytes, at + 8, at + 8 + count, swap, depth + 1, where);
     at += 8 + std::min<std::size_t>((static_cast<std::size_t>(count) + 7) / 8 * 8, left);
   }
+  check_mat5_header(bytes, begin, end, end - begin, swap, where);
 }
+
+#ifdef PHM_HAVE_ZLIB
+// libmatio inflates a compressed element (miCOMPRESSED, a zlib stream of one miMATRIX) and reads
+// its header as above, allocating the name length it declares. phm inflates only the first
+// 64 kB (zlib's own inflate, RFC 1950/1951) and checks that header: the inner array may declare
+// no more than deflate can expand the compressed bytes to (1032:1, RFC 1951: a 258-byte match per
+// 2 bits), and its name must lie in those 64 kB (MATLAB names have at most 63 characters).
+void check_mat5_compressed(std::string_view bytes, std::size_t begin, std::size_t count, bool swap,
+                           const std::string& where) {
+  std::string inner(std::min<std::size_t>(65536, 1032 * count + 1024), '\0');
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) detail::raise<runtime_error>(where, ": cannot initialise zlib");
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data() + begin));
+  z.avail_in = static_cast<uInt>(count);
+  z.next_out = reinterpret_cast<Bytef*>(inner.data());
+  z.avail_out = static_cast<uInt>(inner.size());
+  const int status = inflate(&z, Z_SYNC_FLUSH);
+  const std::string reason = z.msg != nullptr ? z.msg : "zlib error " + std::to_string(status);
+  inner.resize(inner.size() - z.avail_out);
+  inflateEnd(&z);
+  if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR)
+    detail::raise<invalid_argument>(where, ": corrupt .mat file: the compressed element at byte ", begin - 8,
+                                    " does not inflate (", reason, ")");
+  if (inner.size() < 8 || mat_u32(inner, 0, swap) != 14) return;  // libmatio skips what is not an array
+  const std::size_t declared = mat_u32(inner, 4, swap);
+  if (declared > 1032 * count + 1024)
+    detail::raise<invalid_argument>(where, ": corrupt .mat file: the compressed element at byte ", begin - 8,
+                                    " declares an array of ", declared, " bytes, its ", count,
+                                    " compressed bytes inflate to at most ", 1032 * count + 1024);
+  const std::size_t end = std::min(inner.size(), 8 + declared);
+  const std::string inner_where = where + " (inside the compressed element at byte " + std::to_string(begin - 8) + ")";
+  check_mat5_header(inner, 8, end, declared, swap, inner_where);
+  // The name: the third tag, after 16 bytes of flags and the dimensions.
+  std::size_t at = 8 + 24;
+  if ((mat_u32(inner, 8 + 16, swap) >> 16) == 0) at += (static_cast<std::size_t>(mat_u32(inner, 8 + 20, swap)) + 7) / 8 * 8;
+  if (at + 8 <= end && mat_u32(inner, at, swap) == 1 && mat_u32(inner, at + 4, swap) > end - at - 8)
+    detail::raise<invalid_argument>(inner_where, ": corrupt .mat file: the variable name at byte ", at, " declares ",
+                                    mat_u32(inner, at + 4, swap), " bytes (names of more than ", end - at - 8,
+                                    " bytes are refused)");
+}
+#endif
 
 MatLayout check_mat5_elements(std::string_view bytes, bool swap, const std::string& where) {
   MatLayout layout;
-  std::vector<std::pair<std::size_t, std::size_t>> matrices;  // uncompressed miMATRIX bodies
+  std::vector<std::pair<std::size_t, std::size_t>> matrices, compressed;  // element bodies
   std::size_t offset = 128;
   while (offset + 8 <= bytes.size()) {
     const std::uint32_t type = mat_u32(bytes, offset, swap), count = mat_u32(bytes, offset + 4, swap);
@@ -222,14 +330,18 @@ MatLayout check_mat5_elements(std::string_view bytes, bool swap, const std::stri
     if (count > left)
       detail::raise<invalid_argument>(where, ": corrupt .mat file: the element at byte ", offset, " declares ", count,
                                       " bytes, the file has ", left, " after it");
-    const bool compressed = type == 15;  // miCOMPRESSED, not padded
+    const bool is_compressed = type == 15;  // miCOMPRESSED, not padded
     if (type == 14) matrices.emplace_back(offset + 8, offset + 8 + count);
-    layout.largest = std::max(layout.largest, compressed ? 1032 * static_cast<std::size_t>(count) + 1024 : count);
-    const std::size_t padded = compressed ? count : (static_cast<std::size_t>(count) + 7) / 8 * 8;
+    if (is_compressed) compressed.emplace_back(offset + 8, count);
+    layout.largest = std::max(layout.largest, is_compressed ? 1032 * static_cast<std::size_t>(count) + 1024 : count);
+    const std::size_t padded = is_compressed ? count : (static_cast<std::size_t>(count) + 7) / 8 * 8;
     offset += 8 + std::min(padded, left);
   }
   // Inside the arrays only once every top-level element fits (that message names the element).
   for (const auto& [begin, end] : matrices) check_mat5_matrix(bytes, begin, end, swap, 1, where);
+#ifdef PHM_HAVE_ZLIB
+  for (const auto& [begin, count] : compressed) check_mat5_compressed(bytes, begin, count, swap, where);
+#endif
   return layout;
 }
 
