@@ -97,6 +97,8 @@ std::string variable_of(const std::string& selector) {
 // Variables chosen by the selectors (or, without selectors, those with the most rows).
 Table assemble(std::vector<Variable> vars, bool all, std::string_view where) {
   if (all) {
+    // An N x 0 variable holds no channel, whatever N it declares (fuzz_hdf5: 5.6e14 x 0).
+    std::erase_if(vars, [](const Variable& v) { return v.cols == 0; });
     std::size_t longest = 0;
     for (const auto& v : vars) longest = std::max(longest, v.rows);
     std::erase_if(vars, [&](const Variable& v) { return v.rows != longest || longest < 2; });
@@ -151,6 +153,8 @@ Variable mat_variable(mat_t* mat, const std::string& name, std::string_view wher
   if (item == 0 || (c != 0 && r > v->nbytes / c) || r * c > v->nbytes / item)
     detail::raise<invalid_argument>(where, ": variable '", name, "' is corrupt (", r, " x ", c, " items in ",
                                     v->nbytes, " bytes)");
+  check_memory(256.0 * static_cast<double>(r == 1 ? 1 : c), std::string(where) + ": variable '" + name + "'",
+               "read a smaller variable");  // its columns: a 0 x 4e9 variable stores nothing
   const std::size_t n = r * c;
   switch (v->data_type) {
     case MAT_T_DOUBLE: convert<double>(v->data, n, out.values); break;
@@ -559,8 +563,10 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   if (H5Sget_simple_extent_dims(space.id, dims, nullptr) < 0)
     detail::raise<invalid_argument>(where, ": cannot read the shape of dataset '", path, "'");
   // A dataspace may declare far more elements than the file stores (chunks never written read as
-  // the fill value): the size is checked before the allocation, as a table of doubles (two copies).
-  check_memory(16.0 * static_cast<double>(dims[0]) * static_cast<double>(dims[1]),
+  // the fill value): the size is checked before the allocation, as a table of doubles (two copies)
+  // and its columns (~256 bytes each, as for .npy: a 0 x 10^12 dataset stores nothing).
+  const double columns = rank == 2 ? static_cast<double>(dims[1]) : 1.0;
+  check_memory(16.0 * static_cast<double>(dims[0]) * static_cast<double>(dims[1]) + 256.0 * columns,
                std::string(where) + ": dataset '" + path + "'", "read a smaller dataset");
   check_stored_size(d.id, type.id, static_cast<double>(dims[0]) * static_cast<double>(dims[1]), path, where);
   std::vector<double> rowmajor(static_cast<std::size_t>(dims[0] * dims[1]));
@@ -571,9 +577,36 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   v.rows = static_cast<std::size_t>(dims[0]);
   v.cols = rank == 2 ? static_cast<std::size_t>(dims[1]) : 1;
   v.values.resize(rowmajor.size());
-  for (std::size_t i = 0; i < v.rows; ++i)
-    for (std::size_t j = 0; j < v.cols; ++j) v.values[j * v.rows + i] = rowmajor[i * v.cols + j];
+  // Not a loop over declared rows: an N x 0 dataset declares any N and holds nothing (fuzz_hdf5:
+  // 5.6e14 rows of nothing, 10^14 empty iterations).
+  if (!rowmajor.empty())
+    for (std::size_t i = 0; i < v.rows; ++i)
+      for (std::size_t j = 0; j < v.cols; ++j) v.values[j * v.rows + i] = rowmajor[i * v.cols + j];
   return v;
+}
+
+// libhdf5 1.10.8 allocates a group's local heap (the names of its links) at the size the heap's
+// header declares before reading it (H5Lvisit -> H5HL_protect; fuzz_hdf5: 9.5e17 bytes asked for by
+// a 4.7 kB file). So every local heap header in the file (HDF5 file format specification, III.D:
+// "HEAP", version 0, three reserved zero bytes, then the data segment size in the superblock's "size
+// of lengths") must declare a data segment that fits in the file. The superblock (at byte 0, 512,
+// 1024, ...) gives the size of lengths: byte 14 in versions 0 and 1, byte 10 in versions 2 and 3.
+void check_hdf5_local_heaps(std::string_view bytes, const std::string& where) {
+  std::size_t lengths = 0;
+  for (std::size_t at = 0; at + 16 <= bytes.size(); at = at == 0 ? 512 : 2 * at)
+    if (bytes.substr(at, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8)) {
+      lengths = static_cast<unsigned char>(bytes[at + (static_cast<unsigned char>(bytes[at + 8]) < 2 ? 14 : 10)]);
+      break;
+    }
+  if (lengths != 2 && lengths != 4 && lengths != 8) return;  // no superblock, or one libhdf5 refuses itself
+  for (auto at = bytes.find("HEAP"); at != std::string_view::npos; at = bytes.find("HEAP", at + 1)) {
+    if (at + 8 + lengths > bytes.size() || bytes.substr(at + 4, 4) != std::string_view("\0\0\0\0", 4)) continue;
+    std::uint64_t size = 0;
+    for (std::size_t k = lengths; k-- > 0;) size = size << 8 | static_cast<unsigned char>(bytes[at + 8 + k]);
+    if (size > bytes.size())
+      detail::raise<invalid_argument>(where, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
+                                      " bytes of link names, the file has ", bytes.size());
+  }
 }
 
 // The datasets of an open file, as read_recording() describes.
@@ -604,9 +637,9 @@ Recording read_hdf5_file(const H5Handle& file, const std::string& where, const R
 }
 
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
-  (void)read_file(path).size();
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
   const std::string where = path.string();
+  check_hdf5_local_heaps(read_file(path), where);  // read_file: the OS reason for a missing file or a folder
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
   if (H5Fis_hdf5(path.c_str()) <= 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
   const H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
@@ -630,6 +663,7 @@ Recording read_hdf5_image(std::span<const std::byte> bytes, const std::string& w
   for (std::size_t at = 0; at + 8 <= bytes.size() && !signature; at = at == 0 ? 512 : 2 * at)
     signature = std::memcmp(bytes.data() + at, "\x89HDF\r\n\x1a\n", 8) == 0;
   if (!signature) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
+  check_hdf5_local_heaps(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
   const H5Handle file{H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose};
   if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
   return read_hdf5_file(file, where, o);

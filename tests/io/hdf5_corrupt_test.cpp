@@ -7,7 +7,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstddef>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 namespace io = phm::io;
@@ -35,4 +41,41 @@ TEST_CASE("a dataset whose declared bytes the file does not store is refused", "
                       Catch::Contains("sparse_chunks.h5") &&
                           Catch::Contains("dataset '/x' declares 40.0 MB but the file stores 800 bytes") &&
                           Catch::Contains("chunks never written"));
+}
+
+// The fuzz_hdf5 timeout of fuzz/corpus/hdf5/timeout-95b88b10…: a dataset of 5.6e14 x 0 elements
+// (nothing stored, so no size check fires) whose declared rows phm's transpose looped over. An
+// N x 0 dataset holds no channel: it is passed over, not read as the longest variable
+// (make_empty_extents.py).
+TEST_CASE("an N x 0 dataset holds no channel and costs nothing, whatever N it declares", "[io][hdf5]") {
+  const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "empty_rows.h5";
+  const io::Table t = io::read_table(file, io::ReadOptions{});
+  REQUIRE(t.names() == std::vector<std::string>{"x"});
+  REQUIRE(t.rows() == 64);
+  CHECK(t.column("x")(63) == 63.0);
+}
+
+TEST_CASE("a 0 x N dataset declaring 10^12 empty columns is refused before any column is made", "[io][hdf5]") {
+  const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "empty_columns.h5";
+  REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
+  REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
+                      Catch::Contains("empty_columns.h5: dataset '/wide'") && Catch::Contains("would need"));
+}
+
+// A fuzz_hdf5 finding: libhdf5 allocates a group's local heap at the size its header declares
+// (malloc of 9.5e17 bytes in H5HL_protect while phm listed the links; make_corrupt_heap.py sets 2^60).
+// Refused before libhdf5 opens the file, from a file and from memory, naming the heap and the sizes.
+TEST_CASE("a local heap declaring more bytes than the file is refused before libhdf5 allocates it", "[io][hdf5]") {
+  const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "corrupt_heap.h5";
+  const std::string message = "corrupt HDF5 file: the local heap at byte 680 declares 1152921504606846976 bytes of "
+                              "link names, the file has 4752";
+  REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
+  REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}), Catch::Contains("corrupt_heap.h5: " + message));
+  std::ifstream in(file, std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::byte> bytes(raw.size());
+  std::memcpy(bytes.data(), raw.data(), raw.size());
+  io::ReadOptions o;
+  o.format = io::Format::hdf5;
+  REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
 }
