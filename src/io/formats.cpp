@@ -541,7 +541,10 @@ void check_stored_size(hid_t dataset, hid_t type, double elements, const std::st
   const double declared = elements * static_cast<double>(H5Tget_size(type));
   const double stored = static_cast<double>(H5Dget_storage_size(dataset));
   const H5Handle plist{H5Dget_create_plist(dataset), H5Pclose};
-  const bool filtered = plist.id >= 0 && H5Pget_nfilters(plist.id) > 0;
+  // Filters apply to chunked storage only: a compact dataset claiming a filter (fuzz_hdf5: 0 bytes
+  // stored, 32 doubles declared) made libhdf5 copy from a null buffer.
+  const bool filtered =
+      plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED && H5Pget_nfilters(plist.id) > 0;
   const double reach = filtered ? 1032.0 * stored + 1024.0 : stored;
   if (declared > reach)
     detail::raise<invalid_argument>(where, ": dataset '", path, "' declares ", format_bytes(declared), " but the file stores ",
@@ -583,6 +586,16 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
     for (std::size_t i = 0; i < v.rows; ++i)
       for (std::size_t j = 0; j < v.cols; ++j) v.values[j * v.rows + i] = rowmajor[i * v.cols + j];
   return v;
+}
+
+// Every open creates libhdf5's metadata cache, a ~1 MB structure (H5C_create) taken from its
+// "regular" free list, whose default limit (64 kB per list, 1 MB in all) is below that size: so each
+// open freed it back to malloc and the next allocated it afresh, fresh pages each time (56 % of
+// fuzz_hdf5's time in page faults and zeroing, docs/fuzzing.md). Raised once so the structure is
+// kept for the next open; the array and block lists keep libhdf5's defaults.
+void keep_hdf5_cache_structure() {
+  static const bool done = H5set_free_list_limits(4 << 20, 2 << 20, 4 << 20, 256 << 10, 16 << 20, 1 << 20) >= 0;
+  (void)done;
 }
 
 // libhdf5 1.10.8 allocates a group's local heap (the names of its links) at the size the heap's
@@ -640,6 +653,7 @@ Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   const std::string where = path.string();
   check_hdf5_local_heaps(read_file(path), where);  // read_file: the OS reason for a missing file or a folder
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
+  keep_hdf5_cache_structure();
   if (H5Fis_hdf5(path.c_str()) <= 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
   const H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
@@ -652,6 +666,7 @@ Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
 // that cannot exist (nothing can be created under /proc/self).
 Recording read_hdf5_image(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  keep_hdf5_cache_structure();
   static std::atomic<unsigned long> opened{0};
   const std::string name = "/proc/self/phm-hdf5-image-" + std::to_string(++opened);
   const H5Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};

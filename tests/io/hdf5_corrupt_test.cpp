@@ -79,3 +79,15 @@ TEST_CASE("a local heap declaring more bytes than the file is refused before lib
   o.format = io::Format::hdf5;
   REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
 }
+
+// A fuzz_hdf5 finding (the reproducer, byte for byte; a mutation of the chunked + gzip seed): a
+// compact dataset of 32 doubles storing 0 bytes and still listing the seed's filter. The filter's
+// allowance (1032 x stored + 1 kB) let it pass, and libhdf5 copied from a null buffer (SIGSEGV).
+// Filters apply to chunked storage only, so a compact dataset must store what it declares.
+TEST_CASE("a compact dataset storing fewer bytes than it declares is refused, whatever filters it lists",
+          "[io][hdf5]") {
+  const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "compact_filtered.h5";
+  REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
+  REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
+                      Catch::Contains("compact_filtered.h5: dataset '/x' declares 256 bytes but the file stores 0.00 bytes"));
+}
