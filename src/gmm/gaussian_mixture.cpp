@@ -210,7 +210,8 @@ void check_input(const GaussianMixture& m, const Eigen::Ref<const Matrix>& X, co
   PHM_CHECK(X.rows() > 0, where, "X must have at least one row");
   PHM_CHECK(X.cols() == m.n_features(), where, "X has ", X.cols(), " columns but the mixture has ", m.n_features(),
             " features");
-  check_all_finite(X.reshaped(), where, "X");
+  // The vectorised test first; the element-wise one only to name the first offending entry.
+  if (!detail::all_finite(X)) check_all_finite(X.reshaped(), where, "X");
 }
 
 }  // namespace

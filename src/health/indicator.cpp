@@ -26,10 +26,14 @@ std::optional<features::Standardizer> scaler_from(const nlohmann::json& doc) {
 
 }  // namespace
 
-Matrix HealthIndicator::prepare(const Eigen::Ref<const Matrix>& X, const char* where) const {
+void HealthIndicator::check_shape(const Eigen::Ref<const Matrix>& X, const char* where) const {
   PHM_CHECK(X.rows() > 0, where, "X must have at least one row");
   PHM_CHECK(X.cols() == n_features(), where, "X has ", X.cols(), " columns but the indicator was fitted on ",
             n_features(), " features");
+}
+
+Matrix HealthIndicator::prepare(const Eigen::Ref<const Matrix>& X, const char* where) const {
+  check_shape(X, where);
   check_all_finite(X.reshaped(), where, "X");
   return scaler_ ? scaler_->transform(X) : Matrix(X);
 }
@@ -72,7 +76,18 @@ GmmNllIndicator GmmNllIndicator::fit(const Eigen::Ref<const Matrix>& X_healthy, 
 }
 
 Vector GmmNllIndicator::evaluate(const Eigen::Ref<const Matrix>& X, unsigned threads) const {
-  return -model_.score_samples(prepare(X, "phm::health::GmmNllIndicator::evaluate"), threads);
+  constexpr const char* where = "phm::health::GmmNllIndicator::evaluate";
+  // Raw features are scored where they lie: score_samples() checks them (finite) once, and
+  // prepare()'s copy would be the only thing it adds.
+  Vector nll;
+  if (scaler_) {
+    nll = model_.score_samples(prepare(X, where), threads);
+  } else {
+    check_shape(X, where);
+    nll = model_.score_samples(X, threads);
+  }
+  nll = -nll;  // Eq. (3): HI = −log p(x), negated in place
+  return nll;
 }
 
 nlohmann::json GmmNllIndicator::to_json() const {

@@ -305,7 +305,8 @@ std::vector<std::string> read_header(std::string_view text, std::size_t& pos, st
 
 }  // namespace
 
-Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view source, std::size_t first_line) {
+Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view source, std::size_t first_line,
+                      std::size_t rows_hint) {
   PHM_CHECK(owned != nullptr, "phm::io::parse_csv_owned", "text must not be null");
   const std::string_view all(*owned);
   const std::string_view text = detail::strip_bom(all);
@@ -318,7 +319,8 @@ Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view
   std::vector<Table::Column> columns(n_cols);
   std::vector<std::string> overflow(n_cols);  // first out-of-range number per column
   // A guess of the row count from the size of the first record keeps reallocations rare.
-  const std::size_t guess = std::min<std::size_t>(text.size() / (2 * n_cols + 1) + 1, std::size_t{1} << 24);
+  const std::size_t guess =
+      rows_hint != 0 ? rows_hint : std::min<std::size_t>(text.size() / (2 * n_cols + 1) + 1, std::size_t{1} << 24);
   for (auto& c : columns) c.values.reserve(guess);
   RecordReader reader(text, pos, line, source);
   std::vector<std::string_view> fields;

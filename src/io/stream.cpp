@@ -258,16 +258,21 @@ struct ChunkReader::Impl {
       if (slot == nullptr || slot.use_count() > 1) slot = std::make_shared<std::string>();
       std::shared_ptr<std::string> text = slot;
       text->clear();
-      text->reserve(header.size() + 1 + std::max(last_block, carry.size()) + read_block);
+      text->reserve(header.size() + 1 + std::max(last_block, carry.size()) + 2 * read_block);
       text->append(header).append("\n").append(carry);
+      const std::size_t carry_size = carry.size();
       carry.clear();
       const std::size_t base = header.size() + 1;
       std::size_t from = base, count = 0;
       bool quoted = false;
       std::size_t end = record_boundary(*text, from, count, quoted, chunk_rows, has_quotes);
+      // Read about the previous chunk's size (plus a margin), then in read_block steps: the bytes
+      // past the chunk's last record are copied on to the next text, so an over-read costs twice.
+      std::size_t want = last_block > carry_size ? last_block - carry_size + read_block / 16 : read_block;
       while (end == std::string::npos && !eof) {
         const std::size_t old = text->size();
-        eof = file->append(*text, std::max(read_block, old - base), source) == 0;
+        eof = file->append(*text, want, source) == 0;
+        want = last_block == 0 ? std::max(read_block, text->size() - base) : read_block;
         if (!has_quotes && std::memchr(text->data() + old, '"', text->size() - old) != nullptr) {
           has_quotes = true;  // rescan this chunk quote-aware
           from = base;
@@ -286,7 +291,7 @@ struct ChunkReader::Impl {
       next_line += has_quotes ? static_cast<std::size_t>(std::count(text->begin() + static_cast<std::ptrdiff_t>(base),
                                                                      text->end(), '\n'))
                               : count;
-      chunk = parse_csv_owned(std::move(text), source, first_line);
+      chunk = parse_csv_owned(std::move(text), source, first_line, has_quotes ? 0 : count + 1);
       if (chunk.rows() > 0) return true;  // else only blank lines: read on
     }
   }

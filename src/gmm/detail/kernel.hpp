@@ -7,12 +7,27 @@
 #include "mixture_access.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 #include <thread>
 #include <vector>
 
 namespace phm::gmm::detail {
+
+/// True when no entry of X is NaN or ±inf (IEEE 754 binary64: all exponent bits set). A bit test
+/// OR-ed over each column vectorises, where std::isfinite per element through an expression
+/// iterator does not; it reads X once at memory speed.
+[[nodiscard]] inline bool all_finite(const Eigen::Ref<const Matrix>& X) noexcept {
+  constexpr std::uint64_t exponent = 0x7FF0000000000000ULL;
+  std::uint64_t bad = 0;
+  for (Index j = 0; j < X.cols(); ++j) {
+    const double* p = X.col(j).data();
+    for (Index i = 0; i < X.rows(); ++i) bad |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(p[i]) & exponent) == exponent);
+  }
+  return bad == 0;
+}
 
 /// Rows per block: the block's centred data (B x d) stays in L1/L2 for d up to ~16.
 inline constexpr Index block_rows = 256;
