@@ -153,7 +153,12 @@ std::vector<std::string> Table::text(std::string_view name) const {
 
 Matrix Table::matrix(const std::vector<std::string>& names) const {
   Matrix m(static_cast<Index>(rows_), static_cast<Index>(names.size()));
-  for (std::size_t j = 0; j < names.size(); ++j) m.col(static_cast<Index>(j)) = column(names[j]);
+  for (std::size_t j = 0; j < names.size(); ++j) {  // straight from the column's storage: one copy
+    const std::size_t at = index(names[j]);
+    if (!columns_[at].numeric) (void)column(names[j]);  // throws, saying where the text begins
+    const std::vector<double>& v = columns_[at].values;
+    m.col(static_cast<Index>(j)) = Eigen::Map<const Vector>(v.data(), static_cast<Index>(v.size()));
+  }
   return m;
 }
 

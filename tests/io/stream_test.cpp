@@ -136,3 +136,25 @@ TEST_CASE("ChunkWriter: streamed .csv and .npy equal write_table of the whole", 
   fs::remove(csv);
   fs::remove(npy);
 }
+
+TEST_CASE("ChunkReader: CSV chunks whose byte size changes a lot from one chunk to the next", "[io][stream]") {
+  // Each chunk's read is sized from the previous chunk: here short rows, then rows 200 times
+  // longer (the estimate falls far short), then short again (it overshoots); every chunking must
+  // still give the whole-file table, and no chunk more rows than asked.
+  std::ostringstream os;
+  os << "label,x\n";
+  const std::string long_label(2000, 'w');
+  for (int i = 0; i < 3000; ++i) {
+    os << (i >= 1000 && i < 2000 ? long_label : std::string("s")) << i % 10 << "," << 0.25 * i << "\n";
+  }
+  const fs::path p = temp_file("varying.csv", os.str());
+  const auto whole = cells_whole(p);
+  REQUIRE(whole.size() == 2);
+  REQUIRE(whole[0].size() == 3000);
+  for (const std::size_t rows : {999u, 1000u, 1500u, 4000u}) {
+    bool streamed = false;
+    CHECK(cells_by_chunks(p, rows, streamed) == whole);
+    CHECK(streamed);
+  }
+  fs::remove(p);
+}
