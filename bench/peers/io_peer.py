@@ -6,7 +6,7 @@ usage: /usr/bin/python3 bench/peers/io_peer.py build/dev/bench/bench_io build/de
 1. Numeric CSV parse: 400,000 rows x 8 columns of doubles (shortest round-trip text, as phm
    and numpy.savetxt('%r') write them), ~60 MB: numpy.loadtxt vs io::parse_csv (Table, keeps
    text columns) and io::parse_delimited (numbers only); reported in MB/s.
-2. `phm gmm score` end to end, 1,000,000 rows x 4 features, a K = 3 diagonal model:
+2. `phm gmm score` end to end, 1,000,000 rows x 4 features (PHM_IO_PEER_SCORE_ROWS), a K = 3 diagonal model:
    CSV in -> CSV out and .npy in -> .npy out (the CLI child's CPU time), rows/s.
 3. FEMTO snapshot folder (acc_*.csv, 2,560 rows x 6 columns each): numpy.loadtxt per file vs
    io::read_delimited per file.
@@ -130,8 +130,8 @@ def main():
     rows.append(("read .npy 400k x 8 (structured): numpy.load vs read_table", f"{t_npy*1e3:.1f} ms",
                  f"{ours['BM_read_npy']*1e3:.1f} ms", t_npy / ours["BM_read_npy"]))
 
-    # gmm score end to end.
-    n = 1_000_000
+    # gmm score end to end (PHM_IO_PEER_SCORE_ROWS=10000000 for the steady rate past the fixed costs).
+    n = int(os.environ.get("PHM_IO_PEER_SCORE_ROWS", "1000000"))
     x = rng.standard_normal((n, 4))
     score_csv = os.path.join(tmp, "score.csv")
     np.savetxt(score_csv, x, delimiter=",", header="a,b,c,d", comments="", fmt="%r")
@@ -149,7 +149,7 @@ def main():
         dst = os.path.join(tmp, "nll" + os.path.splitext(src)[1])
         t = child_cpu([phm, "gmm", "score", "--model", model, "--in", src, "--threads", "1", "--quiet",
                        "--out", dst], 3)
-        rows.append((f"phm gmm score end to end, 1e6 x 4, {kind}", "-", f"{n / t:.3g} rows/s", float("nan")))
+        rows.append((f"phm gmm score end to end, {n:.0e} x 4, {kind}", "-", f"{n / t:.3g} rows/s", float("nan")))
 
     if femto and "BM_read_femto_folder" in ours:
         files = sorted(f for f in os.listdir(femto) if f.startswith("acc_"))
