@@ -73,7 +73,7 @@ class Table {
   };
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
   friend Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source,
-                               std::size_t first_line, std::size_t rows_hint);
+                               std::size_t first_line);
   void check_new_column(const std::string& name, std::size_t length) const;
   const Column& get(std::string_view name) const;
 
@@ -93,11 +93,9 @@ class Table {
 
 /// parse_csv on text the table may keep (no copy).
 /// `first_line` is the line number of the header (> 1 when `text` is a header followed by a block
-/// of a larger file, so that messages give the file's own line numbers). `rows_hint`, when not 0,
-/// is the expected row count (a chunk reader knows it): the columns reserve that much, not the
-/// upper bound of the text's size, which would spread a chunk's columns over untouched pages.
+/// of a larger file, so that messages give the file's own line numbers).
 [[nodiscard]] Table parse_csv_owned(std::shared_ptr<const std::string> text, std::string_view source,
-                                    std::size_t first_line = 1, std::size_t rows_hint = 0);
+                                    std::size_t first_line = 1);
 
 /// Parse CSV text. `source` names the input in error messages (a path or "<stdin>").
 /// Numbers follow the grammar of docs/file_formats.md (parse_number); a column is numeric

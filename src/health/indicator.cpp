@@ -26,14 +26,19 @@ std::optional<features::Standardizer> scaler_from(const nlohmann::json& doc) {
 
 }  // namespace
 
-void HealthIndicator::check_shape(const Eigen::Ref<const Matrix>& X, const char* where) const {
+namespace {
+
+/// @throws phm::invalid_argument unless X has rows and `n_features` columns (values unchecked).
+void check_shape(const Eigen::Ref<const Matrix>& X, Index n_features, const char* where) {
   PHM_CHECK(X.rows() > 0, where, "X must have at least one row");
-  PHM_CHECK(X.cols() == n_features(), where, "X has ", X.cols(), " columns but the indicator was fitted on ",
-            n_features(), " features");
+  PHM_CHECK(X.cols() == n_features, where, "X has ", X.cols(), " columns but the indicator was fitted on ",
+            n_features, " features");
 }
 
+}  // namespace
+
 Matrix HealthIndicator::prepare(const Eigen::Ref<const Matrix>& X, const char* where) const {
-  check_shape(X, where);
+  check_shape(X, n_features(), where);
   check_all_finite(X.reshaped(), where, "X");
   return scaler_ ? scaler_->transform(X) : Matrix(X);
 }
@@ -83,7 +88,7 @@ Vector GmmNllIndicator::evaluate(const Eigen::Ref<const Matrix>& X, unsigned thr
   if (scaler_) {
     nll = model_.score_samples(prepare(X, where), threads);
   } else {
-    check_shape(X, where);
+    check_shape(X, n_features(), where);
     nll = model_.score_samples(X, threads);
   }
   nll = -nll;  // Eq. (3): HI = −log p(x), negated in place

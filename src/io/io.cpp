@@ -310,8 +310,7 @@ std::vector<std::string> read_header(std::string_view text, std::size_t& pos, st
 
 }  // namespace
 
-Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view source, std::size_t first_line,
-                      std::size_t rows_hint) {
+Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view source, std::size_t first_line) {
   PHM_CHECK(owned != nullptr, "phm::io::parse_csv_owned", "text must not be null");
   const std::string_view all(*owned);
   const std::string_view text = detail::strip_bom(all);
@@ -323,9 +322,14 @@ Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view
 
   std::vector<Table::Column> columns(n_cols);
   std::vector<std::string> overflow(n_cols);  // first out-of-range number per column
-  // A guess of the row count from the size of the first record keeps reallocations rare.
-  const std::size_t guess =
-      rows_hint != 0 ? rows_hint : std::min<std::size_t>(text.size() / (2 * n_cols + 1) + 1, std::size_t{1} << 24);
+  // The columns reserve the line count (a bound on the rows: one memchr pass, at memory speed),
+  // not the text's size over 2 fields' bytes, which for 4 columns reserved 9x the rows and spread a
+  // streamed chunk's columns over heap pages never touched before.
+  std::size_t lines = 1;
+  for (const char *p = text.data() + pos, *end = text.data() + text.size();
+       (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)))) != nullptr; ++p)
+    ++lines;
+  const std::size_t guess = std::min<std::size_t>(lines, std::size_t{1} << 24);
   for (auto& c : columns) c.values.reserve(guess);
   RecordReader reader(text, pos, line, source);
   std::vector<std::string_view> fields;

@@ -291,7 +291,7 @@ struct ChunkReader::Impl {
       next_line += has_quotes ? static_cast<std::size_t>(std::count(text->begin() + static_cast<std::ptrdiff_t>(base),
                                                                      text->end(), '\n'))
                               : count;
-      chunk = parse_csv_owned(std::move(text), source, first_line, has_quotes ? 0 : count + 1);
+      chunk = parse_csv_owned(std::move(text), source, first_line);
       if (chunk.rows() > 0) return true;  // else only blank lines: read on
     }
   }

@@ -44,8 +44,6 @@ class HealthIndicator {
   explicit HealthIndicator(std::optional<features::Standardizer> scaler) : scaler_(std::move(scaler)) {}
   /// Validated, standardised copy of X.
   [[nodiscard]] Matrix prepare(const Eigen::Ref<const Matrix>& X, const char* where) const;
-  /// @throws phm::invalid_argument unless X has rows and n_features() columns (values unchecked).
-  void check_shape(const Eigen::Ref<const Matrix>& X, const char* where) const;
 
   std::optional<features::Standardizer> scaler_;
 };
