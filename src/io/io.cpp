@@ -153,7 +153,12 @@ std::vector<std::string> Table::text(std::string_view name) const {
 
 Matrix Table::matrix(const std::vector<std::string>& names) const {
   Matrix m(static_cast<Index>(rows_), static_cast<Index>(names.size()));
-  for (std::size_t j = 0; j < names.size(); ++j) m.col(static_cast<Index>(j)) = column(names[j]);
+  for (std::size_t j = 0; j < names.size(); ++j) {  // straight from the column's storage: one copy
+    const std::size_t at = index(names[j]);
+    if (!columns_[at].numeric) (void)column(names[j]);  // throws, saying where the text begins
+    const std::vector<double>& v = columns_[at].values;
+    m.col(static_cast<Index>(j)) = Eigen::Map<const Vector>(v.data(), static_cast<Index>(v.size()));
+  }
   return m;
 }
 
@@ -317,8 +322,14 @@ Table parse_csv_owned(std::shared_ptr<const std::string> owned, std::string_view
 
   std::vector<Table::Column> columns(n_cols);
   std::vector<std::string> overflow(n_cols);  // first out-of-range number per column
-  // A guess of the row count from the size of the first record keeps reallocations rare.
-  const std::size_t guess = std::min<std::size_t>(text.size() / (2 * n_cols + 1) + 1, std::size_t{1} << 24);
+  // The columns reserve the line count (a bound on the rows: one memchr pass, at memory speed),
+  // not the text's size over 2 fields' bytes, which for 4 columns reserved 9x the rows and spread a
+  // streamed chunk's columns over heap pages never touched before.
+  std::size_t lines = 1;
+  for (const char *p = text.data() + pos, *end = text.data() + text.size();
+       (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)))) != nullptr; ++p)
+    ++lines;
+  const std::size_t guess = std::min<std::size_t>(lines, std::size_t{1} << 24);
   for (auto& c : columns) c.values.reserve(guess);
   RecordReader reader(text, pos, line, source);
   std::vector<std::string_view> fields;
