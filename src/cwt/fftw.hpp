@@ -6,10 +6,18 @@
 
 #include <fftw3.h>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include <complex>
 #include <cstddef>
+#include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <new>
+#include <utility>
+#include <vector>
 
 namespace phm::cwt::detail {
 
@@ -52,15 +60,37 @@ struct Fftw<float> {
   static void destroy(Plan p) { fftwf_destroy_plan(p); }
 };
 
-/// SIMD-aligned array from fftw_malloc (all plan and execute arrays come from here, so the
-/// alignment requirement of the new-array execute functions always holds).
+/// Big arrays (the FFT work arrays and the filter bank of long blocks) are placed on
+/// transparent huge pages where the kernel offers them (Linux, THP "madvise" mode): their first
+/// touch then costs one fault per 2 MiB instead of one per 4 KiB page, which measured 3.5 ms instead
+/// of 140 ms for 32 MiB on the development machine (a virtual machine, where page faults are slow).
+/// It is a hint: without THP the memory is ordinary. From 256 KiB on (64 faults of 4 KiB cost
+/// more than zeroing one 2 MiB page) the array is rounded up to whole huge pages.
+inline constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
+inline constexpr std::size_t big_array_bytes = std::size_t{256} << 10;
+
+inline void* allocate_big(std::size_t bytes) {
+  const std::size_t rounded = (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+  void* p = std::aligned_alloc(huge_page_bytes, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (p != nullptr) ::madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+  return p;
+}
+
+/// SIMD-aligned array (fftw_malloc, or huge-page aligned when at least 256 KiB): all plan and execute
+/// arrays come from here, so the alignment requirement of the new-array execute functions holds.
 template <class T, class Scalar>
 class AlignedArray {
  public:
-  explicit AlignedArray(std::size_t n) : n_(n), data_(static_cast<T*>(Fftw<Scalar>::allocate(sizeof(T) * (n ? n : 1)))) {
+  explicit AlignedArray(std::size_t n) : n_(n), big_(sizeof(T) * n >= big_array_bytes) {
+    data_ = static_cast<T*>(big_ ? allocate_big(sizeof(T) * n) : Fftw<Scalar>::allocate(sizeof(T) * (n ? n : 1)));
     if (data_ == nullptr) throw std::bad_alloc();
   }
-  ~AlignedArray() { Fftw<Scalar>::release(data_); }
+  ~AlignedArray() {
+    if (big_) std::free(data_);
+    else Fftw<Scalar>::release(data_);
+  }
   AlignedArray(const AlignedArray&) = delete;
   AlignedArray& operator=(const AlignedArray&) = delete;
   [[nodiscard]] T* data() noexcept { return data_; }
@@ -71,7 +101,62 @@ class AlignedArray {
 
  private:
   std::size_t n_;
-  T* data_;
+  bool big_;
+  T* data_ = nullptr;
+};
+
+/// Work arrays of one length kept for reuse, so that repeated transforms (the blocks of a stream,
+/// the scales of one signal) neither allocate nor page-fault fresh memory. Thread-safe: every
+/// caller leases its own array (a const Cwt may run on many threads at once), so the pool holds
+/// at most as many arrays as there were concurrent users. Arrays come back in whatever state the
+/// lessee left them; one whose invariant it broke (the all-zero product array) is marked keep(false).
+template <class T, class Scalar>
+class ArrayPool {
+ public:
+  using Array = AlignedArray<T, Scalar>;
+
+  class Lease {
+   public:
+    Lease(ArrayPool& pool, std::unique_ptr<Array> array) : pool_(&pool), array_(std::move(array)) {}
+    ~Lease() {
+      if (array_ && keep_) pool_->give_back(std::move(array_));
+    }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    [[nodiscard]] T* data() noexcept { return array_->data(); }
+    T& operator[](std::size_t i) noexcept { return (*array_)[i]; }
+    /// An array whose invariant (e.g. all zero) does not hold any more is dropped, not returned.
+    void keep(bool k) noexcept { keep_ = k; }
+
+   private:
+    ArrayPool* pool_;
+    std::unique_ptr<Array> array_;
+    bool keep_ = true;
+  };
+
+  /// `fresh` prepares a newly allocated array (e.g. zero-fills it); reused arrays are as returned.
+  template <class Prepare>
+  Lease acquire(std::size_t n, Prepare&& fresh) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty() && free_.back()->size() == n) {
+        auto array = std::move(free_.back());
+        free_.pop_back();
+        return Lease(*this, std::move(array));
+      }
+    }
+    auto array = std::make_unique<Array>(n);
+    fresh(array->data(), n);
+    return Lease(*this, std::move(array));
+  }
+
+ private:
+  void give_back(std::unique_ptr<Array> array) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(array));
+  }
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Array>> free_;
 };
 
 /// std::complex<Scalar> is layout-compatible with fftw_complex (FFTW manual §4.1.1).

@@ -135,9 +135,49 @@ struct Cwt<Scalar>::Impl {
   struct Band {
     Index k_lo = 0;                // first stored bin
     Index k_hi = -1;               // last stored bin (k_hi < k_lo: empty)
-    std::vector<Scalar> filter;    // c(s)·|ψ̂(s ω_k)|/M for k in [k_lo, k_hi]
+    const Scalar* filter = nullptr;  // c(s)·|ψ̂(s ω_k)|/M for k in [k_lo, k_hi], in Bank::filters
     Index decimation = 1;          // multi-rate factor D (divides M)
     std::size_t plan_slot = 0;     // inverse plan of length M/D
+  };
+
+  /// What depends only on the FFT length M, the scales and the options, so that transforms of
+  /// different signal lengths with the same M share it (Cwt::for_length): the per-scale filters,
+  /// the FFTW plans, and the work arrays reused by every call (the padded signal, its spectrum and
+  /// per worker the product array of length M, kept all zero between uses).
+  struct Bank {
+    Index m = 0;
+    std::vector<Band> bands;
+    std::unique_ptr<AlignedArray<Scalar, Scalar>> filters;  // every band's filter, back to back
+    typename F::Plan forward = nullptr;
+    std::vector<std::pair<Index, typename F::Plan>> inverse;  // (length, plan); slot 0 = length M
+    mutable detail::ArrayPool<Scalar, Scalar> signal_pool;
+    mutable detail::ArrayPool<Complex, Scalar> spectrum_pool;
+    mutable detail::ArrayPool<Complex, Scalar> product_pool;
+    mutable detail::ArrayPool<Scalar, Scalar> scratch_pool;  // per worker, M + 8 values
+
+    explicit Bank(Index length) : m(length) {}
+    ~Bank() {
+      std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
+      if (forward) F::destroy(forward);
+      for (auto& [length, plan] : inverse) F::destroy(plan);
+    }
+    Bank(const Bank&) = delete;
+    Bank& operator=(const Bank&) = delete;
+
+    /// The inverse plan of `length` (made once; the caller holds the planner mutex).
+    std::size_t plan_for(Index length, unsigned flags) {
+      for (std::size_t i = 0; i < inverse.size(); ++i)
+        if (inverse[i].first == length) return i;
+      // In place: FFTW_ESTIMATE's in-place plans of the lengths used here run up to twice as fast
+      // as its out-of-place ones (bench/cwt.cpp, "inverse_fft").
+      AlignedArray<Complex, Scalar> in(static_cast<std::size_t>(length));
+      auto plan =
+          F::plan_backward(static_cast<int>(length), detail::as_fftw(in.data()), detail::as_fftw(in.data()), flags);
+      if (plan == nullptr)
+        phm::detail::raise<runtime_error>("phm::cwt::Cwt: FFTW could not plan an inverse FFT of length ", length);
+      inverse.emplace_back(length, plan);
+      return inverse.size() - 1;
+    }
   };
 
   Index n = 0;
@@ -149,36 +189,22 @@ struct Cwt<Scalar>::Impl {
   Vector coi;
   bool analytic = true;
   Complex phase{1, 0};  // constant phase of ψ̂* (DOG: conj(−i^m)); 1 for the analytic wavelets
-  std::vector<Band> bands;
-  typename F::Plan forward = nullptr;
-  std::vector<std::pair<Index, typename F::Plan>> inverse;  // (length, plan); slot 0 = length M
+  std::shared_ptr<Bank> bank;
 
-  Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts);
+  /// @param donor a bank to share when its FFT length is this transform's (else one is built)
+  Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts,
+       std::shared_ptr<Bank> donor = nullptr);
   /// Argument checks of the constructor (sizes, options, scales below the Nyquist frequency).
   void validate() const;
   /// Padding p, FFT length M and the cone of influence (TC98 §3g).
   void plan_padding();
-  /// Per scale: the stored filter band c(s)·|ψ̂(s ω_k)|/M, the multi-rate decimation and its plan.
-  void build_bands(unsigned flags, std::complex<double> ph);
-  ~Impl() {
-    std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-    if (forward) F::destroy(forward);
-    for (auto& [length, plan] : inverse) F::destroy(plan);
-  }
+  /// The plans, and per scale the stored filter band c(s)·|ψ̂(s ω_k)|/M, the multi-rate
+  /// decimation and its plan.
+  void build_bank(std::complex<double> ph);
+  /// One band's filter values c(s)·|ψ̂(s ω_k)|/M, k = k_lo … k_hi (per_unit: bins per unit of u).
+  void fill_filter(const Band& band, double per_unit, double s, std::complex<double> ph, Scalar* filter) const;
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
-
-  std::size_t plan_for(Index length, unsigned flags) {
-    for (std::size_t i = 0; i < inverse.size(); ++i)
-      if (inverse[i].first == length) return i;
-    AlignedArray<Complex, Scalar> in(static_cast<std::size_t>(length));
-    AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(length));
-    auto plan = F::plan_backward(static_cast<int>(length), detail::as_fftw(in.data()), detail::as_fftw(out.data()), flags);
-    if (plan == nullptr)
-      phm::detail::raise<runtime_error>("phm::cwt::Cwt: FFTW could not plan an inverse FFT of length ", length);
-    inverse.emplace_back(length, plan);
-    return inverse.size() - 1;
-  }
 
   /// Pooling weights of the decimated samples of every window, per decimation D. Sample n
   /// sits at padded position q = n + pad, between decimated points i = ⌊q/D⌋ and i + 1, and is
@@ -189,7 +215,8 @@ struct Cwt<Scalar>::Impl {
     std::vector<Index> first;   // per window: first decimated index
     std::vector<Index> offset;  // per window: start in `w`
     std::vector<Index> count;
-    std::vector<double> w;
+    std::vector<double> w;      // empty for D = 1: every weight is `uniform`
+    double uniform = 0.0;       // D = 1: 1/L, the plain mean
   };
   using WeightSet = std::map<Index, Weights>;
 
@@ -205,7 +232,7 @@ struct Cwt<Scalar>::Impl {
     }
     auto set = std::make_shared<WeightSet>();
     const double inv = 1.0 / static_cast<double>(wl);
-    for (const auto& band : bands) {
+    for (const auto& band : bank->bands) {
       const Index d = multirate ? band.decimation : 1;
       if (set->count(d)) continue;
       Weights& wt = (*set)[d];
@@ -218,16 +245,24 @@ struct Cwt<Scalar>::Impl {
                                               inv * (-(f + 1.0) * f * (f - 2.0) / 2.0),
                                               inv * ((f + 1.0) * f * (f - 1.0) / 6.0)};
       }
+      const auto span_of = [&](Index w) {  // decimated indices [j0, j1] that window w reads
+        const Index a = w * hop + pad;
+        return d == 1 ? std::pair{a, a + wl - 1} : std::pair{a / d - 1, (a + wl - 1) / d + 2};
+      };
+      std::size_t total = 0;
+      for (Index w = 0; w < windows; ++w) total += static_cast<std::size_t>(span_of(w).second - span_of(w).first + 1);
+      if (d == 1) wt.uniform = inv;  // not stored: they would be the largest part
+      else wt.w.reserve(total);      // one allocation: the weights of long blocks run to megabytes
+      wt.first.reserve(static_cast<std::size_t>(windows));
+      wt.offset.reserve(static_cast<std::size_t>(windows));
+      wt.count.reserve(static_cast<std::size_t>(windows));
       for (Index w = 0; w < windows; ++w) {
         const Index a = w * hop + pad;
-        const Index j0 = d == 1 ? a : a / d - 1;
-        const Index j1 = d == 1 ? a + wl - 1 : (a + wl - 1) / d + 2;
+        const auto [j0, j1] = span_of(w);
         const auto base = wt.w.size();
-        wt.w.resize(base + static_cast<std::size_t>(j1 - j0 + 1), 0.0);
-        double* local = wt.w.data() + base;
-        if (d == 1) {
-          std::fill(local, local + wl, inv);
-        } else {
+        if (d > 1) {
+          wt.w.resize(base + static_cast<std::size_t>(j1 - j0 + 1), 0.0);
+          double* local = wt.w.data() + base;
           Index i = a / d;
           Index r = a % d;
           for (Index q = a; q < a + wl; ++q) {
@@ -279,58 +314,59 @@ struct Cwt<Scalar>::Impl {
     }
   }
 
+  /// z[k mod L] += X_k·c(s)·ψ̂*(s ω_k) over the scale's stored band (and, for the real DOG, the
+  /// conjugate at the mirror bin M − k): folding the spectrum onto length L = M/D samples W at
+  /// every D-th padded position exactly. z must be all zero on entry.
+  void fill_product(const Band& band, const Complex* spectrum, Index length, Complex* z) const {
+    const Scalar* f = band.filter;
+    if (length == m && analytic) {
+      for (Index k = band.k_lo; k <= band.k_hi; ++k) z[k] = spectrum[k] * f[k - band.k_lo];
+      return;
+    }
+    // Indices advance incrementally (no integer division in the loop).
+    Index r = band.k_lo % length;
+    Index mirror = (m - band.k_lo) % length;
+    for (Index k = band.k_lo; k <= band.k_hi; ++k) {
+      Complex y = spectrum[k] * f[k - band.k_lo];
+      if (!analytic) {
+        y *= phase;
+        if (k != 0 && 2 * k != m) z[mirror] += std::conj(y);
+      }
+      z[r] += y;
+      if (++r == length) r = 0;
+      mirror = (mirror == 0 ? length : mirror) - 1;
+    }
+  }
+
   /// Runs the transform of `x`, calling consume(j, out, decimation, length, scratch) for every
-  /// scale j with out[i] = W at padded position i·decimation, i < length. Scales are shared
-  /// among the threads; consume must only write data belonging to scale j.
+  /// scale j with out[i] = W at padded position i·decimation, i < length, and scratch an array of
+  /// M + 8 values the call may use. Scales are shared among the threads; consume must only write
+  /// data belonging to scale j.
   template <class Consume>
   void execute(const Scalar* x, bool multirate, Consume&& consume) const {
-    AlignedArray<Scalar, Scalar> real(static_cast<std::size_t>(m));
-    AlignedArray<Complex, Scalar> spectrum(static_cast<std::size_t>(m / 2 + 1));
+    const auto untouched = [](auto*, std::size_t) {};
+    auto real = bank->signal_pool.acquire(static_cast<std::size_t>(m), untouched);
+    auto spectrum = bank->spectrum_pool.acquire(static_cast<std::size_t>(m / 2 + 1), untouched);
     fill_padded(x, real.data());
-    F::execute_r2c(forward, real.data(), detail::as_fftw(spectrum.data()));
+    F::execute_r2c(bank->forward, real.data(), detail::as_fftw(spectrum.data()));
 
-    const auto scale_count = static_cast<Index>(bands.size());
+    const auto scale_count = static_cast<Index>(bank->bands.size());
     const auto work = [&](Index first, Index step) {
-      AlignedArray<Complex, Scalar> z(static_cast<std::size_t>(m));
-      AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m));
-      std::fill(z.data(), z.data() + m, Complex(0, 0));
-      std::vector<Scalar> scratch;
+      auto z = bank->product_pool.acquire(static_cast<std::size_t>(m),
+                                    [](Complex* p, std::size_t count) { std::fill(p, p + count, Complex(0, 0)); });
+      z.keep(false);  // until it is all zero again
+      auto scratch = bank->scratch_pool.acquire(static_cast<std::size_t>(m + 8), untouched);
       for (Index j = first; j < scale_count; j += step) {
-        const Band& band = bands[static_cast<std::size_t>(j)];
+        const Band& band = bank->bands[static_cast<std::size_t>(j)];
         const Index decimation = multirate ? band.decimation : 1;
         const Index length = m / decimation;
-        const auto plan = inverse[multirate ? band.plan_slot : 0].second;
-        const Scalar* f = band.filter.data();
-        if (decimation == 1 && analytic) {
-          for (Index k = band.k_lo; k <= band.k_hi; ++k) z[k] = spectrum[k] * f[k - band.k_lo];
-        } else {
-          // Fold bin k (and its mirror M − k for the real DOG) onto k mod L; indices advance
-          // incrementally (no integer division in the loop).
-          Index r = band.k_lo % length;
-          Index mirror = (m - band.k_lo) % length;
-          for (Index k = band.k_lo; k <= band.k_hi; ++k) {
-            Complex y = spectrum[k] * f[k - band.k_lo];
-            if (!analytic) {
-              y *= phase;
-              if (k != 0 && 2 * k != m) z[mirror] += std::conj(y);
-            }
-            z[r] += y;
-            if (++r == length) r = 0;
-            mirror = (mirror == 0 ? length : mirror) - 1;
-          }
-        }
-        F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(out.data()));
-        consume(j, static_cast<const Complex*>(out.data()), decimation, length, scratch);
-        if (band.k_hi - band.k_lo + 1 >= length || !analytic) {
-          std::fill(z.data(), z.data() + length, Complex(0, 0));
-        } else {
-          Index r = band.k_lo % length;
-          for (Index k = band.k_lo; k <= band.k_hi; ++k) {
-            z[r] = Complex(0, 0);
-            if (++r == length) r = 0;
-          }
-        }
+        const auto plan = bank->inverse[multirate ? band.plan_slot : 0].second;
+        fill_product(band, spectrum.data(), length, z.data());
+        F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(z.data()));
+        consume(j, static_cast<const Complex*>(z.data()), decimation, length, scratch.data());
+        std::fill(z.data(), z.data() + length, Complex(0, 0));  // the in-place FFT filled all of it
       }
+      z.keep(true);
     };
     Index threads = options.threads == 0 ? static_cast<Index>(std::max(1u, std::thread::hardware_concurrency()))
                                          : options.threads;
@@ -348,9 +384,9 @@ struct Cwt<Scalar>::Impl {
 };
 
 template <class Scalar>
-Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts)
+Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& scales_in, const CwtOptions& opts,
+                        std::shared_ptr<Bank> donor)
     : n(signal_length), options(opts), scales(scales_in) {
-  constexpr const char* where = "phm::cwt::Cwt";
   validate();
   const Wavelet& wavelet = options.wavelet;
   analytic = wavelet.analytic();
@@ -363,16 +399,8 @@ Cwt<Scalar>::Impl::Impl(Index signal_length, const Eigen::Ref<const Vector>& sca
   const std::complex<double> ph = std::conj(at_peak / std::abs(at_peak));
   phase = Complex(static_cast<Scalar>(ph.real()), static_cast<Scalar>(ph.imag()));
 
-  const unsigned flags = options.planner == PlannerEffort::measure ? FFTW_MEASURE : FFTW_ESTIMATE;
-  std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-  {
-    AlignedArray<Scalar, Scalar> in(static_cast<std::size_t>(m));
-    AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m / 2 + 1));
-    forward = F::plan_r2c(static_cast<int>(m), in.data(), detail::as_fftw(out.data()), flags);
-    if (forward == nullptr) phm::detail::raise<runtime_error>(where, ": FFTW could not plan a forward FFT of length ", m);
-  }
-  plan_for(m, flags);
-  build_bands(flags, ph);
+  if (donor && donor->m == m) bank = std::move(donor);
+  else build_bank(ph);
 }
 
 template <class Scalar>
@@ -441,36 +469,64 @@ void Cwt<Scalar>::Impl::plan_padding() {
 }
 
 template <class Scalar>
-void Cwt<Scalar>::Impl::build_bands(unsigned flags, std::complex<double> ph) {
-  const double fs = options.sampling_rate;
-  const Wavelet& wavelet = options.wavelet;
-  const Wavelet::Band stored = wavelet.band(options.band_tolerance);
-  const double bins_per_u = static_cast<double>(m) / (2.0 * std::numbers::pi * fs);  // k = u·M/(2π s f_s)
+void Cwt<Scalar>::Impl::build_bank(std::complex<double> ph) {
+  constexpr const char* where = "phm::cwt::Cwt";
+  bank = std::make_shared<Bank>(m);
+  auto& bands = bank->bands;
+  const unsigned flags = options.planner == PlannerEffort::measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+  std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
+  {
+    AlignedArray<Scalar, Scalar> in(static_cast<std::size_t>(m));
+    AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m / 2 + 1));
+    bank->forward = F::plan_r2c(static_cast<int>(m), in.data(), detail::as_fftw(out.data()), flags);
+    if (bank->forward == nullptr)
+      phm::detail::raise<runtime_error>(where, ": FFTW could not plan a forward FFT of length ", m);
+  }
+  bank->plan_for(m, flags);
+  const Wavelet::Band stored = options.wavelet.band(options.band_tolerance);
+  const double bins_per_u = static_cast<double>(m) / (2.0 * std::numbers::pi * options.sampling_rate);  // k = u·M/(2π s f_s)
   const double nyquist_bin = static_cast<double>(m / 2);
   bands.resize(static_cast<std::size_t>(scales.size()));
+  std::size_t total = 0;
   for (Index j = 0; j < scales.size(); ++j) {
     Band& band = bands[static_cast<std::size_t>(j)];
-    const double s = scales[j];
-    const double per_unit = bins_per_u / s;
+    const double per_unit = bins_per_u / scales[j];
     band.k_lo = static_cast<Index>(std::max(0.0, std::ceil(stored.lo * per_unit)));
     band.k_hi = static_cast<Index>(std::min(nyquist_bin, std::floor(stored.hi * per_unit)));
-    const double norm = (options.normalization == Normalization::l2 ? std::sqrt(2.0 * std::numbers::pi * s * fs) : 1.0) /
-                        static_cast<double>(m);
-    for (Index k = band.k_lo; k <= band.k_hi; ++k) {
-      double value = std::abs(wavelet.fourier(static_cast<double>(k) / per_unit, options.normalization)) * norm;
-      if (2 * k == m) {
-        // Nyquist bin: the mean of ψ̂*(+π) and ψ̂*(−π) (analytic: half; DOG: the real part).
-        value *= analytic ? 0.5 : std::abs(ph.real());
-      }
-      band.filter.push_back(static_cast<Scalar>(value));
-    }
+    total += static_cast<std::size_t>(std::max<Index>(0, band.k_hi - band.k_lo + 1));
     // Multi-rate decimation: the wanted factor (a property of the scale, not of M), as far as
     // M divides by it.
-    const Index wanted = multirate_decimation(s, options);
+    const Index wanted = multirate_decimation(scales[j], options);
     Index d = 1;
     while (2 * d <= wanted && m % (2 * d) == 0) d *= 2;
     band.decimation = d;
-    band.plan_slot = plan_for(m / d, flags);
+    band.plan_slot = bank->plan_for(m / d, flags);
+  }
+  // One array for all filters (one allocation, huge pages when large).
+  bank->filters = std::make_unique<AlignedArray<Scalar, Scalar>>(total);
+  Scalar* next = bank->filters->data();
+  for (Index j = 0; j < scales.size(); ++j) {
+    Band& band = bands[static_cast<std::size_t>(j)];
+    band.filter = next;
+    fill_filter(band, bins_per_u / scales[j], scales[j], ph, next);
+    next += std::max<Index>(0, band.k_hi - band.k_lo + 1);
+  }
+}
+
+template <class Scalar>
+void Cwt<Scalar>::Impl::fill_filter(const Band& band, double per_unit, double s, std::complex<double> ph,
+                                    Scalar* filter) const {
+  const double norm = (options.normalization == Normalization::l2
+                           ? std::sqrt(2.0 * std::numbers::pi * s * options.sampling_rate)
+                           : 1.0) /
+                      static_cast<double>(m);
+  for (Index k = band.k_lo; k <= band.k_hi; ++k) {
+    double value = std::abs(options.wavelet.fourier(static_cast<double>(k) / per_unit, options.normalization)) * norm;
+    if (2 * k == m) {
+      // Nyquist bin: the mean of ψ̂*(+π) and ψ̂*(−π) (analytic: half; DOG: the real part).
+      value *= analytic ? 0.5 : std::abs(ph.real());
+    }
+    filter[k - band.k_lo] = static_cast<Scalar>(value);
   }
 }
 
@@ -483,6 +539,14 @@ Cwt<Scalar> Cwt<Scalar>::from_frequency_range(Index signal_length, double fmin, 
                                               const CwtOptions& options) {
   return Cwt(signal_length,
              scales_from_frequency_range(options.wavelet, fmin, fmax, voices, options.sampling_rate), options);
+}
+
+template <class Scalar>
+Cwt<Scalar>::Cwt(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+template <class Scalar>
+Cwt<Scalar> Cwt<Scalar>::for_length(Index signal_length) const {
+  return Cwt(std::make_unique<Impl>(signal_length, impl_->scales, impl_->options, impl_->bank));
 }
 
 template <class Scalar>
@@ -518,7 +582,7 @@ template <class Scalar>
 Index Cwt<Scalar>::multirate_length(Index j) const {
   PHM_CHECK(j >= 0 && j < scale_count(), "phm::cwt::Cwt::multirate_length", "scale index ", j, " out of range [0, ",
             scale_count(), ")");
-  return impl_->m / impl_->bands[static_cast<std::size_t>(j)].decimation;
+  return impl_->m / impl_->bank->bands[static_cast<std::size_t>(j)].decimation;
 }
 
 template <class Scalar>
@@ -532,12 +596,11 @@ template <class Scalar>
 void Cwt<Scalar>::transform_into(const Eigen::Ref<const VectorX<Scalar>>& signal, Scalogram<Scalar>& result) const {
   const Impl& im = *impl_;
   im.check_signal(signal, "phm::cwt::Cwt::transform");
-  const VectorX<Scalar> x = signal;  // contiguous
   result.coefficients.resize(im.n, scale_count());
   result.scales = im.scales;
   result.frequencies = im.frequencies;
   result.coi = im.coi;
-  im.execute(x.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, std::vector<Scalar>&) {
+  im.execute(signal.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, Scalar*) {
     copy_streaming(out + im.pad, im.n, result.coefficients.col(j).data());
   });
 }
@@ -546,9 +609,8 @@ template <class Scalar>
 MatrixX<Scalar> Cwt<Scalar>::magnitude(const Eigen::Ref<const VectorX<Scalar>>& signal) const {
   const Impl& im = *impl_;
   im.check_signal(signal, "phm::cwt::Cwt::magnitude");
-  const VectorX<Scalar> x = signal;
   MatrixX<Scalar> result(im.n, scale_count());
-  im.execute(x.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, std::vector<Scalar>&) {
+  im.execute(signal.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, Scalar*) {
     Scalar* column = result.col(j).data();
     for (Index i = 0; i < im.n; ++i) column[i] = std::norm(out[im.pad + i]);
     result.col(j) = result.col(j).cwiseSqrt();
@@ -587,23 +649,25 @@ Frames<Scalar> Cwt<Scalar>::frames(const Eigen::Ref<const VectorX<Scalar>>& sign
   result.window_start.resize(windows);
   for (Index w = 0; w < windows; ++w) result.window_start[w] = w * options.hop;
 
-  const VectorX<Scalar> x = signal;
-  im.execute(x.data(), options.multirate,
-             [&](Index j, const std::complex<Scalar>* out, Index d, Index length, std::vector<Scalar>& g) {
+  im.execute(signal.data(), options.multirate,
+             [&](Index j, const std::complex<Scalar>* out, Index d, Index length, Scalar* g) {
                const auto& wt = weights->at(d);
                const Index count = wt.j_max - wt.j_min + 1;
-               g.resize(static_cast<std::size_t>(count));
                for (Index i = wt.j_min, r = (wt.j_min % length + length) % length; i <= wt.j_max; ++i) {
-                 g[static_cast<std::size_t>(i - wt.j_min)] = std::norm(out[r]);
+                 g[i - wt.j_min] = std::norm(out[r]);
                  if (++r == length) r = 0;
                }
-               log1p_sqrt_inplace(g.data(), count);
+               log1p_sqrt_inplace(g, count);
                for (Index w = 0; w < windows; ++w) {
-                 const double* wp = wt.w.data() + wt.offset[static_cast<std::size_t>(w)];
-                 const Scalar* gp = g.data() + (wt.first[static_cast<std::size_t>(w)] - wt.j_min);
+                 const auto at = static_cast<std::size_t>(w);
+                 const Scalar* gp = g + (wt.first[at] - wt.j_min);
                  double sum = 0.0;
-                 for (Index i = 0; i < wt.count[static_cast<std::size_t>(w)]; ++i)
-                   sum += wp[i] * static_cast<double>(gp[i]);
+                 if (wt.w.empty()) {
+                   for (Index i = 0; i < wt.count[at]; ++i) sum += wt.uniform * static_cast<double>(gp[i]);
+                 } else {
+                   const double* wp = wt.w.data() + wt.offset[at];
+                   for (Index i = 0; i < wt.count[at]; ++i) sum += wp[i] * static_cast<double>(gp[i]);
+                 }
                  result.values(w, j) = static_cast<Scalar>(sum);
                }
              });

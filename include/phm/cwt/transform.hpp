@@ -110,6 +110,12 @@ class Cwt {
   /// Scales from `voices` per octave between fmin and fmax [Hz] (scales_from_frequency_range).
   [[nodiscard]] static Cwt from_frequency_range(Index signal_length, double fmin, double fmax, double voices,
                                                 const CwtOptions& options = {});
+  /// The transform of the same scales and options for signals of `signal_length` samples (same
+  /// padding p). When its FFT length M comes out equal to this one's, the per-scale filters, the
+  /// FFTW plans and the work arrays are shared, not rebuilt: the blocks of a stream
+  /// (`phm cwt --frames`) differ in length but mostly share M. Results are bit-identical to a
+  /// transform constructed for that length. Either transform may be destroyed first.
+  [[nodiscard]] Cwt for_length(Index signal_length) const;
   ~Cwt();
   Cwt(Cwt&&) noexcept;
   Cwt& operator=(Cwt&&) noexcept;
@@ -148,6 +154,7 @@ class Cwt {
 
  private:
   struct Impl;
+  explicit Cwt(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
