@@ -16,7 +16,14 @@
 #include <phm/cwt.hpp>
 #include <phm/io.hpp>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+#include <bit>
 #include <charconv>
+#include <cstdint>
+#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -117,11 +124,23 @@ class StreamedFrames {
         decimation = std::max(decimation, phm::cwt::multirate_decimation(scales_[j], options_));
     options_.fft_length_multiple = decimation;
     align_ = std::lcm(a.hop, decimation);
-    pad_ = phm::cwt::Cwt<Scalar>(std::max<phm::Index>(a.window, 8), scales_, options_).pad_left();
+    const phm::cwt::Cwt<Scalar> probe(std::max<phm::Index>(a.window, 8), scales_, options_);
+    pad_ = probe.pad_left();
     margin_ = (pad_ + a.hop - 1) / a.hop * a.hop;
-    block_ = a.block_windows > 0 ? a.block_windows
-                                 : std::max<phm::Index>(1, (std::max<phm::Index>(32 * margin_, 65536) + a.hop - 1) / a.hop);
-    span_ = (block_ - 1) * a.hop + a.window + margin_ + pad_ + align_;
+    const phm::Index fixed = a.window + margin_ + pad_ + align_;  // span = (block - 1)·hop + fixed
+    if (a.block_windows > 0) {
+      block_ = a.block_windows;
+    } else {
+      // At least 32 margins or 65536 samples, then as many windows as fit the power-of-two FFT
+      // length at or above that block's (FFTW's fastest lengths, bench/cwt.cpp "inverse_fft"), with
+      // room for the last block's alignment slack (finish()) so that it shares the FFT length.
+      const phm::Index least = std::max<phm::Index>(1, (std::max<phm::Index>(32 * margin_, 65536) + a.hop - 1) / a.hop);
+      // (the transform pads p = pad_ on each side; a power of two is an efficient FFT length)
+      const auto fft = static_cast<phm::Index>(
+          std::bit_ceil(static_cast<std::uint64_t>((least - 1) * a.hop + fixed + align_ + 2 * pad_)));
+      block_ = std::max(least, (fft - 2 * pad_ - fixed - align_) / a.hop + 1);
+    }
+    span_ = (block_ - 1) * a.hop + fixed;
   }
   /// Append samples; transforms every block whose samples are all there.
   void push(const phm::Vector& x) {
@@ -137,7 +156,12 @@ class StreamedFrames {
     const phm::Index n = start_ + static_cast<phm::Index>(buffer_.size());
     PHM_CHECK(n >= a_.window, "phm cwt", "--frames needs at least --window = ", a_.window, " samples, the signal has ", n);
     const phm::Index windows = (n - a_.window) / a_.hop + 1;
-    if (next_ < windows) transform(segment_begin(), n, windows - next_);
+    if (next_ >= windows) return;
+    // The last block starts early enough to be a whole block long (the samples kept in push()
+    // allow it), so it reuses the interior blocks' FFT length, filters and plans instead of
+    // building its own: the windows it recomputes cost less than a new filter bank.
+    const phm::Index begin = n >= span_ ? std::min(segment_begin(), (n - span_) / align_ * align_) : segment_begin();
+    transform(begin, n, windows - next_);
   }
   [[nodiscard]] const phm::Vector& frequencies() const noexcept { return frequencies_; }
 
@@ -150,16 +174,24 @@ class StreamedFrames {
     const phm::Index length = end - begin;
     auto it = plans_.find(length);
     if (it == plans_.end()) {
+      // A new length shares the filters and plans of the previous block's transform when their FFT
+      // lengths agree (Cwt::for_length).
+      auto made = plans_.empty() ? phm::cwt::Cwt<Scalar>(length, scales_, options_) : last_->for_length(length);
       if (plans_.size() > 3) plans_.clear();  // first, interior and last lengths; a stale one is rebuilt
-      it = plans_.emplace(length, phm::cwt::Cwt<Scalar>(length, scales_, options_)).first;
+      it = plans_.emplace(length, std::move(made)).first;
     }
+    last_ = &it->second;
     const phm::VectorX<Scalar> x =
         Eigen::Map<const phm::Vector>(buffer_.data() + (begin - start_), length).template cast<Scalar>();
     const auto frames = it->second.frames(x, {a_.window, a_.hop, !a_.exact});
     frequencies_ = frames.frequencies;
     sink_(frames, (next_ * a_.hop - begin) / a_.hop, count, begin);
     next_ += count;
-    const phm::Index keep_from = segment_begin();  // samples before the next segment are done with
+    // Samples before the next segment are done with, except the last span_ of them (rounded to
+    // the block alignment), which finish() may start the last block from.
+    const phm::Index end_of_buffer = start_ + static_cast<phm::Index>(buffer_.size());
+    const phm::Index keep_from =
+        std::min(segment_begin(), std::max<phm::Index>(start_, (end_of_buffer - span_) / align_ * align_));
     buffer_.erase(buffer_.begin(), buffer_.begin() + (keep_from - start_));
     start_ = keep_from;
   }
@@ -171,6 +203,7 @@ class StreamedFrames {
   phm::Index pad_ = 0, align_ = 1, margin_ = 0, block_ = 0, span_ = 0, next_ = 0, start_ = 0;
   std::vector<double> buffer_;  // samples [start_, start_ + size)
   std::map<phm::Index, phm::cwt::Cwt<Scalar>> plans_;
+  const phm::cwt::Cwt<Scalar>* last_ = nullptr;  // the transform of the previous block (in plans_)
 };
 
 /// The frame rows [first, first + count) of a block as a table: window_start_s, then f<frequency>.
@@ -216,10 +249,30 @@ phm::Vector whole_signal(CwtArgs& a) {
   return r.column(column);
 }
 
+/// The heap's next `bytes` on transparent huge pages (Linux THP in "madvise" mode): a block is
+/// reserved, advised and freed at once, so that the malloc heap (kept, not trimmed, by
+/// reuse_freed_chunk_buffers) hands it out later and its first touch costs one fault per 2 MiB
+/// instead of one per 4 KiB. The streamed transform's buffers (input chunks, blocks, frames) are
+/// short-lived megabytes; page faults were half the CPU time of `phm cwt --frames` on the
+/// development machine (docs/cwt.md, "Performance"). Memory is only used where touched.
+void heap_on_huge_pages(std::size_t bytes) {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  constexpr std::size_t huge = std::size_t{2} << 20;
+  void* block = std::malloc(bytes + huge);
+  if (block == nullptr) return;
+  const auto start = (reinterpret_cast<std::uintptr_t>(block) + huge - 1) / huge * huge;
+  ::madvise(reinterpret_cast<void*>(start), bytes / huge * huge, MADV_HUGEPAGE);
+  std::free(block);
+#else
+  (void)bytes;
+#endif
+}
+
 /// --frames: the input read in chunks (--chunk-rows), the frames written block by block (.csv or .npy).
 template <class Scalar>
 void streamed_frames(CwtArgs& a, const phm::cli::Progress& progress) {
   phm::cli::reuse_freed_chunk_buffers();
+  heap_on_huge_pages(std::size_t{64} << 20);
   if (a.resample != 0.0) {  // libsamplerate is given the whole signal
     const phm::Vector x = whole_signal(a);
     phm::io::write_file_streamed(a.out, [&](phm::io::OutputStream& stream) {

@@ -12,6 +12,7 @@
 
 #include <complex>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <mutex>
@@ -69,13 +70,38 @@ struct Fftw<float> {
 inline constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
 inline constexpr std::size_t big_array_bytes = std::size_t{256} << 10;
 
+inline std::size_t big_array_length(std::size_t bytes) {
+  return (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+}
+
+/// A huge-page aligned block of big_array_length(bytes) bytes, mapped directly (not from the malloc
+/// heap, whose settings the caller may have changed: a heap block was measured to miss the huge
+/// pages). nullptr when out of memory.
 inline void* allocate_big(std::size_t bytes) {
-  const std::size_t rounded = (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
-  void* p = std::aligned_alloc(huge_page_bytes, rounded);
+  const std::size_t length = big_array_length(bytes);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (p != nullptr) ::madvise(p, rounded, MADV_HUGEPAGE);
+  // Map one huge page more than needed and unmap the misaligned head and the tail.
+  void* raw = ::mmap(nullptr, length + huge_page_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) return nullptr;
+  const auto start = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t aligned = (start + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+  if (aligned > start) ::munmap(raw, aligned - start);
+  if (const std::uintptr_t tail = start + length + huge_page_bytes - (aligned + length); tail > 0)
+    ::munmap(reinterpret_cast<void*>(aligned + length), tail);
+  ::madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);
+  return reinterpret_cast<void*>(aligned);
+#else
+  return std::aligned_alloc(huge_page_bytes, length);
 #endif
-  return p;
+}
+
+inline void release_big(void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (p != nullptr) ::munmap(p, big_array_length(bytes));
+#else
+  (void)bytes;
+  std::free(p);
+#endif
 }
 
 /// SIMD-aligned array (fftw_malloc, or huge-page aligned when at least 256 KiB): all plan and execute
@@ -88,7 +114,7 @@ class AlignedArray {
     if (data_ == nullptr) throw std::bad_alloc();
   }
   ~AlignedArray() {
-    if (big_) std::free(data_);
+    if (big_) release_big(data_, sizeof(T) * n_);
     else Fftw<Scalar>::release(data_);
   }
   AlignedArray(const AlignedArray&) = delete;
