@@ -8,9 +8,13 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cstdint>
 #include <cmath>
@@ -78,17 +82,14 @@ Index mirror_index(Index t, Index n, bool repeat_edge) {
   return r;
 }
 
-/// In place: v[i] <- log(1 + sqrt(v[i])) for v[i] >= 0 (v holds |W|²). A branch-free log that
-/// the compiler vectorizes (glibc's log is a scalar call): z = 1 + |W| = 2^e·m with m in
-/// [1/√2, √2), log m = 2 atanh(s) = 2(s + s³/3 + … + s²¹/21), s = (m−1)/(m+1), |s| <= 0.1716
-/// (truncation < 1e-17), plus the log1p rounding correction (|W| − (z − 1))/z. Absolute
-/// error ~1e-15 (tested against std::log1p).
+/// In place: v[i] <- log(1 + v[i]) for v[i] = |W| >= 0. A branch-free log that the compiler
+/// vectorizes (glibc's log is a scalar call): z = 1 + |W| = 2^e·m with m in [1/√2, √2),
+/// log m = 2 atanh(s) = 2(s + s³/3 + … + s²¹/21), s = (m−1)/(m+1), |s| <= 0.1716 (truncation
+/// < 1e-17), plus the log1p rounding correction (|W| − (z − 1))/z. Absolute error ~1e-15 (tested
+/// against std::log1p). Only IEEE +, −, ×, ÷ (no FMA is enabled), so every vector width rounds alike.
 template <class Scalar>
-void log1p_sqrt_inplace(Scalar* v, Index count) {
+[[gnu::always_inline]] inline void log1p_of_magnitudes(Scalar* v, Index count) {
   constexpr double ln2 = std::numbers::ln2;
-  // Eigen's sqrt is vectorized (std::sqrt may set errno, which blocks vectorization).
-  auto a = Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>>(v, count);
-  a = a.sqrt();
   for (Index i = 0; i < count; ++i) {
     const double y = static_cast<double>(v[i]);
     const double z = 1.0 + y;
@@ -104,6 +105,64 @@ void log1p_sqrt_inplace(Scalar* v, Index count) {
         s2 * (1.0 / 15 + s2 * (1.0 / 17 + s2 * (1.0 / 19 + s2 * (1.0 / 21))))))))));
     v[i] = static_cast<Scalar>(e * ln2 + 2.0 * s * p + (y - (z - 1.0)) / z);
   }
+}
+
+template <class Scalar>
+void log1p_sqrt_portable(Scalar* v, Index count) {
+  // Correctly rounded vector sqrt (std::sqrt may set errno, which blocks vectorization; Eigen's
+  // float sqrt is an rsqrt estimate plus a Newton step, 1 ulp off at times).
+  Index i = 0;
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<Scalar, double>) {
+    for (; i + 2 <= count; i += 2) _mm_storeu_pd(v + i, _mm_sqrt_pd(_mm_loadu_pd(v + i)));
+  } else {
+    for (; i + 4 <= count; i += 4) _mm_storeu_ps(v + i, _mm_sqrt_ps(_mm_loadu_ps(v + i)));
+  }
+#endif
+  for (; i < count; ++i) v[i] = std::sqrt(v[i]);
+  log1p_of_magnitudes(v, count);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PHM_CWT_AVX2_PATH 1
+/// The same operations on 256-bit vectors, for CPUs with AVX2 (chosen at run time: the library is
+/// built for baseline x86-64, whose 128-bit vectors made this loop a fifth of `phm cwt --frames`).
+/// Correctly rounded sqrt at any width and no FMA: the bytes equal the portable path's (tested).
+template <class Scalar>
+[[gnu::target("avx2")]] void log1p_sqrt_avx2(Scalar* v, Index count) {
+  Index i = 0;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    for (; i + 4 <= count; i += 4) _mm256_storeu_pd(v + i, _mm256_sqrt_pd(_mm256_loadu_pd(v + i)));
+  } else {
+    for (; i + 8 <= count; i += 8) _mm256_storeu_ps(v + i, _mm256_sqrt_ps(_mm256_loadu_ps(v + i)));
+  }
+  for (; i < count; ++i) v[i] = std::sqrt(v[i]);
+  log1p_of_magnitudes(v, count);
+}
+
+#endif
+
+}  // namespace
+
+namespace detail {
+/// Which log1p_sqrt_inplace path runs: true = the AVX2 one when the CPU has it (the default);
+/// false forces the portable one (tests compare the two).
+std::atomic<bool> cwt_use_avx2{true};
+}  // namespace detail
+
+namespace {
+
+/// In place: v[i] <- log(1 + sqrt(v[i])) for v[i] >= 0 (v holds |W|²).
+template <class Scalar>
+void log1p_sqrt_inplace(Scalar* v, Index count) {
+#if defined(PHM_CWT_AVX2_PATH)
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  if (has_avx2 && detail::cwt_use_avx2.load(std::memory_order_relaxed)) {
+    log1p_sqrt_avx2(v, count);
+    return;
+  }
+#endif
+  log1p_sqrt_portable(v, count);
 }
 
 }  // namespace

@@ -125,6 +125,19 @@ file(READ "${dir}/default.csv" d)
 if(NOT d STREQUAL whole)
   message(FATAL_ERROR "the default block of a short signal is not the whole-file transform")
 endif()
+# Threads over scales: the same bytes for any thread count (0 = every core), one block or many.
+foreach(blocks 0 3)
+  phm_ok("threads 1 blocks ${blocks}" cwt --in sig.csv ${common} --frames --block-windows ${blocks} --out t1.csv)
+  file(READ "${dir}/t1.csv" t1)
+  foreach(threads 3 0)
+    phm_ok("threads ${threads} blocks ${blocks}" cwt --in sig.csv ${common} --frames --block-windows ${blocks}
+           --threads ${threads} --out tn.csv)
+    file(READ "${dir}/tn.csv" tn)
+    if(NOT tn STREQUAL t1)
+      message(FATAL_ERROR "cwt --frames --threads ${threads} --block-windows ${blocks}: output differs from 1 thread")
+    endif()
+  endforeach()
+endforeach()
 
 # The rate from the time column, .npy out, and the refusals.
 phm_ok("npy out" cwt --in sig.csv ${common} --frames --out frames.npy)

@@ -22,6 +22,7 @@
 #include <phm/cwt/scales.hpp>
 #include <phm/cwt/wavelet.hpp>
 
+#include <atomic>
 #include <complex>
 #include <memory>
 #include <vector>
@@ -160,6 +161,12 @@ class Cwt {
 
 extern template class Cwt<double>;
 extern template class Cwt<float>;
+
+namespace detail {
+/// Test hook: false makes the frames' log(1 + |W|) take its portable (baseline x86-64 / any CPU)
+/// path instead of the AVX2 one chosen at run time; the two give identical bytes (tests/cwt).
+extern std::atomic<bool> cwt_use_avx2;
+}  // namespace detail
 
 /// The multi-rate factor D that scale `scale` [s] gets when the FFT length allows it (a multiple
 /// of D): the largest power of two with D·oversampling·w <= 1, where w is the width in cycles
