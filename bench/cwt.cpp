@@ -7,6 +7,8 @@
 //     floor      the FFTW floor: one r2c FFT of the padded length M plus one inverse c2c FFT of
 //                length M per scale, on preallocated arrays (what no FFT-based CWT can beat)
 //     frames_full / frames_multirate  pooled log(1+|W|) per 100-sample window
+//   inverse_fft/<in_place|out_of_place>/<M>  one FFTW_ESTIMATE inverse c2c FFT of length M, the
+//     choice behind the transform's in-place plans (docs/cwt.md, "Performance")
 // Sizes: 4096 x 64 (64 scales, 8 voices/octave from 2 Hz, fs = 1 kHz) and the reference
 // scenario's kept signal, 19000 x 62 (2..400 Hz, 8 voices, reference scenario).
 #include <benchmark/benchmark.h>
@@ -103,7 +105,29 @@ void bench_floor(benchmark::State& state, Case c) {
   fftw_free(out);
 }
 
+void bench_inverse_fft(benchmark::State& state, int m, bool in_place) {
+  auto* in = fftw_alloc_complex(static_cast<std::size_t>(m));
+  auto* out = in_place ? in : fftw_alloc_complex(static_cast<std::size_t>(m));
+  fftw_plan plan = fftw_plan_dft_1d(m, in, out, FFTW_BACKWARD, FFTW_ESTIMATE);
+  for (int i = 0; i < m; ++i) {
+    in[i][0] = std::sin(0.001 * i);
+    in[i][1] = 0.0;
+  }
+  for (auto _ : state) {
+    fftw_execute(plan);
+    benchmark::DoNotOptimize(out);
+  }
+  fftw_destroy_plan(plan);
+  if (!in_place) fftw_free(out);
+  fftw_free(in);
+}
+
 int register_all() {
+  for (const int m : {65536, 114688, 131072, 262144})
+    for (const bool in_place : {true, false})
+      benchmark::RegisterBenchmark(
+          ("inverse_fft/" + std::string(in_place ? "in_place/" : "out_of_place/") + std::to_string(m)).c_str(),
+          [m, in_place](benchmark::State& s) { bench_inverse_fft(s, m, in_place); });
   const Case small{4096, 2.0, 2.0 * std::exp2(63.0 / 8.0)};  // 64 scales
   const Case paper{19000, 2.0, 400.0};                        // 62 scales
   for (const auto& [c, tag] : {std::pair{small, std::string("4096x64")}, std::pair{paper, std::string("19000x62")}}) {
