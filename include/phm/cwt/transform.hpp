@@ -22,6 +22,7 @@
 #include <phm/cwt/scales.hpp>
 #include <phm/cwt/wavelet.hpp>
 
+#include <atomic>
 #include <complex>
 #include <memory>
 #include <vector>
@@ -110,6 +111,12 @@ class Cwt {
   /// Scales from `voices` per octave between fmin and fmax [Hz] (scales_from_frequency_range).
   [[nodiscard]] static Cwt from_frequency_range(Index signal_length, double fmin, double fmax, double voices,
                                                 const CwtOptions& options = {});
+  /// The transform of the same scales and options for signals of `signal_length` samples (same
+  /// padding p). When its FFT length M comes out equal to this one's, the per-scale filters, the
+  /// FFTW plans and the work arrays are shared, not rebuilt: the blocks of a stream
+  /// (`phm cwt --frames`) differ in length but mostly share M. Results are bit-identical to a
+  /// transform constructed for that length. Either transform may be destroyed first.
+  [[nodiscard]] Cwt for_length(Index signal_length) const;
   ~Cwt();
   Cwt(Cwt&&) noexcept;
   Cwt& operator=(Cwt&&) noexcept;
@@ -148,11 +155,18 @@ class Cwt {
 
  private:
   struct Impl;
+  explicit Cwt(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
 extern template class Cwt<double>;
 extern template class Cwt<float>;
+
+namespace detail {
+/// Test hook: false makes the frames' log(1 + |W|) take its portable (baseline x86-64 / any CPU)
+/// path instead of the AVX2 one chosen at run time; the two give identical bytes (tests/cwt).
+extern std::atomic<bool> cwt_use_avx2;
+}  // namespace detail
 
 /// The multi-rate factor D that scale `scale` [s] gets when the FFT length allows it (a multiple
 /// of D): the largest power of two with D·oversampling·w <= 1, where w is the width in cycles
