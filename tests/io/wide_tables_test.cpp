@@ -1,7 +1,8 @@
 // Tables with very many columns (the fuzz_npy campaign's timeout: a 128-byte `.npy` of shape
 // (0, 74745), whose columns were checked for duplicate names pair by pair, 2.8e9 comparisons). Name
 // lookups and duplicate checks are now linear or log-linear in the number of columns; at 300,000
-// columns the pairwise versions would need 4.5e10 comparisons (minutes, past ctest's timeout).
+// columns (a CSV header; a 2-D .npy is limited to 100,000) the pairwise versions would need 4.5e10
+// comparisons (minutes, past ctest's timeout).
 #include <phm/io.hpp>
 
 #include <catch2/catch.hpp>
@@ -25,15 +26,24 @@ std::string empty_npy(std::size_t cols) {
 
 }  // namespace
 
-TEST_CASE("a (0, N) .npy with 300,000 columns becomes a table, named and indexed", "[io][npy][wide]") {
-  const io::NpyArray a = io::parse_npy(empty_npy(300000), "wide.npy");
+TEST_CASE("a (0, N) .npy with 100,000 columns (the limit) becomes a table, named and indexed", "[io][npy][wide]") {
+  const io::NpyArray a = io::parse_npy(empty_npy(100000), "wide.npy");
   const io::Table t = io::table_from_npy(a, "x", "wide.npy");
-  REQUIRE(t.cols() == 300000);
+  REQUIRE(t.cols() == 100000);
   CHECK(t.rows() == 0);
   CHECK(t.index("x:1") == 0);
-  CHECK(t.index("x:300000") == 299999);
-  CHECK(t.has("x:150000"));
-  CHECK_FALSE(t.has("x:300001"));
+  CHECK(t.index("x:100000") == 99999);
+  CHECK(t.has("x:50000"));
+  CHECK_FALSE(t.has("x:100001"));
+}
+
+// fuzz_npy, session 6: a 128-byte (0, 1,900,000) array passed the memory check (~0.5 GB) and took
+// 76 s under the sanitizers to become a table; the column count is now bounded on its own.
+TEST_CASE("a 2-D .npy of more than 100,000 columns is refused with the count", "[io][npy][wide]") {
+  const io::NpyArray a = io::parse_npy(empty_npy(1900000), "wide.npy");
+  REQUIRE_THROWS_WITH(io::table_from_npy(a, "x", "wide.npy"),
+                      Catch::Contains("wide.npy: a 2-D array of 1900000 columns: phm reads at most 100000") &&
+                          Catch::Contains("save the transpose"));
 }
 
 TEST_CASE("a (0, N) .npy declaring more columns than memory holds is refused before any is made", "[io][npy][wide]") {
