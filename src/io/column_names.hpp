@@ -11,6 +11,11 @@
 
 namespace phm::io::detail {
 
+/// Refuses a 2-D `.npy` array of more than 100,000 columns, naming `source` (docs/error_handling.md,
+/// "Limits"): each column costs a name and bookkeeping whatever it holds, and a (0, N) array declares
+/// N columns in a few bytes. Defined in npy.cpp; the whole-file and the streamed readers both call it.
+void check_npy_width(std::size_t cols, std::string_view source);
+
 /// The first name equal to an earlier one, as (earlier, later) positions — the pair a loop over
 /// j with an inner loop over i < j would find first — or nothing when all names differ.
 template <class Names>

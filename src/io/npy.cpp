@@ -5,6 +5,8 @@
 #include <phm/io.hpp>
 #include <phm/io/npy.hpp>
 
+#include "column_names.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -599,10 +601,16 @@ std::string format_npy_f8_header(const std::vector<std::string>& names, std::siz
 
 void write_npy(const std::filesystem::path& path, const Table& table) { write_file_atomic(path, format_npy(table)); }
 
-namespace {
-/// The widest 2-D array read as a table (docs/error_handling.md, "Limits").
-constexpr std::size_t max_npy_columns = 100'000;
-}  // namespace
+// Every column costs its name and bookkeeping, whatever it holds, and a (0, N) or (1, N) array
+// declares N columns in a few bytes: fuzz_npy found 128-byte files taking seconds per 10^5 columns
+// under the sanitizers. A 2-D array's columns are channels or features; real tables are far narrower.
+void detail::check_npy_width(std::size_t cols, std::string_view source) {
+  constexpr std::size_t max_npy_columns = 100'000;
+  if (cols > max_npy_columns)
+    detail::raise<invalid_argument>(source, ": a 2-D array of ", cols, " columns: phm reads at most ", max_npy_columns,
+                                    " (one channel or feature per column); if the rows are the channels, save the "
+                                    "transpose");
+}
 
 Table table_from_npy(const NpyArray& a, const std::string& name, std::string_view source) {
   Table t;
@@ -629,13 +637,7 @@ Table table_from_npy(const NpyArray& a, const std::string& name, std::string_vie
   // 256 bytes) besides its values, so the table is checked against memory first.
   check_memory(static_cast<double>(cols) * (8.0 * static_cast<double>(rows) + 256.0),
                std::string(source) + ": a table of " + std::to_string(cols) + " columns", "read fewer columns");
-  // Every column costs its name and bookkeeping, whatever it holds, and a (0, N) or (1, N) array
-  // declares N columns in a few bytes: fuzz_npy found 128-byte files taking seconds per 10^5 columns
-  // under the sanitizers. A 2-D array's columns are channels or features; real tables are far narrower.
-  if (static_cast<std::size_t>(cols) > max_npy_columns)
-    detail::raise<invalid_argument>(source, ": a 2-D array of ", cols, " columns: phm reads at most ", max_npy_columns,
-                                    " (one channel or feature per column); if the rows are the channels, save the "
-                                    "transpose");
+  detail::check_npy_width(static_cast<std::size_t>(cols), source);
   // A (0, N) array has no storage (data() may be null); Eigen may not offset a null pointer per column.
   for (Index j = 0; j < cols; ++j)
     t.add_column(name.empty() ? std::to_string(j + 1) : name + ":" + std::to_string(j + 1),

@@ -2,6 +2,8 @@
 #include <phm/io.hpp>
 #include <phm/io/stream.hpp>
 
+#include "column_names.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -92,6 +94,7 @@ Table records_table(const NpyHeader& h, const unsigned char* data, std::size_t n
   if (!(structured && h.shape.size() == 1) && !plain_2d)
     return table_from_npy(decode_npy_records(h, data, n, source), h.shape.size() == 1 ? name : "", source);
   const std::size_t cols = plain_2d ? h.shape[1] : h.fields.size();
+  if (plain_2d) detail::check_npy_width(cols, source);
   std::vector<std::vector<double>> columns(cols);
   std::vector<std::size_t> offsets;
   std::vector<double*> targets;

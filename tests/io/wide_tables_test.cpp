@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace io = phm::io;
@@ -71,4 +73,24 @@ TEST_CASE("a CSV header of 300,000 names is checked for duplicates in one pass",
   // the last name repeated: the message names it, as before
   const std::string dup = text + ",c7\n" + row + ",0\n";
   REQUIRE_THROWS_WITH(io::parse_csv(dup, "dup.csv"), Catch::Contains("dup.csv: duplicate column name 'c7'"));
+}
+
+// The streamed reader (phm gmm score/features on a .npy) gathers plain 2-D float64 columns itself;
+// it applies the same limit, at the first chunk.
+TEST_CASE("a streamed (1, N) .npy of more than 100,000 columns is refused with the count", "[io][npy][wide]") {
+  std::string npy = empty_npy(150000);
+  const auto at = npy.find("(0, 150000)");
+  REQUIRE(at != std::string::npos);
+  npy.replace(at, 11, "(1, 150000)");  // same length: the header stays padded
+  npy.append(150000 * 8, '\0');
+  const auto path = std::filesystem::temp_directory_path() / "phm_wide_streamed_test.npy";
+  std::ofstream(path, std::ios::binary) << npy;
+  io::Table chunk;
+  const auto read_all = [&] {
+    io::ChunkReader r(path, {}, 16);
+    while (r.next(chunk)) {
+    }
+  };
+  REQUIRE_THROWS_WITH(read_all(), Catch::Contains("a 2-D array of 150000 columns: phm reads at most 100000"));
+  std::filesystem::remove(path);
 }
