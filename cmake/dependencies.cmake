@@ -33,13 +33,13 @@ endif()
 
 # zlib (zlib1g-dev, which libzip and libmatio need anyway): with libmatio, phm inflates the header
 # of each compressed .mat variable itself and refuses sizes libmatio would allocate unchecked
-# (docs/error_handling.md, "Limits"). Only src/io/formats.cpp uses it.
+# (docs/error_handling.md, "Limits"). Only src/io/mat.cpp uses it.
 if(phm_MATIO_FOUND)
   pkg_check_modules(phm_ZLIB QUIET IMPORTED_TARGET GLOBAL zlib)
   if(phm_ZLIB_FOUND)
     list(APPEND phm_optional_io_libs PkgConfig::phm_ZLIB)
     list(APPEND phm_optional_io_modules "ZLIB:zlib")
-    set_source_files_properties("${PROJECT_SOURCE_DIR}/src/io/formats.cpp" PROPERTIES COMPILE_DEFINITIONS PHM_HAVE_ZLIB)
+    set_source_files_properties("${PROJECT_SOURCE_DIR}/src/io/mat.cpp" PROPERTIES COMPILE_DEFINITIONS PHM_HAVE_ZLIB)
   endif()
 endif()
 

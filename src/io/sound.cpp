@@ -1,0 +1,117 @@
+// WAV and FLAC read with libsndfile (docs/io.md says why), from a file or from bytes in memory.
+#include "recording_readers.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <span>
+
+#ifdef PHM_HAVE_SNDFILE
+#include <sndfile.h>
+#endif
+
+namespace phm::io::detail {
+
+#ifdef PHM_HAVE_SNDFILE
+namespace {
+
+Recording read_sound_open(SNDFILE* f, const SF_INFO& info, const std::string& where) {
+  struct Closer {
+    SNDFILE* f;
+    ~Closer() { sf_close(f); }
+  } closer{f};
+  const auto channels = static_cast<std::size_t>(info.channels);
+  if (channels == 0 || info.frames < 0)
+    detail::raise<invalid_argument>(where, ": sound file header with ", info.channels, " channels and ", info.frames,
+                                    " frames");
+  // The header's frame count is not trusted for the allocation (a FLAC header may claim 2^36
+  // frames in a few bytes, and compressed frames expand): read in blocks, checking the memory the
+  // decoded samples need (as a table of doubles) before each block. A block is at most the
+  // header's frame count + 1 and 4 MB: a fixed 65,536-frame block zeroed 512 KB per channel for
+  // every input, most of fuzz_sound's time (docs/fuzzing.md).
+  std::vector<double> interleaved;
+  const auto most = std::max<sf_count_t>(1, (sf_count_t{1} << 19) / static_cast<sf_count_t>(channels));
+  const sf_count_t block =
+      std::clamp<sf_count_t>(std::min<sf_count_t>(info.frames, 65535) + 1, 1, std::min<sf_count_t>(most, 65536));
+  std::vector<double> buffer(static_cast<std::size_t>(block) * channels);
+  sf_count_t got = 0;
+  for (;;) {
+    const double bytes = 8.0 * static_cast<double>(got + block) * static_cast<double>(channels);
+    check_memory(2.0 * bytes, where + ": the decoded sound", "use a shorter recording");
+    const sf_count_t n = sf_readf_double(f, buffer.data(), block);
+    if (n <= 0) break;
+    const auto items = static_cast<std::ptrdiff_t>(n) * static_cast<std::ptrdiff_t>(channels);
+    interleaved.insert(interleaved.end(), buffer.begin(), buffer.begin() + items);
+    got += n;
+  }
+  interleaved.resize(static_cast<std::size_t>(got) * channels);
+  if (got != info.frames)
+    detail::raise<invalid_argument>(where, ": truncated sound file (", got, " of ", info.frames, " frames read)");
+  const auto frames = static_cast<std::size_t>(got);
+  Recording r;
+  Vector column(static_cast<Index>(frames));
+  for (std::size_t c = 0; c < channels; ++c) {
+    for (std::size_t i = 0; i < frames; ++i) column[static_cast<Index>(i)] = interleaved[i * channels + c];
+    r.table.add_column(std::to_string(c + 1), column);
+  }
+  r.sample_rate = static_cast<double>(info.samplerate);
+  r.rate_origin = "the sound file header";
+  return r;
+}
+
+// libsndfile's virtual I/O over bytes in memory: a read-only cursor (sf_open_virtual).
+struct SoundBytes {
+  std::span<const std::byte> bytes;
+  sf_count_t at = 0;
+  static SoundBytes& of(void* user) { return *static_cast<SoundBytes*>(user); }
+  static sf_count_t length(void* user) { return static_cast<sf_count_t>(of(user).bytes.size()); }
+  static sf_count_t seek(sf_count_t offset, int whence, void* user) {
+    SoundBytes& b = of(user);
+    const sf_count_t base = whence == SEEK_CUR ? b.at : whence == SEEK_END ? length(user) : 0;
+    if (offset < -base || offset > length(user) - base) return -1;  // outside the bytes: refused, not clamped
+    return b.at = base + offset;
+  }
+  static sf_count_t read(void* out, sf_count_t count, void* user) {
+    SoundBytes& b = of(user);
+    const sf_count_t n = std::clamp<sf_count_t>(length(user) - b.at, 0, std::max<sf_count_t>(count, 0));
+    if (n > 0) std::memcpy(out, b.bytes.data() + b.at, static_cast<std::size_t>(n));
+    b.at += n;
+    return n;
+  }
+  static sf_count_t write(const void*, sf_count_t, void*) { return 0; }
+  static sf_count_t tell(void* user) { return of(user).at; }
+};
+
+}  // namespace
+
+Recording read_sound(const std::filesystem::path& path) {
+  (void)read_file(path).size();
+  SF_INFO info{};
+  SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
+  if (f == nullptr)
+    detail::raise<invalid_argument>(path.string(), ": not a readable sound file: ", sf_strerror(nullptr));
+  return read_sound_open(f, info, path.string());
+}
+
+Recording read_sound_bytes(std::span<const std::byte> bytes, const std::string& where) {
+  SF_VIRTUAL_IO io{SoundBytes::length, SoundBytes::seek, SoundBytes::read, SoundBytes::write, SoundBytes::tell};
+  SoundBytes cursor{bytes};
+  SF_INFO info{};
+  SNDFILE* f = sf_open_virtual(&io, SFM_READ, &info, &cursor);
+  if (f == nullptr) detail::raise<invalid_argument>(where, ": not a readable sound file: ", sf_strerror(nullptr));
+  return read_sound_open(f, info, where);
+}
+#else
+Recording read_sound(const std::filesystem::path& path) { missing_library(path, "WAV/FLAC files", "libsndfile1-dev"); }
+Recording read_sound_bytes(std::span<const std::byte>, const std::string& where) {
+  missing_library(where, "WAV/FLAC files", "libsndfile1-dev");
+}
+#endif
+
+}  // namespace phm::io::detail
