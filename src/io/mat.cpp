@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <span>
 
@@ -97,6 +98,9 @@ Variable mat_variable(mat_t* mat, const std::string& name, std::string_view wher
 struct MatLayout {
   bool hdf5 = false;        // v7.3: sizes are libhdf5's (checked against memory only)
   std::size_t largest = 0;  // the most bytes one variable's data can occupy
+  // v5: the most bytes the data of the variable of each name can occupy (its own element, the
+  // largest of that name); a name phm did not find falls back to `largest`.
+  std::map<std::string, std::size_t, std::less<>> capacity;
 };
 
 std::uint32_t mat_u32(std::string_view bytes, std::size_t at, bool swap) {
@@ -195,29 +199,60 @@ void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t en
   check_mat5_header(bytes, begin, end, end - begin, swap, where);
 }
 
+// The name of the array whose body (after its miMATRIX tag) starts at `begin`, as libmatio reads it
+// (mat5.c, Mat_VarReadNextInfo5): the third tag, after 16 bytes of flags and the dimensions; a small
+// element holds it in its tag; it ends at its first zero byte. Empty if it is not within `end`.
+std::string mat5_array_name(std::string_view bytes, std::size_t begin, std::size_t end, bool swap) {
+  if (begin + 32 > end) return {};
+  std::size_t at = begin + 24;
+  if ((mat_u32(bytes, begin + 16, swap) >> 16) == 0)
+    at += (static_cast<std::size_t>(mat_u32(bytes, begin + 20, swap)) + 7) / 8 * 8;
+  if (at + 8 > end) return {};
+  const std::uint32_t type = mat_u32(bytes, at, swap);
+  const bool small = (type >> 16) != 0;
+  const std::size_t length = small ? type >> 16 : mat_u32(bytes, at + 4, swap), data = small ? at + 4 : at + 8;
+  if (data > end || length > end - data) return {};
+  const std::string_view name = bytes.substr(data, length);
+  return std::string(name.substr(0, name.find('\0')));
+}
+
 #ifdef PHM_HAVE_ZLIB
 // libmatio inflates a compressed element (miCOMPRESSED, a zlib stream of one miMATRIX) and reads
 // its header as above, allocating the name length it declares. phm inflates only the first
 // 64 kB (zlib's own inflate, RFC 1950/1951) and checks that header: the inner array may declare
 // no more than deflate can expand the compressed bytes to (1032:1, RFC 1951: a 258-byte match per
 // 2 bits), and its name must lie in those 64 kB (MATLAB names have at most 63 characters).
-void check_mat5_compressed(std::string_view bytes, std::size_t begin, std::size_t count, bool swap,
+// The first `limit` bytes (or fewer) the zlib stream of `count` bytes at `begin` inflates to. The
+// buffer grows with what the stream really holds, not with what a header declares.
+std::string inflate_prefix(std::string_view bytes, std::size_t begin, std::size_t count, std::size_t limit,
                            const std::string& where) {
-  std::string inner(std::min<std::size_t>(65536, 1032 * count + 1024), '\0');
+  std::string inner;
   z_stream z{};
   if (inflateInit(&z) != Z_OK) detail::raise<runtime_error>(where, ": cannot initialise zlib");
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data() + begin));
   z.avail_in = static_cast<uInt>(count);
-  z.next_out = reinterpret_cast<Bytef*>(inner.data());
-  z.avail_out = static_cast<uInt>(inner.size());
-  const int status = inflate(&z, Z_SYNC_FLUSH);
+  int status = Z_OK;
+  while (status == Z_OK && inner.size() < limit) {
+    const std::size_t done = inner.size();
+    inner.resize(std::min(limit, std::max<std::size_t>(65536, 2 * done)));
+    z.next_out = reinterpret_cast<Bytef*>(inner.data() + done);
+    z.avail_out = static_cast<uInt>(inner.size() - done);
+    status = inflate(&z, Z_SYNC_FLUSH);
+    inner.resize(inner.size() - z.avail_out);
+  }
   const std::string reason = z.msg != nullptr ? z.msg : "zlib error " + std::to_string(status);
-  inner.resize(inner.size() - z.avail_out);
   inflateEnd(&z);
   if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR)
     detail::raise<invalid_argument>(where, ": corrupt .mat file: the compressed element at byte ", begin - 8,
                                     " does not inflate (", reason, ")");
-  if (inner.size() < 8 || mat_u32(inner, 0, swap) != 14) return;  // libmatio skips what is not an array
+  return inner;
+}
+
+// Returns the inner array's name (empty if there is none).
+std::string check_mat5_compressed(std::string_view bytes, std::size_t begin, std::size_t count, bool swap,
+                                  const std::string& where) {
+  const std::string inner = inflate_prefix(bytes, begin, count, std::min<std::size_t>(65536, 1032 * count + 1024), where);
+  if (inner.size() < 8 || mat_u32(inner, 0, swap) != 14) return {};  // libmatio skips what is not an array
   const std::size_t declared = mat_u32(inner, 4, swap);
   if (declared > 1032 * count + 1024)
     detail::raise<invalid_argument>(where, ": corrupt .mat file: the compressed element at byte ", begin - 8,
@@ -233,6 +268,19 @@ void check_mat5_compressed(std::string_view bytes, std::size_t begin, std::size_
     detail::raise<invalid_argument>(inner_where, ": corrupt .mat file: the variable name at byte ", at, " declares ",
                                     mat_u32(inner, at + 4, swap), " bytes (names of more than ", end - at - 8,
                                     " bytes are refused)");
+  // Cells, structs and function handles hold arrays of their own, which libmatio inflates and lists
+  // one after the other (mat5.c ReadNextCell, ReadNextStructField), allocating what each header
+  // declares. Their headers lie beyond the first 64 kB in general: the whole array is inflated
+  // (at most the bound above, checked against memory) and walked as an uncompressed one is.
+  const std::uint32_t cls = inner.size() >= 20 ? mat_u32(inner, 16, swap) & 0xff : 0;
+  if ((cls == 1 || cls == 2 || cls == 16) && 8 + declared > inner.size()) {
+    check_memory(static_cast<double>(declared), inner_where, "store the cells uncompressed");
+    const std::string whole = inflate_prefix(bytes, begin, count, 8 + declared, where);
+    check_mat5_matrix(whole, 8, whole.size(), swap, 1, inner_where);
+  } else if (cls == 1 || cls == 2 || cls == 16) {
+    check_mat5_matrix(inner, 8, end, swap, 1, inner_where);
+  }
+  return mat5_array_name(inner, 8, end, swap);
 }
 #endif
 
@@ -254,41 +302,60 @@ MatLayout check_mat5_elements(std::string_view bytes, bool swap, const std::stri
     offset += 8 + std::min(padded, left);
   }
   // Inside the arrays only once every top-level element fits (that message names the element).
-  for (const auto& [begin, end] : matrices) check_mat5_matrix(bytes, begin, end, swap, 1, where);
+  const auto note = [&](std::string name, std::size_t capacity) {
+    auto& c = layout.capacity[std::move(name)];
+    c = std::max(c, capacity);
+  };
+  for (const auto& [begin, end] : matrices) {
+    check_mat5_matrix(bytes, begin, end, swap, 1, where);
+    note(mat5_array_name(bytes, begin, end, swap), end - begin);
+  }
 #ifdef PHM_HAVE_ZLIB
-  for (const auto& [begin, count] : compressed) check_mat5_compressed(bytes, begin, count, swap, where);
+  for (const auto& [begin, count] : compressed)
+    note(check_mat5_compressed(bytes, begin, count, swap, where), 1032 * count + 1024);
+#else
+  for (const auto& [begin, count] : compressed) note({}, 1032 * count + 1024);  // no name without zlib
 #endif
   return layout;
 }
 
 // A v4 file is a sequence of variables, each a header of five int32 (type MOPT, rows, columns,
-// imaginary flag, name length), the name and rows x columns items (twice if complex). Walked as
-// libmatio walks it: the byte order from the type, and the walk ends at a type it would not accept.
+// imaginary flag, name length), the name and rows x columns items (twice if complex). Walked exactly
+// as libmatio 1.5.23 walks it (mat4.c, Mat_VarReadNextInfo4), since any other reading can differ
+// from its own: the type is taken as stored if it lies in [0, 4052], else byte-swapped; the byte
+// order of the other fields is then the one its digit M names (0: little endian, 1: big endian),
+// not the one the type was found in (fuzz_mat: a type stored big endian as 1 made libmatio read the
+// rest little endian, a 150,994,944-byte name from a 615-byte file). The listing ends at a type,
+// imaginary flag or name length it would not accept.
 MatLayout check_mat4_variables(std::string_view bytes, const std::string& where) {
   MatLayout layout;
   constexpr std::size_t item_size[] = {8, 4, 4, 2, 2, 1};  // P: double, single, int32, int16, uint16, uint8
-  const auto valid = [](std::uint32_t t) { return t <= 4052 && (t / 100) % 10 == 0 && (t / 10) % 10 <= 5 && t % 10 <= 2; };
   std::size_t offset = 0;
   while (offset + 20 <= bytes.size()) {
-    bool swap = false;
-    if (!valid(mat_u32(bytes, offset, false))) {
-      swap = true;
-      if (!valid(mat_u32(bytes, offset, true))) break;
-    }
-    const std::uint32_t type = mat_u32(bytes, offset, swap);
-    const auto field = [&](std::size_t k) { return static_cast<std::int32_t>(mat_u32(bytes, offset + 4 * k, swap)); };
-    const std::int32_t rows = field(1), cols = field(2), imaginary = field(3), name = field(4);
+    auto type = static_cast<std::int32_t>(mat_u32(bytes, offset, false));
+    if (type < 0 || type > 4052) type = static_cast<std::int32_t>(mat_u32(bytes, offset, true));
+    if (type < 0 || type > 4052) break;  // libmatio: a negative swapped type gives no valid M either
+    const std::int32_t m = type / 1000, o = type / 100 % 10, p = type / 10 % 10, t = type % 10;
+    if (m > 1 || o != 0 || p > 5 || t > 2) break;
+    const bool swap = m == 1;  // big endian (on a little-endian host)
+    const auto field = [&](std::size_t k, bool swapped) {
+      return static_cast<std::int32_t>(mat_u32(bytes, offset + 4 * k, swapped));
+    };
+    // libmatio reads the imaginary flag without swapping it: any non-zero value is complex.
+    const std::int32_t rows = field(1, swap), cols = field(2, swap), imaginary = field(3, false),
+                       name = field(4, swap);
+    if ((imaginary != 0 && t == 1) || name < 1) break;  // a complex text variable or no name ends the listing
     const std::size_t left = bytes.size() - offset - 20;
     const double data = static_cast<double>(rows) * static_cast<double>(cols) *
-                        static_cast<double>(item_size[(type / 10) % 10]) * (imaginary != 0 ? 2.0 : 1.0);
-    if (rows < 0 || cols < 0 || name < 1 || static_cast<std::size_t>(name) > left ||
+                        static_cast<double>(item_size[p]) * (imaginary != 0 ? 2.0 : 1.0);
+    if (rows < 0 || cols < 0 || static_cast<std::size_t>(name) > left ||
         data > static_cast<double>(left - static_cast<std::size_t>(name)))
       detail::raise<invalid_argument>(where, ": corrupt .mat (v4) file: the variable at byte ", offset, " declares ", rows,
                                       " x ", cols, " items and a ", name, "-byte name, the file has ", left, " after it");
     // A sparse variable (T = 2) is stored as N x 3 (or N x 4, complex) triplets whose last row
     // holds the dimensions; libmatio reads that row while listing, and spent 30 s and 2 GB on a
     // 0 x 35360 one (fuzz_mat). phm reads no sparse variable, so any other shape is refused.
-    if (type % 10 == 2 && (rows < 1 || (cols != 3 && cols != 4)))
+    if (t == 2 && (rows < 1 || (cols != 3 && cols != 4)))
       detail::raise<invalid_argument>(where, ": corrupt .mat (v4) file: the sparse variable at byte ", offset, " is ",
                                       rows, " x ", cols, " (triplets are N x 3 or N x 4)");
     layout.largest = std::max(layout.largest, static_cast<std::size_t>(data));
@@ -304,7 +371,7 @@ MatLayout check_mat_layout(std::string_view bytes, const std::string& where) {
     std::memcpy(&version, bytes.data() + 124, 2);
     if (swap) version = __builtin_bswap16(version);
     if ((native || swap) && version == 0x0100) return check_mat5_elements(bytes, swap, where);
-    if ((native || swap) && version == 0x0200) return MatLayout{true, 0};
+    if ((native || swap) && version == 0x0200) return MatLayout{.hdf5 = true};
   }
   return check_mat4_variables(bytes, where);
 }
@@ -339,18 +406,30 @@ Table read_mat_checked(const char* name, const MatLayout& layout, const std::str
   }
   // Each stored item takes at least one byte of its element, so a variable declaring more items
   // than the largest element can hold is corrupt; it is refused before libmatio allocates for it.
-  const auto read = [&](const std::string& n) {
+  // libmatio allocates the declared items of each variable and phm keeps their doubles until the
+  // table is made, so what must fit memory is the sum over every variable read, not each one alone
+  // (fuzz_mat: 40 uncompressed variables of 8 stored bytes, each declaring 3 million items against a
+  // 3 kB compressed element, took 2.4 GB resident from a 6 kB file).
+  std::vector<std::string> chosen;
+  for (const auto& s : o.variables) chosen.push_back(pick(names, variable_of(s), where, "variable"));
+  if (o.variables.empty()) chosen = numeric;
+  double total = 0;
+  for (const auto& n : chosen) {
     const double declared = items[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())];
+    const auto own = layout.capacity.find(n);
+    if (!layout.hdf5 && own != layout.capacity.end() && declared > static_cast<double>(own->second))
+      detail::raise<invalid_argument>(where, ": corrupt .mat file: variable '", n, "' declares ", declared,
+                                      " items but its element holds at most ", own->second, " bytes");
     if (!layout.hdf5 && declared > static_cast<double>(layout.largest))
       detail::raise<invalid_argument>(where, ": corrupt .mat file: variable '", n, "' declares ", declared,
                                       " items but no element of the file holds more than ", layout.largest, " bytes");
     check_memory(16.0 * declared, where + ": variable '" + n + "'", "read a smaller variable");
-    return mat_variable(mat, n, where);
-  };
+    total += 16.0 * declared;
+  }
+  check_memory(total, where + ": its " + std::to_string(chosen.size()) + " variables together",
+               "select fewer variables");
   std::vector<Variable> vars;
-  for (const auto& s : o.variables) vars.push_back(read(pick(names, variable_of(s), where, "variable")));
-  if (o.variables.empty())
-    for (const auto& n : numeric) vars.push_back(read(n));
+  for (const auto& n : chosen) vars.push_back(mat_variable(mat, n, where));
   return assemble(std::move(vars), o.variables.empty(), where);
 }
 

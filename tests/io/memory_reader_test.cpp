@@ -168,9 +168,11 @@ TEST_CASE("mat: sizes libmatio would trust are checked first (fuzz_mat findings)
       // A name subelement declaring 3,863,805,964 bytes inside a 320-byte array.
       {"mat_name_length.mat",
        ": corrupt .mat file: the subelement at byte 168 declares 3863805964 bytes, its array has 280 after it"},
-      // A v4 sparse variable of 0 x 35360 triplets.
+      // A v4 sparse variable whose type is stored big endian as 2: libmatio reads the rest little
+      // endian (M = 0), 0 x 545914880 and a 1.66 GB name (read big endian: 0 x 35360 triplets).
       {"mat_v4_sparse_shape.mat",
-       ": corrupt .mat (v4) file: the sparse variable at byte 0 is 0 x 35360 (triplets are N x 3 or N x 4)"},
+       ": corrupt .mat (v4) file: the variable at byte 0 declares 0 x 545914880 items and a 1660944384-byte name, "
+       "the file has 277 after it"},
   };
   io::ReadOptions o;
   o.format = io::Format::mat;

@@ -1,0 +1,77 @@
+// .mat files on which libmatio 1.5.23 allocated sizes the file cannot hold, past phm's earlier checks
+// (docs/fuzzing.md, "Findings"): the v4 byte order libmatio really uses, each variable's declared
+// items against its own element and all of them together against memory, and the arrays nested in a
+// compressed cell. Fixtures written by tests/data/io/make_mat_sizes.py. Each refusal must come from
+// phm's pre-check, from a file and from memory; the valid neighbours must still be read.
+#include <phm/io.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::filesystem::path fixture(const char* name) { return std::filesystem::path(PHM_TEST_DATA_DIR) / "io" / name; }
+
+std::vector<std::byte> bytes_of(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::byte> out(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) out[i] = static_cast<std::byte>(raw[i]);
+  return out;
+}
+
+phm::io::Table from_memory(const char* name) {
+  phm::io::ReadOptions options;
+  options.format = phm::io::Format::mat;
+  return phm::io::read_recording(bytes_of(fixture(name)), options, name).table;
+}
+
+// The same message from the path reader and from the bytes reader.
+void require_refused(const char* name, const std::string& message) {
+  INFO(name);
+  REQUIRE_THROWS_AS(phm::io::read_table(fixture(name)), phm::invalid_argument);
+  REQUIRE_THROWS_WITH(phm::io::read_table(fixture(name)), Catch::Contains(message));
+  REQUIRE_THROWS_WITH(from_memory(name), Catch::Contains(message));
+}
+
+}  // namespace
+
+TEST_CASE("a .mat v4 header is read in the byte order libmatio takes from its type", "[io][mat]") {
+  // Before: phm read the second header big endian (as its type was found) and passed it; libmatio
+  // read it little endian (type 1 names M = 0) and allocated a 150,994,944-byte name.
+  require_refused("mat_v4_byte_order.mat",
+                  "corrupt .mat (v4) file: the variable at byte 56 declares 16777216 x 16777216 items and a "
+                  "150994944-byte name, the file has 17 after it");
+  // A big-endian file (type 1000) is still read.
+  for (const auto& table : {phm::io::read_table(fixture("mat_v4_big_endian.mat")), from_memory("mat_v4_big_endian.mat")}) {
+    REQUIRE(table.names() == std::vector<std::string>{"x"});
+    REQUIRE(table.rows() == 8);
+    for (int i = 0; i < 8; ++i) REQUIRE(table.column("x")[i] == static_cast<double>(i + 1));
+  }
+}
+
+TEST_CASE("a .mat variable may declare no more items than its own element holds", "[io][mat]") {
+  // Before: each of the three was compared with the largest element (a 3 kB compressed one, bound
+  // 1032 x its size) and read as 100,000 doubles of which one is stored.
+  require_refused("mat_many_claims.mat",
+                  "corrupt .mat file: variable 'v0' declares 100000 items but its element holds at most 64 bytes");
+}
+
+TEST_CASE("the arrays nested in a compressed .mat cell are checked before libmatio lists them", "[io][mat]") {
+  // Before: only the outer cell's header was checked; libmatio allocated 400 MB of cell pointers.
+  require_refused("mat_nested_cell.mat",
+                  "(inside the compressed element at byte 128): corrupt .mat file: the array at byte 56 declares "
+                  "50000000 elements in 256 bytes");
+  // The unpatched cell beside a numeric variable: the variable is read.
+  for (const auto& table : {phm::io::read_table(fixture("mat_cell_beside.mat")), from_memory("mat_cell_beside.mat")}) {
+    REQUIRE(table.names() == std::vector<std::string>{"x"});
+    REQUIRE(table.rows() == 64);
+    REQUIRE(table.column("x")[63] == 63.0);
+  }
+}
