@@ -48,6 +48,10 @@ TEST_CASE("a .mat v4 header is read in the byte order libmatio takes from its ty
   require_refused("mat_v4_byte_order.mat",
                   "corrupt .mat (v4) file: the variable at byte 56 declares 16777216 x 16777216 items and a "
                   "150994944-byte name, the file has 17 after it");
+  // The CI pass's out-of-memory: a 1,879,048,192-byte name for libmatio, 112 bytes for the old walk.
+  require_refused("mat_v4_name_rss.mat",
+                  "corrupt .mat (v4) file: the variable at byte 56 declares 16777216 x 16777216 items and a "
+                  "1879048192-byte name, the file has 120 after it");
   // A big-endian file (type 1000) is still read.
   for (const auto& table : {phm::io::read_table(fixture("mat_v4_big_endian.mat")), from_memory("mat_v4_big_endian.mat")}) {
     REQUIRE(table.names() == std::vector<std::string>{"x"});

@@ -15,6 +15,10 @@ mat_nested_cell.mat: scipy.io.savemat with compression of a 1 x 1 cell holding a
   inner cell's dimensions patched to 1 x 50,000,000 and the array recompressed. Only the first
   header of a compressed variable was checked; libmatio allocates 400 MB of cell pointers for the
   inner cell and lists it.
+mat_v4_name_rss.mat: the same with the name length stored as bytes 00 00 00 70: 112 for phm's old
+  big-endian reading (a name that fits), 1,879,048,192 for libmatio. That allocation is below
+  libFuzzer's 2 GB malloc limit but ASan's large-allocation path touches it: "out-of-memory (used:
+  2062Mb; limit: 2048Mb)" with no single large malloc, the signature of the CI pass's finding.
 mat_v4_big_endian.mat: a valid big-endian v4 file (type 1000: M = 1), 'x' = 1..8 as 8 x 1 doubles.
 mat_cell_beside.mat: scipy.io.savemat with compression of the unpatched nested cell beside 'x' =
   0..63: valid, read as the one numeric variable."""
@@ -47,6 +51,8 @@ V5_HEADER = b"MATLAB 5.0 MAT-file, written by make_mat_sizes.py".ljust(116, b" "
 v4 = struct.pack("<5i", 0, 4, 1, 0, 4) + b"acc\0" + struct.pack("<4d", 1.0, 2.0, 3.0, 4.0)
 v4 += struct.pack(">5i", 1, 1, 1, 0, 9) + b"rpm\0\0\0\0\0\0" + struct.pack(">d", 1.0)
 open("mat_v4_byte_order.mat", "wb").write(v4)
+rss = v4[:56] + struct.pack(">4i", 1, 1, 1, 0) + bytes([0, 0, 0, 0x70]) + b"rpm".ljust(112, b"\0") + struct.pack(">d", 1.0)
+open("mat_v4_name_rss.mat", "wb").write(rss)
 big = struct.pack(">5i", 1000, 8, 1, 0, 2) + b"x\0" + struct.pack(">8d", *range(1, 9))
 open("mat_v4_big_endian.mat", "wb").write(big)
 
