@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstddef>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -78,4 +79,20 @@ TEST_CASE("the arrays nested in a compressed .mat cell are checked before libmat
     REQUIRE(table.rows() == 64);
     REQUIRE(table.column("x")[63] == 63.0);
   }
+}
+
+TEST_CASE("the variables of a .mat file are checked against memory together, not one by one", "[io][mat]") {
+  // cwru_like.mat: two 64 x 1 doubles and a scalar, 16 bytes per declared item: 1,024 bytes for
+  // each channel alone, 2,064 together. Under a 1,500-byte limit each alone fits, the three do not.
+  struct Limit {
+    const char* before = std::getenv("PHM_MEMORY_LIMIT");
+    std::string saved = before ? before : "";
+    Limit() { ::setenv("PHM_MEMORY_LIMIT", "1500", 1); }
+    ~Limit() { before ? ::setenv("PHM_MEMORY_LIMIT", saved.c_str(), 1) : ::unsetenv("PHM_MEMORY_LIMIT"); }
+  } limit;
+  REQUIRE_THROWS_WITH(phm::io::read_table(fixture("cwru_like.mat")),
+                      Catch::Contains("cwru_like.mat: its 3 variables together would need 2.06 kB"));
+  phm::io::ReadOptions one;
+  one.variables = {"X097_DE_time"};
+  REQUIRE(phm::io::read_table(fixture("cwru_like.mat"), one).rows() == 64);
 }
