@@ -2,39 +2,12 @@
 // "Findings"): phm checks that layout, and the inside of compressed variables, before libmatio lists
 // the file. Fixtures written by tests/data/io/make_mat_headers.py (mat_dims_type.mat is fuzz_mat's
 // reproducer, byte for byte). Each refusal must come from phm's pre-check, from a file and from memory.
-#include <phm/io.hpp>
+#include "mat_test_files.hpp"
 
-#include <catch2/catch.hpp>
-
-#include <cstddef>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <vector>
 
-namespace {
-
-std::filesystem::path fixture(const char* name) { return std::filesystem::path(PHM_TEST_DATA_DIR) / "io" / name; }
-
-std::vector<std::byte> bytes_of(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::byte> out(raw.size());
-  for (std::size_t i = 0; i < raw.size(); ++i) out[i] = static_cast<std::byte>(raw[i]);
-  return out;
-}
-
-// The same message from the path reader and from the bytes reader.
-void require_refused(const char* name, const std::string& message) {
-  INFO(name);
-  REQUIRE_THROWS_AS(phm::io::read_table(fixture(name)), phm::invalid_argument);
-  REQUIRE_THROWS_WITH(phm::io::read_table(fixture(name)), Catch::Contains(message));
-  phm::io::ReadOptions options;
-  options.format = phm::io::Format::mat;
-  REQUIRE_THROWS_WITH(phm::io::read_recording(bytes_of(fixture(name)), options, name), Catch::Contains(message));
-}
-
-}  // namespace
+using phm_mat_test::fixture;
+using phm_mat_test::require_refused;
 
 TEST_CASE("a .mat array whose dimensions are not miINT32 is refused before libmatio takes them for the name",
           "[io][mat]") {

@@ -3,45 +3,15 @@
 // items against its own element and all of them together against memory, and the arrays nested in a
 // compressed cell. Fixtures written by tests/data/io/make_mat_sizes.py. Each refusal must come from
 // phm's pre-check, from a file and from memory; the valid neighbours must still be read.
-#include <phm/io.hpp>
+#include "mat_test_files.hpp"
 
-#include <catch2/catch.hpp>
-
-#include <cstddef>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
-namespace {
-
-std::filesystem::path fixture(const char* name) { return std::filesystem::path(PHM_TEST_DATA_DIR) / "io" / name; }
-
-std::vector<std::byte> bytes_of(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::byte> out(raw.size());
-  for (std::size_t i = 0; i < raw.size(); ++i) out[i] = static_cast<std::byte>(raw[i]);
-  return out;
-}
-
-phm::io::Table from_memory(const char* name) {
-  phm::io::ReadOptions options;
-  options.format = phm::io::Format::mat;
-  return phm::io::read_recording(bytes_of(fixture(name)), options, name).table;
-}
-
-// The same message from the path reader and from the bytes reader.
-void require_refused(const char* name, const std::string& message) {
-  INFO(name);
-  REQUIRE_THROWS_AS(phm::io::read_table(fixture(name)), phm::invalid_argument);
-  REQUIRE_THROWS_WITH(phm::io::read_table(fixture(name)), Catch::Contains(message));
-  REQUIRE_THROWS_WITH(from_memory(name), Catch::Contains(message));
-}
-
-}  // namespace
+using phm_mat_test::fixture;
+using phm_mat_test::from_memory;
+using phm_mat_test::require_refused;
 
 TEST_CASE("a .mat v4 header is read in the byte order libmatio takes from its type", "[io][mat]") {
   // Before: phm read the second header big endian (as its type was found) and passed it; libmatio
