@@ -371,7 +371,11 @@ MatLayout check_mat_layout(std::string_view bytes, const std::string& where) {
     std::memcpy(&version, bytes.data() + 124, 2);
     if (swap) version = __builtin_bswap16(version);
     if ((native || swap) && version == 0x0100) return check_mat5_elements(bytes, swap, where);
-    if ((native || swap) && version == 0x0200) return MatLayout{.hdf5 = true};
+    if ((native || swap) && version == 0x0200) {
+      MatLayout v73;
+      v73.hdf5 = true;
+      return v73;
+    }
   }
   return check_mat4_variables(bytes, where);
 }
