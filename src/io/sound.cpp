@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <string_view>
 
 #ifdef PHM_HAVE_SNDFILE
 #include <sndfile.h>
@@ -21,6 +22,32 @@ namespace phm::io::detail {
 #ifdef PHM_HAVE_SNDFILE
 namespace {
 
+// libsndfile asks libFLAC for every metadata block (FLAC__stream_decoder_set_metadata_respond_all),
+// and libFLAC allocates each block at the length its header declares before reading it: 24 bits, so
+// up to 16 MB for four bytes of a corrupt file (most of fuzz_sound's time, docs/fuzzing.md). So the
+// metadata of a FLAC stream ("fLaC" at byte 0 or after an ID3v2 tag, where libsndfile looks for it)
+// is walked first: every block header (FLAC format, METADATA_BLOCK_HEADER: a last-block bit, a 7-bit
+// type, a 24-bit big-endian length) must declare a block that ends within the bytes.
+void check_flac_metadata(std::string_view bytes, const std::string& where) {
+  const auto byte = [&](std::size_t at) { return static_cast<std::size_t>(static_cast<unsigned char>(bytes[at])); };
+  std::size_t at = 0;
+  if (bytes.size() >= 10 && bytes.starts_with("ID3")) {  // ID3v2: 10 bytes, then a 28-bit "syncsafe" size
+    at = 10 + (byte(6) << 21 | byte(7) << 14 | byte(8) << 7 | byte(9)) + ((byte(5) & 0x10) != 0 ? 10 : 0);
+  }
+  if (at > bytes.size() || bytes.size() - at < 4 || bytes.substr(at, 4) != "fLaC") return;  // not FLAC
+  at += 4;
+  for (std::size_t block = 1; bytes.size() - at >= 4; ++block) {
+    const bool last = (byte(at) & 0x80) != 0;
+    const std::size_t length = byte(at + 1) << 16 | byte(at + 2) << 8 | byte(at + 3);
+    if (length > bytes.size() - at - 4)
+      detail::raise<invalid_argument>(where, ": corrupt FLAC file: metadata block ", block, " at byte ", at, " declares ",
+                                      length, " bytes but ", bytes.size() - at - 4, " follow");
+    at += 4 + length;
+    if (last) return;
+  }
+}
+
+// The samples of an open sound file (closed here), as read_recording() describes.
 Recording read_sound_open(SNDFILE* f, const SF_INFO& info, const std::string& where) {
   struct Closer {
     SNDFILE* f;
@@ -91,7 +118,7 @@ struct SoundBytes {
 }  // namespace
 
 Recording read_sound(const std::filesystem::path& path) {
-  (void)read_file(path).size();
+  check_flac_metadata(read_file(path), path.string());  // read_file: the OS reason for a missing file or a folder
   SF_INFO info{};
   SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
   if (f == nullptr)
@@ -100,6 +127,7 @@ Recording read_sound(const std::filesystem::path& path) {
 }
 
 Recording read_sound_bytes(std::span<const std::byte> bytes, const std::string& where) {
+  check_flac_metadata(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
   SF_VIRTUAL_IO io{SoundBytes::length, SoundBytes::seek, SoundBytes::read, SoundBytes::write, SoundBytes::tell};
   SoundBytes cursor{bytes};
   SF_INFO info{};
