@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <unordered_map>
 #include <memory>
 #include <span>
 #include <string>
@@ -60,6 +61,8 @@ class Table {
   void add_column(std::string name, std::vector<std::string> cells);
   /// Append a numeric column, taking `values` without a copy.
   void add_numeric_column(std::string name, std::vector<double>&& values);
+  /// Room for `columns` columns in all, so that adding many (a wide `.npy` array) does not regrow.
+  void reserve_columns(std::size_t columns);
   /// Append every column of `values`, named by `names`.
   void add_columns(const std::vector<std::string>& names, const Eigen::Ref<const Matrix>& values);
 
@@ -81,8 +84,14 @@ class Table {
 
   std::size_t rows_ = 0;
   std::vector<std::string> names_;
-  // Column position by name: has()/index() in log time (a (0, N) `.npy` declares N columns).
-  std::map<std::string, std::size_t, std::less<>> positions_;
+  // Column position by name: has()/index() in constant time, looked up by string_view without a
+  // copy (a (0, N) `.npy` declares N columns; an ordered map spent most of a wide table's time in
+  // string comparisons).
+  struct NameHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const noexcept { return std::hash<std::string_view>{}(s); }
+  };
+  std::unordered_map<std::string, std::size_t, NameHash, std::equal_to<>> positions_;
   std::vector<Column> columns_;
   // The CSV text this table was parsed from (shared, never copied): text() of a numeric
   // column reads its cells back from it, so labels keep their exact spelling.

@@ -205,9 +205,16 @@ void Table::add_column(std::string name, std::vector<std::string> cells) {
   columns_.push_back(std::move(c));
 }
 
+void Table::reserve_columns(std::size_t columns) {
+  names_.reserve(columns);
+  columns_.reserve(columns);
+  positions_.reserve(columns);
+}
+
 void Table::add_columns(const std::vector<std::string>& names, const Eigen::Ref<const Matrix>& values) {
   PHM_CHECK(static_cast<Index>(names.size()) == values.cols(), "phm::io::Table::add_columns", names.size(),
             " names for ", values.cols(), " columns");
+  reserve_columns(cols() + names.size());
   for (std::size_t j = 0; j < names.size(); ++j) add_column(names[j], values.col(static_cast<Index>(j)));
 }
 

@@ -638,6 +638,7 @@ Table table_from_npy(const NpyArray& a, const std::string& name, std::string_vie
   check_memory(static_cast<double>(cols) * (8.0 * static_cast<double>(rows) + 256.0),
                std::string(source) + ": a table of " + std::to_string(cols) + " columns", "read fewer columns");
   detail::check_npy_width(static_cast<std::size_t>(cols), source);
+  t.reserve_columns(static_cast<std::size_t>(cols));
   // A (0, N) array has no storage (data() may be null); Eigen may not offset a null pointer per column.
   for (Index j = 0; j < cols; ++j)
     t.add_column(name.empty() ? std::to_string(j + 1) : name + ":" + std::to_string(j + 1),
