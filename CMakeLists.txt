@@ -22,6 +22,8 @@ include(cmake/warnings.cmake)
 # formats, FFTW plans, explicit instantiations). Every src/<module>/*.cpp belongs to it.
 file(GLOB_RECURSE phm_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.cpp")
 list(FILTER phm_sources EXCLUDE REGEX "/src/sweep/mpi/")  # phm_mpi below, only with MPI
+# The readers on libmatio, libhdf5, libsndfile: backend modules, cmake/backends.cmake.
+list(FILTER phm_sources EXCLUDE REGEX "/src/io/(mat|hdf5|sound)\\.cpp$|/src/io/backends/")
 add_library(phm_phm ${phm_sources})
 add_library(phm::phm ALIAS phm_phm)
 set_target_properties(phm_phm PROPERTIES
@@ -39,6 +41,7 @@ target_link_libraries(phm_phm
   PRIVATE FFTW3::fftw3 FFTW3::fftw3f ${phm_optional_io_libs})
 target_compile_definitions(phm_phm PRIVATE ${phm_optional_io_defs})
 phm_set_warnings(phm_phm)
+include(cmake/backends.cmake)  # the format backend modules libphm_io_<name>.so (docs/io.md, "Backends")
 
 # ---- phm_mpi: the MPI executor of phm::sweep (docs/sweep.md), built only when MPI is found,
 # so that the core library never links MPI.
@@ -73,3 +76,6 @@ endif()
 if(PHM_PYTHON)
   add_subdirectory(python)
 endif()
+
+# Every binary of this build that may read a .mat/HDF5/WAV file finds its modules built.
+phm_finish_backends()

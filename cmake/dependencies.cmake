@@ -20,7 +20,10 @@ if(PkgConfig_FOUND)
     if(NOT DEFINED PHM_WITH_${macro} OR PHM_WITH_${macro})
       pkg_check_modules(phm_${macro} QUIET IMPORTED_TARGET GLOBAL ${module})
     endif()
-    if(phm_${macro}_FOUND)
+    if(phm_${macro}_FOUND AND macro MATCHES "^(MATIO|HDF5|SNDFILE)$")
+      # Linked only by its backend module libphm_io_<name>.so, loaded on first use (docs/io.md, "Backends").
+      message(STATUS "phm: ${module} found: its reader is built as a backend module")
+    elseif(phm_${macro}_FOUND)
       list(APPEND phm_optional_io_libs PkgConfig::phm_${macro})
       list(APPEND phm_optional_io_defs PHM_HAVE_${macro})
       list(APPEND phm_optional_io_modules "${macro}:${module}")
@@ -33,14 +36,9 @@ endif()
 
 # zlib (zlib1g-dev, which libzip and libmatio need anyway): with libmatio, phm inflates the header
 # of each compressed .mat variable itself and refuses sizes libmatio would allocate unchecked
-# (docs/error_handling.md, "Limits"). Only src/io/mat.cpp uses it.
+# (docs/error_handling.md, "Limits"). Only src/io/mat.cpp uses it: the .mat module links it.
 if(phm_MATIO_FOUND)
   pkg_check_modules(phm_ZLIB QUIET IMPORTED_TARGET GLOBAL zlib)
-  if(phm_ZLIB_FOUND)
-    list(APPEND phm_optional_io_libs PkgConfig::phm_ZLIB)
-    list(APPEND phm_optional_io_modules "ZLIB:zlib")
-    set_source_files_properties("${PROJECT_SOURCE_DIR}/src/io/mat.cpp" PROPERTIES COMPILE_DEFINITIONS PHM_HAVE_ZLIB)
-  endif()
 endif()
 
 # ---- Optional MPI for `phm sweep` across ranks (docs/sweep.md) ---------------------------

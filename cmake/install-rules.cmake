@@ -8,6 +8,12 @@ install(TARGETS phm_phm EXPORT phmTargets
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT phm_runtime
   RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT phm_runtime
   INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+# The format backends (docs/io.md, "Backends"): <libdir>/phm, where the core looks for them relative
+# to the binary that holds it, so the installed tree can be moved; exported as phm::io_<name>.
+if(phm_backend_targets)
+  install(TARGETS ${phm_backend_targets} EXPORT phmTargets
+    LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/phm" COMPONENT phm_runtime)
+endif()
 if(PHM_BUILD_TOOLS)
   install(TARGETS phm_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT phm_runtime)
 endif()

@@ -26,6 +26,25 @@ foreach(module IN LISTS phm_test_dirs)
                        DISCOVERY_MODE PRE_TEST)
 endforeach()
 
+# tests/io/backend_test.cpp (docs/io.md, "Backends"): modules of another build and of another ABI, each
+# named like the real .mat module in a folder of its own; and where the real modules are.
+if(TARGET phm_io_tests AND TARGET phm_io_mat)
+  foreach(kind stamp abi)
+    set(stale phm_backend_test_stale_${kind})
+    add_library(${stale} MODULE io/backend_stale/stale_module.cpp)
+    set_target_properties(${stale} PROPERTIES OUTPUT_NAME phm_io_mat PREFIX "lib"
+                          LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/backend_stale_${kind}")
+    target_link_libraries(${stale} PRIVATE phm::phm)
+    target_link_options(${stale} PRIVATE -Wl,--as-needed)
+    add_dependencies(phm_io_tests ${stale})
+  endforeach()
+  target_compile_definitions(phm_backend_test_stale_abi PRIVATE PHM_STALE_ABI)
+  target_compile_definitions(phm_io_tests PRIVATE
+    PHM_BACKEND_TEST_MODULE_DIR="${phm_backend_module_dir}"
+    PHM_BACKEND_TEST_STALE_STAMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/backend_stale_stamp"
+    PHM_BACKEND_TEST_STALE_ABI_DIR="${CMAKE_CURRENT_BINARY_DIR}/backend_stale_abi")
+endif()
+
 # Tolerances as written: no Approx().margin() that silently keeps Catch2's relative epsilon.
 add_test(NAME "support: no Approx().margin() without .epsilon(0) in tests/"
   COMMAND "${CMAKE_COMMAND}" -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P "${CMAKE_CURRENT_SOURCE_DIR}/support/check_tolerances.cmake")
@@ -81,6 +100,15 @@ if(PHM_BUILD_TOOLS)
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hostile_limits
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_limits.cmake")
   set_tests_properties("cli: every resource limit refused at once with its estimate" PROPERTIES LABELS cli)
+endif()
+
+# Format backends from the command line: missing modules, a moved tree, --version (docs/io.md, "Backends").
+if(PHM_BUILD_TOOLS AND TARGET phm_io_mat AND TARGET phm_io_hdf5 AND TARGET phm_io_sound)
+  add_test(NAME "cli: format backends missing, moved with the tool, listed by --version"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/backend_work
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -DMODULES=${phm_backend_module_dir}
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/backend.cmake")
+  set_tests_properties("cli: format backends missing, moved with the tool, listed by --version" PROPERTIES LABELS cli)
 endif()
 
 # `phm rul`: fit/predict round trips on snapshot folders and long tables, bad input.

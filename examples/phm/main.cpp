@@ -6,6 +6,7 @@
 
 #include <phm/core.hpp>
 #include <phm/io.hpp>
+#include <phm/io/backends.hpp>
 #ifdef PHM_HAVE_MPI
 #include <phm/sweep/mpi.hpp>
 #endif
@@ -17,6 +18,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <new>
 #include <pthread.h>
@@ -143,6 +145,22 @@ void install_interrupt_handler() {
   }).detach();
 }
 
+// `phm --version`: the version, the MPI executor, and each format backend with its library and file.
+std::string version_text() {
+  std::string version = std::string("phm ") + phm::version_string();
+#ifdef PHM_HAVE_MPI  // phm sweep across ranks (docs/sweep.md)
+  version += "\nMPI: built in (" + phm::sweep::MpiExecutor::library_version() + "): phm sweep runs across mpirun ranks";
+#else
+  version += "\nMPI: not built in: phm sweep runs on threads only";
+#endif
+  for (const auto& b : phm::io::backend_status()) {
+    version += "\n" + b.formats + ": ";
+    version += b.loaded ? b.module + " (" + b.library + ") from " + b.file.parent_path().string()
+                        : "not available: " + b.failure;
+  }
+  return version;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,13 +168,8 @@ int main(int argc, char** argv) {
   CLI::App app{"phm — physics-aided prognostics and health management for servo-driven robot joints.\n"
                "Run `phm <command> --help` for the options of a command.",
                "phm"};
-  std::string version = std::string("phm ") + phm::version_string();
-#ifdef PHM_HAVE_MPI  // phm sweep across ranks (docs/sweep.md)
-  version += "\nMPI: built in (" + phm::sweep::MpiExecutor::library_version() + "): phm sweep runs across mpirun ranks";
-#else
-  version += "\nMPI: not built in: phm sweep runs on threads only";
-#endif
-  app.set_version_flag("--version", version);
+  // Computed only when asked: it loads every format backend (docs/io.md, "Backends").
+  app.set_version_flag("--version", std::function<std::string()>(version_text));
   app.require_subcommand(0, 1);
   auto commands = phm::cli::registry();
   std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });

@@ -1,0 +1,188 @@
+// The loader of the format backends (backend.hpp; docs/io.md, "Backends").
+#include "backend.hpp"
+
+#include "backend_stamp.hpp"  // configured by CMake: build stamp and module folders
+
+#include <phm/core/version.hpp>
+#include <phm/io/backends.hpp>
+
+#include <array>
+#include <initializer_list>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <string_view>
+#include <system_error>
+
+#include <dlfcn.h>
+
+namespace phm::io {
+
+namespace detail {
+
+const BackendDescription& describe(Backend b) noexcept {
+  static const std::array<BackendDescription, backend_count> all{{
+      {".mat", "libphm_io_mat.so", "MATLAB .mat files", "libmatio-dev", PHM_BACKEND_BUILT_MAT != 0},
+      {".h5/.hdf5", "libphm_io_hdf5.so", "HDF5 files", "libhdf5-dev", PHM_BACKEND_BUILT_HDF5 != 0},
+      {".wav/.flac", "libphm_io_sound.so", "WAV/FLAC files", "libsndfile1-dev", PHM_BACKEND_BUILT_SOUND != 0},
+  }};
+  return all[static_cast<std::size_t>(b)];
+}
+
+namespace {
+
+// Any address inside the binary that holds the core: dladdr names that binary.
+const char anchor = 0;
+
+std::filesystem::path binary_holding_core() {
+  Dl_info info{};
+  std::filesystem::path binary;
+  if (::dladdr(&anchor, &info) != 0 && info.dli_fname != nullptr && std::strchr(info.dli_fname, '/') != nullptr)
+    binary = info.dli_fname;
+  else  // the main program's own map has no name in glibc
+    binary = "/proc/self/exe";
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(binary, ec);
+  return ec ? std::filesystem::path{} : real;
+}
+
+bool env_set(const char* name) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' && std::string_view(v) != "0";
+}
+
+// Why the module at `file` is not this build's, or "" when it is.
+std::string refusal(const BackendEntry* e) {
+  if (e == nullptr) return "its entry function returned no table";
+  if (e->abi != backend_abi || e->entry_size != sizeof(BackendEntry))
+    return "entry table of another ABI (" + std::to_string(e->abi) + "/" + std::to_string(e->entry_size) + " bytes, this phm " +
+           std::to_string(backend_abi) + "/" + std::to_string(sizeof(BackendEntry)) + ")";
+  if (std::string_view(e->phm_version) != phm::version_string())
+    return std::string("module of phm ") + e->phm_version + ", this is phm " + phm::version_string();
+  if (std::string_view(e->build_stamp) != PHM_BACKEND_BUILD_STAMP)
+    return std::string("module of another build (stamp ") + e->build_stamp + ", this build " + PHM_BACKEND_BUILD_STAMP + ")";
+  if (e->layout != layout_signature()) return "module built with other type layouts";
+  if (e->read_file == nullptr || e->read_bytes == nullptr || e->library == nullptr) return "entry table incomplete";
+  return "";
+}
+
+// One folder: the accepted entry, or why not (appended to `why`).
+const BackendEntry* try_folder(const std::filesystem::path& file, std::string& why) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    why += file.parent_path().string() + " (no " + file.filename().string() + ")";
+    return nullptr;
+  }
+  // RTLD_NOW: a missing third-party library or symbol shows here, not at the first call.
+  void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* err = ::dlerror();
+    why += file.string() + " (cannot be loaded: " + (err ? err : "unknown dlopen error") + ")";
+    return nullptr;
+  }
+  void* symbol = ::dlsym(handle, backend_entry_symbol);
+  const BackendEntry* entry = nullptr;
+  std::string reason = "no symbol " + std::string(backend_entry_symbol);
+  if (symbol != nullptr) {
+    BackendEntryFunction function{};
+    static_assert(sizeof(function) == sizeof(symbol));
+    std::memcpy(&function, &symbol, sizeof(symbol));  // POSIX: a dlsym address may be called as a function
+    entry = function();
+    reason = refusal(entry);
+  }
+  if (reason.empty()) return entry;  // stays loaded for the life of the process
+  ::dlclose(handle);
+  why += file.string() + " (refused: " + reason + ")";
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> backend_search_path() {
+  std::vector<std::filesystem::path> dirs;
+  auto add = [&](const std::filesystem::path& d) {
+    if (d.empty()) return;
+    const std::filesystem::path n = d.lexically_normal();
+    for (const auto& seen : dirs)
+      if (seen == n) return;
+    dirs.push_back(n);
+  };
+  if (const char* list = std::getenv("PHM_BACKEND_PATH")) {
+    std::string_view rest(list);
+    while (!rest.empty()) {
+      const auto colon = rest.find(':');
+      add(std::filesystem::path(std::string(rest.substr(0, colon))));
+      rest = colon == std::string_view::npos ? std::string_view{} : rest.substr(colon + 1);
+    }
+  }
+  if (env_set("PHM_BACKEND_PATH_ONLY")) return dirs;
+  if (const auto binary = binary_holding_core(); !binary.empty())
+    for (const char* relative : PHM_BACKEND_RELATIVE_DIRS) add(binary.parent_path() / relative);
+  add(PHM_BACKEND_INSTALL_DIR);
+  add(PHM_BACKEND_BUILD_DIR);
+  return dirs;
+}
+
+BackendLoad load_backend_from(Backend b, const std::vector<std::filesystem::path>& dirs) {
+  const BackendDescription& d = describe(b);
+  BackendLoad out;
+  if (!d.built) {
+    out.failure = std::string("this phm was built without ") + d.package + " (install it and rebuild)";
+    return out;
+  }
+  std::string why;
+  for (const auto& dir : dirs) {
+    if (!why.empty()) why += "; ";
+    const std::filesystem::path file = dir / d.file;
+    if (const BackendEntry* e = try_folder(file, why)) {
+      out.entry = e;
+      out.file = file;
+      return out;
+    }
+  }
+  out.failure = std::string("the backend module ") + d.file + " was not found or refused; searched: " +
+                (why.empty() ? std::string("no folder (PHM_BACKEND_PATH_ONLY set, PHM_BACKEND_PATH empty)") : why) +
+                " (set PHM_BACKEND_PATH to the folder that holds it; docs/io.md, \"Backends\")";
+  return out;
+}
+
+const BackendLoad& backend_load(Backend b) {
+  static std::array<std::once_flag, backend_count> once;
+  static std::array<BackendLoad, backend_count> loads;
+  const auto i = static_cast<std::size_t>(b);
+  std::call_once(once[i], [&] { loads[i] = load_backend_from(b, backend_search_path()); });
+  return loads[i];
+}
+
+const BackendEntry& backend(Backend b, const std::string& where) {
+  const BackendLoad& load = backend_load(b);
+  if (load.entry == nullptr) {
+    const BackendDescription& d = describe(b);
+    detail::raise<runtime_error>(where, ": reading ", d.what, " (", d.extensions, "): ", load.failure);
+  }
+  return *load.entry;
+}
+
+}  // namespace detail
+
+std::vector<BackendStatus> backend_status() {
+  std::vector<BackendStatus> out;
+  for (const auto b : {detail::Backend::mat, detail::Backend::hdf5, detail::Backend::sound}) {
+    const auto& d = detail::describe(b);
+    const auto& load = detail::backend_load(b);
+    BackendStatus s;
+    s.formats = d.extensions;
+    s.module = d.file;
+    if (load.entry != nullptr) {
+      s.loaded = true;
+      s.library = load.entry->library;
+      s.file = load.file;
+    } else {
+      s.failure = load.failure;
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace phm::io

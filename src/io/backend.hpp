@@ -1,0 +1,97 @@
+// Internal to src/io: the format backends loaded on first use (docs/io.md, "Backends").
+//
+// The readers that need a large third-party library (mat.cpp: libmatio + zlib, hdf5.cpp: libhdf5,
+// sound.cpp: libsndfile) are built as MODULE libraries libphm_io_<name>.so that alone link their
+// library. The core dlopens a module the first time its format is read and calls it through one
+// versioned entry table: `extern "C" phm_io_backend_entry()` returns a BackendEntry. A program
+// that reads only CSV or .npy never maps libhdf5, libcurl, the sndfile codecs, ...
+//
+// The table crosses a shared-object boundary, so the core accepts a module only if it comes from
+// the same build: same ABI number and table size (checked first, before any other field is read),
+// same phm version, same build stamp (compiler, flags, build tree; configured by CMake) and the
+// same sizes of the types passed by reference (layout_signature). Anything else is refused and the
+// search goes on.
+#pragma once
+
+#include "recording_readers.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace phm::io::detail {
+
+/// Bumped whenever BackendEntry changes: a module of another ABI is refused before its fields are read.
+inline constexpr std::uint32_t backend_abi = 1;
+
+/// The sizes of what crosses the boundary by reference, in one number (a changed member of Table,
+/// Recording, ReadOptions or of the standard types between a core and a module of one version).
+[[nodiscard]] constexpr std::uint64_t layout_signature() noexcept {
+  return (std::uint64_t{sizeof(Table)} << 48) ^ (std::uint64_t{sizeof(Recording)} << 32) ^
+         (std::uint64_t{sizeof(ReadOptions)} << 16) ^ (std::uint64_t{sizeof(std::filesystem::path)} << 8) ^
+         std::uint64_t{sizeof(std::string)};
+}
+
+/// What a module exports. The first two fields stay in place in every ABI.
+struct BackendEntry {
+  std::uint32_t abi;         ///< backend_abi of the module's build
+  std::uint32_t entry_size;  ///< sizeof(BackendEntry) of the module's build
+  const char* phm_version;   ///< phm::version_string()
+  const char* build_stamp;   ///< PHM_BACKEND_BUILD_STAMP (backend_stamp.hpp, configured by CMake)
+  std::uint64_t layout;      ///< layout_signature()
+  const char* library;       ///< the third-party library and its run-time version, e.g. "libmatio 1.5.23"
+  /// The reader of a file and of bytes in memory (`where` names them in messages).
+  Recording (*read_file)(const std::filesystem::path& path, const ReadOptions& options);
+  Recording (*read_bytes)(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& options);
+};
+
+/// The module exporting BackendEntry; the core looks it up with dlsym.
+inline constexpr const char* backend_entry_symbol = "phm_io_backend_entry";
+using BackendEntryFunction = const BackendEntry* (*)();
+
+/// The modules of this build.
+enum class Backend { mat, hdf5, sound };
+inline constexpr std::size_t backend_count = 3;
+
+/// What the core knows of a module without loading it.
+struct BackendDescription {
+  const char* extensions;  ///< ".mat", ".h5/.hdf5", ".wav/.flac": names the format in messages
+  const char* file;        ///< libphm_io_mat.so
+  const char* what;        ///< "MATLAB .mat files"
+  const char* package;     ///< the Debian package of the third-party library (-dev)
+  bool built;              ///< false: the library was missing at build time, no module exists
+};
+[[nodiscard]] const BackendDescription& describe(Backend b) noexcept;
+
+/// The outcome of one search: the entry and the file it came from, or (entry null) why not, one line
+/// naming every place searched and what was wrong there.
+struct BackendLoad {
+  const BackendEntry* entry = nullptr;
+  std::filesystem::path file;
+  std::string failure;
+};
+
+/// The folders searched for modules, in order (docs/io.md, "Backends"): PHM_BACKEND_PATH (a `:` list);
+/// unless PHM_BACKEND_PATH_ONLY is set to a non-empty value other than 0, then the folders relative to
+/// the binary that holds this code (dladdr: the executable or the Python extension), the configured
+/// install folder and this build tree's module folder.
+[[nodiscard]] std::vector<std::filesystem::path> backend_search_path();
+
+/// Searches `dirs` for the module of `b` now (no cache) and keeps the first one accepted loaded.
+/// Never throws: a failure is described in BackendLoad::failure.
+[[nodiscard]] BackendLoad load_backend_from(Backend b, const std::vector<std::filesystem::path>& dirs);
+
+/// The module of `b` from backend_search_path(), searched once per process (thread-safe).
+/// @throws phm::runtime_error naming `where`, the format, the module file and the places searched.
+[[nodiscard]] const BackendEntry& backend(Backend b, const std::string& where);
+
+/// The cached search of `b` (loads it if not done yet); never throws.
+[[nodiscard]] const BackendLoad& backend_load(Backend b);
+
+}  // namespace phm::io::detail
+
+/// Defined by each module (src/io/backends/*_module.cpp); the only symbol a module exports.
+extern "C" __attribute__((visibility("default"))) const phm::io::detail::BackendEntry* phm_io_backend_entry();
