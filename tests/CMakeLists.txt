@@ -57,6 +57,7 @@ if(PHM_INSTALL AND NOT PHM_SANITIZE)
       -DPHM_BUILD_DIR=${PROJECT_BINARY_DIR}
       -DPHM_CONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package
       -DPHM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
+      -DPHM_MAT_FILE=${CMAKE_CURRENT_SOURCE_DIR}/data/io/cwru_like.mat
       -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
       -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake")
   set_tests_properties("package: consumer builds against the installed tree" PROPERTIES LABELS package)

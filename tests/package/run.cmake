@@ -9,7 +9,8 @@ if(rc)
   message(FATAL_ERROR "cmake --install failed (${rc})")
 endif()
 set(examples "${prefix}/share/phm/examples")
-foreach(file include/phm/phm.hpp lib/cmake/phm/phmConfig.cmake lib/cmake/phm/phmConfigVersion.cmake bin/phm
+foreach(file include/phm/phm.hpp lib/cmake/phm/phmConfig.cmake lib/phm/libphm_io_mat.so lib/phm/libphm_io_hdf5.so
+             lib/phm/libphm_io_sound.so lib/cmake/phm/phmConfigVersion.cmake bin/phm
              share/phm/examples/quickstart.cpp share/phm/examples/cwru_health_indicator.cpp
              share/phm/examples/data/cwru/cwru_48k_drive_end_1hp_features.csv
              share/phm/examples/extending/user_extensions.cpp share/phm/examples/extending/custom_component.cpp)
@@ -28,14 +29,21 @@ execute_process(COMMAND "${CMAKE_COMMAND}" --build "${PHM_WORK_DIR}/build" --par
 if(rc)
   message(FATAL_ERROR "building the consumer failed (${rc})")
 endif()
-execute_process(COMMAND "${PHM_WORK_DIR}/build/consumer" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+# The consumer reads a .mat file through the installed module only (docs/io.md, "Backends").
+set(ENV{PHM_BACKEND_PATH} "${prefix}/lib/phm")
+set(ENV{PHM_BACKEND_PATH_ONLY} "1")
+execute_process(COMMAND "${PHM_WORK_DIR}/build/consumer" "${PHM_MAT_FILE}" RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+unset(ENV{PHM_BACKEND_PATH})
+unset(ENV{PHM_BACKEND_PATH_ONLY})
 message(STATUS "consumer printed: ${out}")
-if(rc OR NOT out MATCHES "phm ")
-  message(FATAL_ERROR "the consumer failed (${rc}): ${out}")
+if(rc OR NOT out MATCHES "phm " OR NOT out MATCHES "mat X097_DE_time [0-9]+")
+  message(FATAL_ERROR "the consumer failed (${rc}): ${out}${err}")
 endif()
+# The installed tool finds the installed modules beside it, before the build tree's.
 execute_process(COMMAND "${prefix}/bin/phm" --version RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-if(rc OR NOT out MATCHES "[0-9]+\\.[0-9]+\\.[0-9]+")
-  message(FATAL_ERROR "the installed phm tool failed (${rc}): ${out}")
+if(rc OR NOT out MATCHES "[0-9]+\\.[0-9]+\\.[0-9]+" OR NOT out MATCHES "\\.mat: libphm_io_mat\\.so \\([^)]*\\) from ${prefix}/bin/\\.\\./lib/phm")
+  message(FATAL_ERROR "the installed phm tool failed (${rc}) or did not load its modules from ${prefix}/lib/phm: ${out}")
 endif()
 # The installed examples run as shipped: the CWRU data path is an argument.
 execute_process(COMMAND "${PHM_WORK_DIR}/build/cwru_health_indicator"
