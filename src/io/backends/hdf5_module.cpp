@@ -10,9 +10,9 @@ namespace {
 
 using namespace phm::io;
 
-Recording read_file(const std::filesystem::path& path, const ReadOptions& o) { return detail::read_hdf5(path, o); }
+Recording file_reader(const std::filesystem::path& path, const ReadOptions& o) { return detail::read_hdf5(path, o); }
 
-Recording read_bytes(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
+Recording bytes_reader(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
   return detail::read_hdf5_image(bytes, where, o);
 }
 
@@ -25,7 +25,5 @@ std::string library_version() {
 }  // namespace
 
 extern "C" const phm::io::detail::BackendEntry* phm_io_backend_entry() {
-  static const std::string library = library_version();
-  static const phm::io::detail::BackendEntry entry = phm::io::detail::module_entry(library.c_str(), read_file, read_bytes);
-  return &entry;
+  return phm::io::detail::exported_entry<file_reader, bytes_reader, library_version>();
 }

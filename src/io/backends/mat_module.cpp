@@ -10,11 +10,11 @@ namespace {
 
 using namespace phm::io;
 
-Recording read_file(const std::filesystem::path& path, const ReadOptions& o) {
+Recording file_reader(const std::filesystem::path& path, const ReadOptions& o) {
   return Recording{detail::read_mat(path, o), std::nullopt, ""};
 }
 
-Recording read_bytes(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
+Recording bytes_reader(std::span<const std::byte> bytes, const std::string& where, const ReadOptions& o) {
   return Recording{detail::read_mat_bytes(bytes, where, o), std::nullopt, ""};
 }
 
@@ -27,7 +27,5 @@ std::string library_version() {
 }  // namespace
 
 extern "C" const phm::io::detail::BackendEntry* phm_io_backend_entry() {
-  static const std::string library = library_version();
-  static const phm::io::detail::BackendEntry entry = phm::io::detail::module_entry(library.c_str(), read_file, read_bytes);
-  return &entry;
+  return phm::io::detail::exported_entry<file_reader, bytes_reader, library_version>();
 }

@@ -10,16 +10,16 @@ namespace {
 
 using namespace phm::io;
 
-Recording read_file(const std::filesystem::path& path, const ReadOptions&) { return detail::read_sound(path); }
+Recording file_reader(const std::filesystem::path& path, const ReadOptions&) { return detail::read_sound(path); }
 
-Recording read_bytes(std::span<const std::byte> bytes, const std::string& where, const ReadOptions&) {
+Recording bytes_reader(std::span<const std::byte> bytes, const std::string& where, const ReadOptions&) {
   return detail::read_sound_bytes(bytes, where);
 }
+
+std::string library_version() { return sf_version_string(); }  // "libsndfile-1.2.0"
 
 }  // namespace
 
 extern "C" const phm::io::detail::BackendEntry* phm_io_backend_entry() {
-  static const std::string library = sf_version_string();  // "libsndfile-1.2.0"
-  static const phm::io::detail::BackendEntry entry = phm::io::detail::module_entry(library.c_str(), read_file, read_bytes);
-  return &entry;
+  return phm::io::detail::exported_entry<file_reader, bytes_reader, library_version>();
 }
