@@ -33,9 +33,9 @@ unset(ENV{PHM_BACKEND_PATH_ONLY})
 file(GLOB modules "${MODULES}/libphm_io_*.so")
 file(COPY ${modules} DESTINATION "${tree}/lib/phm")
 phm_ok("version with modules" --version)
-foreach(line "\\.mat: libphm_io_mat\\.so \\(libmatio [0-9.]+\\) from ${tree}/bin/\\.\\./lib/phm"
-             "\\.h5/\\.hdf5: libphm_io_hdf5\\.so \\(libhdf5 [0-9.]+\\) from ${tree}/bin/\\.\\./lib/phm"
-             "\\.wav/\\.flac: libphm_io_sound\\.so \\(libsndfile-[0-9.]+\\) from ${tree}/bin/\\.\\./lib/phm")
+foreach(line "\\.mat: libphm_io_mat\\.so \\(libmatio [0-9.]+\\) from ${tree}/lib/phm"
+             "\\.h5/\\.hdf5: libphm_io_hdf5\\.so \\(libhdf5 [0-9.]+\\) from ${tree}/lib/phm"
+             "\\.wav/\\.flac: libphm_io_sound\\.so \\(libsndfile-[0-9.]+\\) from ${tree}/lib/phm")
   if(NOT out MATCHES "${line}")
     message(FATAL_ERROR "--version does not say '${line}': ${out}")
   endif()

@@ -42,7 +42,7 @@ if(rc OR NOT out MATCHES "phm " OR NOT out MATCHES "mat X097_DE_time [0-9]+")
 endif()
 # The installed tool finds the installed modules beside it, before the build tree's.
 execute_process(COMMAND "${prefix}/bin/phm" --version RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-if(rc OR NOT out MATCHES "[0-9]+\\.[0-9]+\\.[0-9]+" OR NOT out MATCHES "\\.mat: libphm_io_mat\\.so \\([^)]*\\) from ${prefix}/bin/\\.\\./lib/phm")
+if(rc OR NOT out MATCHES "[0-9]+\\.[0-9]+\\.[0-9]+" OR NOT out MATCHES "\\.mat: libphm_io_mat\\.so \\([^)]*\\) from ${prefix}/lib/phm")
   message(FATAL_ERROR "the installed phm tool failed (${rc}) or did not load its modules from ${prefix}/lib/phm: ${out}")
 endif()
 # The installed examples run as shipped: the CWRU data path is an argument.
