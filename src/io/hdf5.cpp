@@ -9,9 +9,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <string_view>
+#include <utility>
 
 #ifdef PHM_HAVE_HDF5
 #include <hdf5.h>
@@ -30,19 +33,400 @@ struct H5Handle {
   }
 };
 
+// libhdf5 1.10.8 decodes an object header's messages without comparing the sizes they declare with
+// the message that holds them (the fuzz_hdf5 use-after-free: an attribute message of 64 bytes whose
+// dataspace claims 264, so H5Aexists copied the attribute's value from 192 bytes past the header's
+// chunk, out of a buffer libhdf5 had freed). So phm walks every object header before libhdf5 reads
+// it, as the HDF5 file format specification lays it out (IV.A.1: version 1 and 2 prefixes, messages,
+// continuation chunks), and checks that each chunk lies in the file, each message in its chunk, and
+// what libhdf5 decodes of the messages it reads for phm (dataspace, datatype, attribute) in the
+// message; a group's symbol table names its local heap, whose declared size is checked too (III.D).
+class H5HeaderCheck {
+ public:
+  H5HeaderCheck(std::string_view bytes, const std::string& where) : b_(bytes), where_(where) {
+    for (std::size_t at = 0; at + 16 <= b_.size(); at = at == 0 ? 512 : 2 * at)
+      if (b_.substr(at, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8)) {
+        superblock(at);
+        break;
+      }
+  }
+  /// False without a superblock phm can read (libhdf5 then refuses the file itself).
+  [[nodiscard]] bool usable() const { return offsets_ != 0; }
+  [[nodiscard]] std::uint64_t root() const { return root_; }
+
+  /// Checks the object header at `address` (relative to the superblock) of the object `name`.
+  void object(std::uint64_t address, const std::string& name) {
+    name_ = name;
+    message_type_ = -1;
+    const std::size_t at = absolute(address, 16, "its object header");
+    if (b_.substr(at, 4) == "OHDR") return header_v2(at);
+    if (static_cast<unsigned char>(b_[at]) != 1) fail(at, "unknown object header version");
+    // Version 1: version, reserved, message count (2), reference count (4), chunk size (4), padding.
+    std::vector<std::pair<std::size_t, std::size_t>> chunks{{at + 16, span(at + 16, u(at + 8, 4), "its first chunk")}};
+    walk(chunks, 1);
+  }
+
+ private:
+  std::string_view b_;
+  const std::string& where_;
+  std::string name_;
+  std::size_t start_ = 0, offsets_ = 0, lengths_ = 0;
+  std::uint64_t root_ = 0;
+
+  // The message being checked (its header's byte and type), for the refusal; -1 between messages.
+  std::size_t message_at_ = 0;
+  int message_type_ = -1;
+
+  [[noreturn]] void fail(std::size_t at, std::string_view what) const {
+    char type[8];
+    std::snprintf(type, sizeof type, "0x%02x", message_type_ & 0xff);
+    if (message_type_ < 0)
+      detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the object header of '", name_, "' (byte ", at,
+                                      "): ", what);
+    detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the object header of '", name_, "', message of type ",
+                                    type, " at byte ", message_at_, ": ", what);
+  }
+  // Little-endian unsigned of n bytes at `at`, which must lie before `end`.
+  [[nodiscard]] std::uint64_t u(std::size_t at, std::size_t n, std::size_t end = SIZE_MAX) const {
+    if (end > b_.size()) end = b_.size();
+    if (at > end || n > end - at) fail(at, "a field runs past its message or chunk");
+    std::uint64_t v = 0;
+    for (std::size_t k = n; k-- > 0;) v = v << 8 | static_cast<unsigned char>(b_[at + k]);
+    return v;
+  }
+  void superblock(std::size_t at) {
+    const unsigned version = static_cast<unsigned char>(b_[at + 8]);
+    const std::size_t o = version < 2 ? static_cast<unsigned char>(b_[at + 13]) : static_cast<unsigned char>(b_[at + 9]);
+    const std::size_t l = version < 2 ? static_cast<unsigned char>(b_[at + 14]) : static_cast<unsigned char>(b_[at + 10]);
+    if ((o != 2 && o != 4 && o != 8) || (l != 2 && l != 4 && l != 8) || version > 3) return;
+    // The root group's object header address: in the root symbol table entry after the four
+    // addresses (versions 0 and 1, which has 4 more bytes before them), or the fourth address (2, 3).
+    const std::size_t root_field = version == 0 ? at + 24 + 4 * o + o : version == 1 ? at + 28 + 4 * o + o : at + 12 + 3 * o;
+    if (root_field + o > b_.size()) return;
+    start_ = at, offsets_ = o, lengths_ = l;
+    root_ = u(root_field, o);
+  }
+  // The absolute byte of a relative address, with n bytes after it in the file (libhdf5 takes the
+  // superblock's position as the base address).
+  [[nodiscard]] std::size_t absolute(std::uint64_t address, std::uint64_t n, std::string_view what) const {
+    if (address > b_.size() - start_ || n > b_.size() - start_ - address)
+      detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: ", what, " of '", name_, "' at address ", address,
+                                      " runs past the end of the file (", b_.size(), " bytes)");
+    return start_ + static_cast<std::size_t>(address);
+  }
+  [[nodiscard]] std::size_t span(std::size_t at, std::uint64_t n, std::string_view what) const {
+    if (at > b_.size() || n > b_.size() - at)
+      fail(at, std::string(what) + " of " + std::to_string(n) + " bytes runs past the end of the file");
+    return at + static_cast<std::size_t>(n);
+  }
+
+  void header_v2(std::size_t at) {
+    if (u(at + 4, 1) != 2) fail(at, "unknown object header version");
+    const auto flags = static_cast<unsigned>(u(at + 5, 1));
+    std::size_t p = at + 6 + (flags & 0x20 ? 16 : 0) + (flags & 0x10 ? 4 : 0);
+    const std::size_t width = std::size_t{1} << (flags & 3);
+    const std::uint64_t size = u(p, width);
+    p += width;
+    std::vector<std::pair<std::size_t, std::size_t>> chunks{{p, span(p, size, "its first chunk")}};
+    (void)span(chunks[0].second, 4, "its first chunk's checksum");
+    walk(chunks, flags & 0x04 ? 2 : 0);
+  }
+
+  // The messages of every chunk, continuation chunks appended as they are met. `layout` 1 is a
+  // version 1 header (8-byte message headers, 8-byte aligned), else version 2 with `layout` extra
+  // bytes of creation order per message header.
+  void walk(std::vector<std::pair<std::size_t, std::size_t>>& chunks, std::size_t layout) {
+    const bool v1 = layout == 1;
+    const std::size_t head = v1 ? 8 : 4 + layout;
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      if (c > 4096) fail(chunks[c].first, "more than 4096 continuation chunks");
+      for (std::size_t p = chunks[c].first, end = chunks[c].second; end - p >= head;) {
+        const auto type = static_cast<unsigned>(v1 ? u(p, 2) : u(p, 1));
+        const std::size_t size = static_cast<std::size_t>(v1 ? u(p + 2, 2) : u(p + 1, 2));
+        const auto flags = static_cast<unsigned>(v1 ? u(p + 4, 1) : u(p + 3, 1));
+        const std::size_t body = p + head;
+        if (size > end - body)
+          fail(p, "a message of " + std::to_string(size) + " bytes runs past its chunk (" + std::to_string(end - body) +
+                      " bytes left)");
+        message_at_ = p, message_type_ = static_cast<int>(type);
+        message(type, flags, body, body + size, v1, chunks);
+        message_type_ = -1;
+        p = body + size;
+      }
+    }
+  }
+
+  void message(unsigned type, unsigned flags, std::size_t p, std::size_t end, bool v1,
+               std::vector<std::pair<std::size_t, std::size_t>>& chunks) {
+    if (flags & 0x02) {  // shared: a reference to the message elsewhere (IV.A.2.a), not the message
+      (void)u(p, 2 + offsets_, end);
+      return;
+    }
+    switch (type) {
+      case 0x01: (void)dataspace(p, end); break;
+      case 0x03: (void)datatype(p, end, 0); break;
+      case 0x04: (void)u(p + 4, static_cast<std::size_t>(u(p, 4, end)), end); break;  // old fill value: size, value
+      case 0x05: fill_value(p, end); break;
+      case 0x08: layout(p, end); break;
+      case 0x0B: filter_pipeline(p, end); break;
+      case 0x0C: attribute(p, end); break;
+      case 0x10: {  // continuation: offset and length of the next chunk
+        const std::uint64_t address = u(p, offsets_, end), length = u(p + offsets_, lengths_, end);
+        const std::size_t at = absolute(address, length, "a continuation chunk");
+        if (v1) {
+          chunks.emplace_back(at, at + static_cast<std::size_t>(length));
+        } else {
+          if (length < 8 || b_.substr(at, 4) != "OCHK") fail(at, "a continuation chunk without its signature");
+          chunks.emplace_back(at + 4, at + static_cast<std::size_t>(length) - 4);
+        }
+        break;
+      }
+      case 0x11: local_heap(u(p + offsets_, offsets_, end)); break;  // symbol table: B-tree, then local heap
+      default: break;
+    }
+  }
+
+  // III.D: "HEAP", version 0, three reserved bytes, the data segment's size, the free list's offset,
+  // the data segment's address. libhdf5 allocates the declared size before reading it.
+  void local_heap(std::uint64_t address) {
+    const std::size_t at = absolute(address, 8 + 2 * lengths_ + offsets_, "the local heap");
+    if (b_.substr(at, 8) != std::string_view("HEAP\0\0\0\0", 8)) return;  // libhdf5 refuses it itself
+    const std::uint64_t size = u(at + 8, lengths_);
+    if (size > b_.size())
+      detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
+                                      " bytes of link names, the file has ", b_.size());
+    (void)absolute(u(at + 8 + 2 * lengths_, offsets_), size, "the local heap's data segment");
+  }
+
+  // IV.A.2.f: versions 1 and 2 (allocation and write times, "defined", then the size and the value,
+  // always in version 1), version 3 (flags; size and value if flag 0x20 says defined).
+  void fill_value(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end);
+    std::size_t size_at = 0;
+    if (version == 1 || (version == 2 && u(p + 3, 1, end) != 0)) size_at = p + 4;
+    if (version == 3 && (u(p + 1, 1, end) & 0x20) != 0) size_at = p + 2;
+    if (size_at != 0) (void)u(size_at + 4, static_cast<std::size_t>(u(size_at, 4, end)), end);
+  }
+
+  // IV.A.2.i: the storage of a dataset's values. Versions 1 and 2: rank, class, 5 reserved bytes, an
+  // address unless compact, rank 4-byte dimensions, (compact) the size and the values. Version 3: class, then compact (size, values), contiguous (address, size) or
+  // chunked (rank, address, rank 4-byte dimensions). Version 4 adds chunk indexes to chunked storage.
+  void layout(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end);
+    if (version < 3) {
+      const auto rank = u(p + 1, 1, end), cls = u(p + 2, 1, end);
+      std::size_t q = p + 8 + (cls == 0 ? 0 : offsets_) + 4 * static_cast<std::size_t>(rank);
+      if (cls == 0) (void)u(q + 4, static_cast<std::size_t>(u(q, 4, end)), end);
+      else (void)u(p, q - p, end);
+      return;
+    }
+    const auto cls = u(p + 1, 1, end);
+    const std::size_t q = p + 2;
+    if (cls == 0) (void)u(q + 2, static_cast<std::size_t>(u(q, 2, end)), end);
+    if (cls == 1) (void)u(q, offsets_ + lengths_, end);
+    if (cls == 2 && version == 3) (void)u(q + 1 + offsets_, 4 * static_cast<std::size_t>(u(q, 1, end)), end);
+    if (cls == 2 && version > 3) chunk_index(q, end);
+  }
+  // Version 4 chunked layout: flags, rank, the bytes of each dimension, the dimensions, the index type
+  // and its parameters (single chunk: filtered size and mask if flagged; fixed array: 1 byte;
+  // extensible array: 5; version 2 B-tree: 6), then the index's address.
+  void chunk_index(std::size_t q, std::size_t end) {
+    const auto flags = u(q, 1, end), rank = u(q + 1, 1, end), width = u(q + 2, 1, end);
+    std::size_t r = q + 3 + static_cast<std::size_t>(rank * width);
+    const auto index = u(r, 1, end);
+    const std::size_t parameters = index == 1 ? ((flags & 2) != 0 ? lengths_ + 4 : 0) : index == 3 ? 1 : index == 4 ? 5
+                                   : index == 5 ? 6 : 0;
+    (void)u(r + 1, parameters + offsets_, end);
+  }
+
+  // IV.A.2.l: version 1 (8-byte header; each filter: id, name length, flags, value count, the name
+  // padded to 8 bytes, the values, 4 bytes of padding after an odd count) or version 2 (no padding, no
+  // name length or name below id 256). libhdf5 takes the name's length from its null byte.
+  void filter_pipeline(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end), filters = u(p + 1, 1, end);
+    if (filters > 32) fail(p, "a filter pipeline of more than 32 filters");
+    std::size_t q = p + (version == 1 ? 8 : 2);
+    for (std::uint64_t k = 0; k < filters; ++k) {
+      const auto id = u(q, 2, end);
+      const bool named = version == 1 || id >= 256;
+      const std::size_t name = named ? static_cast<std::size_t>(u(q + 2, 2, end)) : 0;
+      q += named ? 4 : 2;
+      const auto values = u(q + 2, 2, end);
+      q += 4;
+      if (name > 0 && (q > end || name > end - q || b_.substr(q, name).find('\0') == std::string_view::npos))
+        fail(q, "a filter name without its terminating null byte in the message");
+      q += name + 4 * static_cast<std::size_t>(values) + (version == 1 && values % 2 == 1 ? 4 : 0);
+      (void)u(q, 0, end);
+    }
+  }
+
+  // IV.A.2.b: version 1 (dims after 5 reserved bytes) or 2 (a type byte), then rank dimensions and, if
+  // flagged, as many maxima, each in "size of lengths" bytes. The element count (0 for a null space).
+  double dataspace(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end), rank = u(p + 1, 1, end), flags = u(p + 2, 1, end);
+    if (version < 1 || version > 2 || rank > 32) fail(p, "a dataspace message of unknown version or rank");
+    const bool null_space = version == 2 && u(p + 3, 1, end) == 2;
+    if (null_space && rank > 0) fail(p, "a null dataspace with dimensions");
+    const std::size_t dims = p + (version == 1 ? 8 : 4);
+    (void)u(dims, rank * lengths_ * (flags & 1 ? 2 : 1), end);
+    double count = null_space ? 0.0 : 1.0;
+    for (std::size_t k = 0; k < rank; ++k) count *= static_cast<double>(u(dims + k * lengths_, lengths_, end));
+    return count;
+  }
+
+  // The end of a null-terminated name starting at p, padded to 8 bytes if `padded`.
+  std::size_t name_end(std::size_t p, std::size_t end, bool padded) const {
+    const std::size_t nul = b_.substr(0, end).find('\0', p);
+    if (nul == std::string_view::npos) fail(p, "a name without its terminating null byte");
+    return padded ? p + (nul - p + 8) / 8 * 8 : nul + 1;
+  }
+
+  struct Parsed {
+    std::uint64_t size;  // the size the datatype declares, which libhdf5 uses for the values
+    std::size_t end;     // the byte after it
+  };
+
+  // IV.A.2.d: 8 bytes of class and version, class bits and size, then the class's properties, with
+  // nested datatypes for compound, enumerated, variable-length and array types.
+  Parsed datatype(std::size_t p, std::size_t end, int depth) {
+    if (depth > 16) fail(p, "datatypes nested more than 16 deep");
+    const auto head = u(p, 1, end);
+    const auto cls = static_cast<unsigned>(head & 0x0f), version = static_cast<unsigned>(head >> 4);
+    const std::uint64_t bits = u(p + 1, 3, end), size = u(p + 4, 4, end);
+    std::size_t q = p + 8;
+    const auto skip = [&](std::uint64_t n) { (void)u(q, static_cast<std::size_t>(n), end), q += static_cast<std::size_t>(n); };
+    switch (cls) {
+      case 0: case 4: skip(4); break;    // integer, bitfield: bit offset, precision
+      case 1: skip(12); break;           // float: offset, precision, exponent and mantissa fields
+      case 2: skip(2); break;            // time: precision
+      case 3: case 7: break;             // string, reference: no properties
+      case 5: skip(bits & 0xff); break;  // opaque: its ASCII tag
+      case 6: q = compound(q, end, version, bits & 0xffff, size, depth); break;
+      case 8: {                          // enumeration: base type, member names, then their values
+        const Parsed base = datatype(q, end, depth + 1);
+        q = base.end;
+        for (std::uint64_t k = 0; k < (bits & 0xffff); ++k) q = name_end(q, end, version < 3);
+        if (base.size != 0 && (bits & 0xffff) > (end - q) / base.size) fail(q, "enumeration values run past the message");
+        q += static_cast<std::size_t>((bits & 0xffff) * base.size);
+        break;
+      }
+      case 9: q = datatype(q, end, depth + 1).end; break;  // variable-length: base type
+      case 10: {                                            // array: rank, dimensions (+ permutation in v2), base
+        const auto rank = u(q, 1, end);
+        if (rank > 32) fail(q, "an array datatype of more than 32 dimensions");
+        skip(version < 3 ? 4 + 8 * rank : 1 + 4 * rank);
+        q = datatype(q, end, depth + 1).end;
+        break;
+      }
+      default: fail(p, "a datatype of unknown class " + std::to_string(cls));
+    }
+    return {size, q};
+  }
+
+  // Compound members: a null-terminated name (padded to 8 bytes before version 3), the byte offset
+  // (4 bytes; version 3: as few bytes as the size needs), 28 bytes of array dimensions in version 1,
+  // then the member's datatype.
+  std::size_t compound(std::size_t q, std::size_t end, unsigned version, std::uint64_t members, std::uint64_t size,
+                       int depth) {
+    std::size_t offset_bytes = 1;
+    while (offset_bytes < 8 && (size >> (8 * offset_bytes)) != 0) ++offset_bytes;
+    for (std::uint64_t k = 0; k < members; ++k) {
+      q = name_end(q, end, version < 3);
+      const std::size_t fields = version < 3 ? 4 + (version == 1 ? 28 : 0) : offset_bytes;
+      (void)u(q, fields, end);
+      q = datatype(q + fields, end, depth + 1).end;
+    }
+    return q;
+  }
+
+  // IV.A.2.m: version, flags (shared parts), the sizes of name, datatype and dataspace, (version 3:
+  // the name's encoding), then the three parts (each padded to 8 bytes in version 1) and the value:
+  // as many elements of the datatype as the dataspace holds, which libhdf5 copies without looking.
+  void attribute(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end), flags = u(p + 1, 1, end);
+    if (version < 1 || version > 3) fail(p, "an attribute message of unknown version");
+    if (version > 1 && (flags & 3) != 0) fail(p, "an attribute with a shared datatype or dataspace, which phm does not read");
+    const std::size_t name = static_cast<std::size_t>(u(p + 2, 2, end)), type = static_cast<std::size_t>(u(p + 4, 2, end)),
+                      space = static_cast<std::size_t>(u(p + 6, 2, end));
+    const auto padded = [&](std::size_t n) { return version == 1 ? (n + 7) / 8 * 8 : n; };
+    std::size_t q = p + 8 + (version == 3 ? 1 : 0);
+    const auto part = [&](std::size_t n, std::string_view what) {
+      if (q > end || padded(n) > end - q) fail(p, "an attribute's " + std::string(what) + " runs past the message");
+      const std::size_t at = q;
+      q += padded(n);
+      return at;
+    };
+    const std::size_t name_at = part(name, "name");
+    if (name == 0 || b_.substr(name_at, name).find('\0') == std::string_view::npos)
+      fail(p, "an attribute name without its terminating null byte");
+    const std::size_t type_at = part(type, "datatype");
+    const std::uint64_t element = datatype(type_at, type_at + type, 0).size;
+    const std::size_t space_at = part(space, "dataspace");
+    const double value = dataspace(space_at, space_at + space) * static_cast<double>(element);
+    if (value > static_cast<double>(end - std::min(q, end)))
+      fail(p, "an attribute's value of " + format_bytes(value) + " runs past the message (" +
+                  std::to_string(end - std::min(q, end)) + " bytes left)");
+  }
+};
+
+// The links H5Lvisit walks, in its order. A hard link's object header is checked before libhdf5
+// reads it: H5Lvisit calls back for a link before it opens the group it leads to, and the parent
+// groups of a path are met before the path. Soft and external links are resolved after the walk, once
+// every object reachable by a hard link has been checked. Nothing is thrown through libhdf5's frames:
+// a failed check stops the walk and is rethrown after it.
+struct Listing {
+  H5HeaderCheck* check;
+  std::vector<std::pair<std::string, bool>> links;  // name, whether a hard link
+  std::exception_ptr failure;
+};
+
+#if H5_VERSION_GE(1, 12, 0)
+using LinkInfo = H5L_info2_t;  // the address is in a token from 1.12 on
+std::uint64_t link_address(hid_t group, const LinkInfo* link) {
+  haddr_t address = HADDR_UNDEF;
+  H5VLnative_token_to_addr(group, link->u.token, &address);
+  return address;
+}
+#else
+using LinkInfo = H5L_info_t;
+std::uint64_t link_address(hid_t, const LinkInfo* link) { return link->u.address; }
+#endif
+
+herr_t check_link(hid_t group, const char* name, const LinkInfo* link, void* data) {
+  auto& listing = *static_cast<Listing*>(data);
+  const bool hard = link->type == H5L_TYPE_HARD;
+  try {
+    if (hard) listing.check->object(link_address(group, link), std::string("/") + name);
+  } catch (...) {
+    listing.failure = std::current_exception();
+    return -1;
+  }
+  listing.links.emplace_back(name, hard);
+  return 0;
+}
+
 // The object's type comes from its header (H5Oget_info), without opening it: opening a dataset
 // decodes its layout message, and libhdf5 1.10.8 leaks that message when it is corrupt
 // (docs/fuzzing.md, "Findings"). Only the datasets asked for are opened.
-herr_t collect_dataset(hid_t group, const char* name, const H5L_info_t*, void* data) {
+bool is_dataset(hid_t file, const std::string& name) {
 #if H5_VERSION_GE(1, 12, 0)
   H5O_info2_t info;
-  if (H5Oget_info_by_name3(group, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return 0;
+  return H5Oget_info_by_name3(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET;
 #else
   H5O_info_t info;
-  if (H5Oget_info_by_name2(group, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return 0;
+  return H5Oget_info_by_name2(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET;
 #endif
-  if (info.type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
-  return 0;
+}
+
+// The datasets of the file as "/group/name", in H5Lvisit's order, every object header checked first.
+std::vector<std::string> list_datasets(hid_t file, H5HeaderCheck& check) {
+  Listing listing{&check, {}, nullptr};
+  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, check_link, &listing);
+  if (listing.failure) std::rethrow_exception(listing.failure);
+  std::vector<std::string> datasets;
+  for (const auto& [name, hard] : listing.links)
+    if (is_dataset(file, name)) datasets.push_back("/" + name);
+  return datasets;
 }
 
 std::optional<double> h5_rate(hid_t file, const std::string& path, std::string& origin) {
@@ -133,34 +517,9 @@ void keep_hdf5_cache_structure() {
   (void)done;
 }
 
-// libhdf5 1.10.8 allocates a group's local heap (the names of its links) at the size the heap's
-// header declares before reading it (H5Lvisit -> H5HL_protect; fuzz_hdf5: 9.5e17 bytes asked for by
-// a 4.7 kB file). So every local heap header in the file (HDF5 file format specification, III.D:
-// "HEAP", version 0, three reserved zero bytes, then the data segment size in the superblock's "size
-// of lengths") must declare a data segment that fits in the file. The superblock (at byte 0, 512,
-// 1024, ...) gives the size of lengths: byte 14 in versions 0 and 1, byte 10 in versions 2 and 3.
-void check_hdf5_local_heaps(std::string_view bytes, const std::string& where) {
-  std::size_t lengths = 0;
-  for (std::size_t at = 0; at + 16 <= bytes.size(); at = at == 0 ? 512 : 2 * at)
-    if (bytes.substr(at, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8)) {
-      lengths = static_cast<unsigned char>(bytes[at + (static_cast<unsigned char>(bytes[at + 8]) < 2 ? 14 : 10)]);
-      break;
-    }
-  if (lengths != 2 && lengths != 4 && lengths != 8) return;  // no superblock, or one libhdf5 refuses itself
-  for (auto at = bytes.find("HEAP"); at != std::string_view::npos; at = bytes.find("HEAP", at + 1)) {
-    if (at + 8 + lengths > bytes.size() || bytes.substr(at + 4, 4) != std::string_view("\0\0\0\0", 4)) continue;
-    std::uint64_t size = 0;
-    for (std::size_t k = lengths; k-- > 0;) size = size << 8 | static_cast<unsigned char>(bytes[at + 8 + k]);
-    if (size > bytes.size())
-      detail::raise<invalid_argument>(where, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
-                                      " bytes of link names, the file has ", bytes.size());
-  }
-}
-
 // The datasets of an open file, as read_recording() describes.
-Recording read_hdf5_file(const H5Handle& file, const std::string& where, const ReadOptions& o) {
-  std::vector<std::string> datasets;
-  H5Lvisit(file.id, H5_INDEX_NAME, H5_ITER_NATIVE, collect_dataset, &datasets);
+Recording read_hdf5_file(const H5Handle& file, H5HeaderCheck& check, const std::string& where, const ReadOptions& o) {
+  const std::vector<std::string> datasets = list_datasets(file.id, check);
   std::vector<std::string> chosen;
   for (auto s : o.variables) {
     s = variable_of(s);
@@ -189,13 +548,15 @@ Recording read_hdf5_file(const H5Handle& file, const std::string& where, const R
 
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   const std::string where = path.string();
-  check_hdf5_local_heaps(read_file(path), where);  // read_file: the OS reason for a missing file or a folder
+  const std::string bytes = read_file(path);  // the OS reason for a missing file or a folder
+  H5HeaderCheck check(bytes, where);
+  if (check.usable()) check.object(check.root(), "/");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
   keep_hdf5_cache_structure();
   if (H5Fis_hdf5(path.c_str()) <= 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
   const H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
-  return read_hdf5_file(file, where, o);
+  return read_hdf5_file(file, check, where, o);
 }
 
 // HDF5 from bytes: the core (in-memory) driver opened on a copy of the bytes as its file image,
@@ -216,10 +577,11 @@ Recording read_hdf5_image(std::span<const std::byte> bytes, const std::string& w
   for (std::size_t at = 0; at + 8 <= bytes.size() && !signature; at = at == 0 ? 512 : 2 * at)
     signature = std::memcmp(bytes.data() + at, "\x89HDF\r\n\x1a\n", 8) == 0;
   if (!signature) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
-  check_hdf5_local_heaps(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
+  H5HeaderCheck check(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
+  if (check.usable()) check.object(check.root(), "/");
   const H5Handle file{H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose};
   if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
-  return read_hdf5_file(file, where, o);
+  return read_hdf5_file(file, check, where, o);
 }
 #else
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions&) {

@@ -83,11 +83,15 @@ TEST_CASE("a local heap declaring more bytes than the file is refused before lib
 // A fuzz_hdf5 finding (the reproducer, byte for byte; a mutation of the chunked + gzip seed): a
 // compact dataset of 32 doubles storing 0 bytes and still listing the seed's filter. The filter's
 // allowance (1032 x stored + 1 kB) let it pass, and libhdf5 copied from a null buffer (SIGSEGV).
-// Filters apply to chunked storage only, so a compact dataset must store what it declares.
+// Filters apply to chunked storage only, so a compact dataset must store what it declares. The
+// layout libhdf5 takes is the first: the seed's fill value message with its type changed to layout
+// (version 2, compact, rank 3 in 8 bytes), whose dimensions libhdf5 decoded from past the message.
+// Since phm walks the object headers first (hdf5_attribute_test.cpp), that is where it is refused.
 TEST_CASE("a compact dataset storing fewer bytes than it declares is refused, whatever filters it lists",
           "[io][hdf5]") {
   const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "compact_filtered.h5";
   REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
   REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
-                      Catch::Contains("compact_filtered.h5: dataset '/x' declares 256 bytes but the file stores 0.00 bytes"));
+                      Catch::Contains("compact_filtered.h5: corrupt HDF5 file: the object header of '/x', message of "
+                                      "type 0x08 at byte 880: a field runs past its message or chunk"));
 }
