@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
 #include <utility>
 
@@ -53,6 +54,7 @@ class H5HeaderCheck {
   /// False without a superblock phm can read (libhdf5 then refuses the file itself).
   [[nodiscard]] bool usable() const { return offsets_ != 0; }
   [[nodiscard]] std::uint64_t root() const { return root_; }
+  [[nodiscard]] double file_size() const { return static_cast<double>(b_.size()); }
 
   /// Checks the object header at `address` (relative to the superblock) of the object `name`.
   void object(std::uint64_t address, const std::string& name) {
@@ -455,11 +457,17 @@ std::optional<double> h5_rate(hid_t file, const std::string& path, std::string& 
 // fuzz_hdf5 timeout): the declared bytes must be stored, or, through a filter pipeline, be within
 // deflate's largest compression ratio of what is stored (1032:1, RFC 1951: a 258-byte match per
 // 2-bit code at best).
-void check_stored_size(hid_t dataset, hid_t type, double elements, const std::string& path, std::string_view where) {
+// What is stored is what the chunk index claims, so it must itself fit in the file (fuzz_hdf5: 160 MB
+// "stored" in a 4.5 kB file), unless the values live in external files.
+void check_stored_size(hid_t dataset, hid_t type, double elements, double file_size, const std::string& path,
+                       std::string_view where) {
   if (elements == 0) return;
   const double declared = elements * static_cast<double>(H5Tget_size(type));
   const double stored = static_cast<double>(H5Dget_storage_size(dataset));
   const H5Handle plist{H5Dget_create_plist(dataset), H5Pclose};
+  if (stored > file_size && plist.id >= 0 && H5Pget_external_count(plist.id) == 0)
+    detail::raise<invalid_argument>(where, ": corrupt HDF5 file: dataset '", path, "' claims ", format_bytes(stored),
+                                    " stored in a file of ", format_bytes(file_size));
   // Filters apply to chunked storage only: a compact dataset claiming a filter (fuzz_hdf5: 0 bytes
   // stored, 32 doubles declared) made libhdf5 copy from a null buffer.
   const bool filtered =
@@ -471,13 +479,18 @@ void check_stored_size(hid_t dataset, hid_t type, double elements, const std::st
                                     ": chunks never written or a truncated file");
 }
 
-Variable h5_variable(hid_t file, const std::string& path, std::string_view where) {
+Variable h5_variable(hid_t file, const std::string& path, double file_size, std::string_view where) {
   const H5Handle d{H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose};
   if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "' (corrupt or truncated file)");
   const H5Handle type{H5Dget_type(d.id), H5Tclose};
   const H5T_class_t cls = H5Tget_class(type.id);
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
     detail::raise<invalid_argument>(where, ": dataset '", path, "' is not numeric (integer or float)");
+  // libhdf5 sizes its conversion buffer by the file's element size (fuzz_hdf5: a 268,435,464-byte
+  // "double" made it allocate 2 GB for 32 values); no integer or float phm can use is wider than 16.
+  if (H5Tget_size(type.id) > 16)
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' has elements of ", H5Tget_size(type.id),
+                                    " bytes; phm reads integers and floats of at most 16 bytes");
   const H5Handle space{H5Dget_space(d.id), H5Sclose};
   const int rank = H5Sget_simple_extent_ndims(space.id);
   if (rank < 1 || rank > 2) detail::raise<invalid_argument>(where, ": dataset '", path, "' must be 1-D or 2-D, it is ", rank, "-D");
@@ -490,7 +503,7 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   const double columns = rank == 2 ? static_cast<double>(dims[1]) : 1.0;
   check_memory(16.0 * static_cast<double>(dims[0]) * static_cast<double>(dims[1]) + 256.0 * columns,
                std::string(where) + ": dataset '" + path + "'", "read a smaller dataset");
-  check_stored_size(d.id, type.id, static_cast<double>(dims[0]) * static_cast<double>(dims[1]), path, where);
+  check_stored_size(d.id, type.id, static_cast<double>(dims[0]) * static_cast<double>(dims[1]), file_size, path, where);
   std::vector<double> rowmajor(static_cast<std::size_t>(dims[0] * dims[1]));
   if (H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data()) < 0)
     detail::raise<invalid_argument>(where, ": cannot read dataset '", path, "' (corrupt or truncated file)");
@@ -536,7 +549,7 @@ Recording read_hdf5_file(const H5Handle& file, H5HeaderCheck& check, const std::
       if (cls == H5T_FLOAT || cls == H5T_INTEGER) chosen.push_back(p);
     }
   }
-  for (const auto& p : chosen) vars.push_back(h5_variable(file.id, p, where));
+  for (const auto& p : chosen) vars.push_back(h5_variable(file.id, p, check.file_size(), where));
   Recording r;
   r.table = assemble(std::move(vars), o.variables.empty(), where);
   if (!chosen.empty()) r.sample_rate = h5_rate(file.id, chosen.front(), r.rate_origin);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -94,4 +95,28 @@ TEST_CASE("a compact dataset storing fewer bytes than it declares is refused, wh
   REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
                       Catch::Contains("compact_filtered.h5: corrupt HDF5 file: the object header of '/x', message of "
                                       "type 0x08 at byte 880: a field runs past its message or chunk"));
+}
+
+// A fuzz_hdf5 out-of-memory (tests/data/io/hdf5/make_chunk_claims_h5.py): 32 floats of 268,435,464
+// bytes each, for which libhdf5 asked for a 2 GB conversion buffer inside H5Dread (76 s in main's
+// release tool); and the same file with 8-byte floats, whose chunk index claims 160 MB stored in
+// 4.5 kB, so the filtered dataset's allowance (1032 x stored) let it through. Both refused before
+// H5Dread, from a file and from memory.
+TEST_CASE("a dataset of oversized elements, or claiming more stored bytes than the file, is refused", "[io][hdf5]") {
+  const fs::path data = fs::path(PHM_TEST_DATA_DIR) / "io" / "hdf5";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"element_size_oom.h5", "dataset '/x' has elements of 268435464 bytes; phm reads integers and floats of at most 16 bytes"},
+      {"chunk_claims.h5", "corrupt HDF5 file: dataset '/x' claims 168 MB stored in a file of 4.52 kB"}};
+  for (const auto& [name, message] : cases) {
+    INFO(name);
+    REQUIRE_THROWS_AS(io::read_table(data / name, io::ReadOptions{}), phm::invalid_argument);
+    REQUIRE_THROWS_WITH(io::read_table(data / name, io::ReadOptions{}), Catch::Contains(name + ": " + message));
+    std::ifstream in(data / name, std::ios::binary);
+    const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::byte> bytes(raw.size());
+    std::memcpy(bytes.data(), raw.data(), raw.size());
+    io::ReadOptions o;
+    o.format = io::Format::hdf5;
+    REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
+  }
 }
