@@ -17,6 +17,11 @@
 #include <string_view>
 #include <utility>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #ifdef PHM_HAVE_HDF5
 #include <hdf5.h>
 #endif
@@ -511,6 +516,10 @@ Variable h5_variable(hid_t file, const std::string& path, double file_size, std:
   v.name = path.substr(path.rfind('/') + 1);
   v.rows = static_cast<std::size_t>(dims[0]);
   v.cols = rank == 2 ? static_cast<std::size_t>(dims[1]) : 1;
+  if (v.cols == 1) {  // one column: row-major is column-major, no second copy of the values
+    v.values = std::move(rowmajor);
+    return v;
+  }
   v.values.resize(rowmajor.size());
   // Not a loop over declared rows: an N x 0 dataset declares any N and holds nothing (fuzz_hdf5:
   // 5.6e14 rows of nothing, 10^14 empty iterations).
@@ -559,10 +568,52 @@ Recording read_hdf5_file(const H5Handle& file, H5HeaderCheck& check, const std::
 
 }  // namespace
 
+// The file's bytes for the header walk, mapped rather than read: the walk touches the pages of the
+// headers only, and libhdf5 reads the values once (a 200 MB file was read whole by phm, then again by
+// libhdf5: docs/io.md). The mapping is private and read-only. Errors give the OS reason, as read_file.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path) {
+    if (auto* outputs = OutputSet::current()) outputs->note_input(path);  // outputs may not alias inputs
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) detail::raise<runtime_error>("cannot open '", path.string(), "' for reading: ", std::strerror(errno));
+    struct stat info {};
+    if (::fstat(fd_, &info) != 0) detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
+    if (S_ISDIR(info.st_mode))
+      detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(EISDIR),
+                                   " (a folder was given where a file is expected)");
+    regular_ = S_ISREG(info.st_mode);
+    size_ = static_cast<std::size_t>(info.st_size);
+    if (!regular_ || size_ == 0) return;
+    void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+    if (at == MAP_FAILED) detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
+    data_ = static_cast<const char*>(at);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  /// False for a pipe or device, which cannot be mapped (nor opened twice).
+  [[nodiscard]] bool regular() const { return regular_; }
+  [[nodiscard]] std::string_view bytes() const { return data_ == nullptr ? std::string_view() : std::string_view(data_, size_); }
+
+ private:
+  int fd_ = -1;
+  bool regular_ = false;
+  std::size_t size_ = 0;
+  const char* data_ = nullptr;
+};
+
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   const std::string where = path.string();
-  const std::string bytes = read_file(path);  // the OS reason for a missing file or a folder
-  H5HeaderCheck check(bytes, where);
+  const MappedFile mapped(path);
+  if (!mapped.regular()) {  // a pipe is read once, into memory
+    const std::string bytes = read_file(path);
+    return read_hdf5_image(std::as_bytes(std::span(bytes.data(), bytes.size())), where, o);
+  }
+  H5HeaderCheck check(mapped.bytes(), where);
   if (check.usable()) check.object(check.root(), "/");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
   keep_hdf5_cache_structure();

@@ -11,8 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 namespace io = phm::io;
@@ -70,4 +75,47 @@ TEST_CASE("hdf5: attributes of every class h5py writes pass the header walk, v1 
       CHECK(r.rate_origin == "HDF5 attribute sample_rate of '/run'");
     }
   }
+}
+
+// A valid file whose values hold the bytes of a local heap header declaring 2^60 bytes
+// (make_heap_lookalike_h5.py). The former scan of the whole file for "HEAP" refused it; the heaps
+// checked now are those the groups' symbol table messages name, so it reads, values bit for bit.
+TEST_CASE("hdf5: values that look like a local heap header do not make a valid file refused", "[io][hdf5]") {
+  const unsigned char header[16] = {'H', 'E', 'A', 'P', 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x10};
+  double expected[2];
+  std::memcpy(expected, header, sizeof header);
+  for (const io::Recording& r : {io::read_recording(data / "heap_lookalike.h5"), from_memory(data / "heap_lookalike.h5", "m")}) {
+    REQUIRE(r.table.rows() == 8);
+    const auto x = r.table.column("x");
+    for (phm::Index i = 0; i < 8; ++i) CHECK(std::memcmp(&x(i), &expected[i % 2], 8) == 0);
+    REQUIRE(r.sample_rate.has_value());
+    CHECK(*r.sample_rate == 50.0);
+  }
+}
+
+// The path reader maps the file for the header walk and lets libhdf5 read the values once; a pipe,
+// which cannot be mapped nor opened twice, is read into memory and opened as an image. A missing
+// file and a folder keep read_file's messages with the OS reason.
+TEST_CASE("hdf5 path reader: a pipe is read once, a folder or a missing file is named with the OS reason",
+          "[io][hdf5]") {
+  const fs::path dir = fs::temp_directory_path() / ("phm-hdf5-path-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "folder.h5");
+  const fs::path fifo = dir / "pipe.h5";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  const std::vector<std::byte> bytes = bytes_of(data / "attributes_v1.h5");
+  std::thread writer([&] {
+    std::ofstream out(fifo, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  });
+  io::ReadOptions o;
+  o.format = io::Format::hdf5;
+  const io::Recording r = io::read_recording(fifo, o);
+  writer.join();
+  CHECK(r.table.rows() == 16);
+  CHECK(r.sample_rate == std::optional<double>(1000.0));
+  REQUIRE_THROWS_WITH(io::read_recording(dir / "folder.h5", o),
+                      Catch::Contains("folder.h5': Is a directory (a folder was given where a file is expected)"));
+  REQUIRE_THROWS_WITH(io::read_recording(dir / "missing.h5", o),
+                      Catch::Contains("cannot open '" + (dir / "missing.h5").string() + "' for reading: No such file"));
+  fs::remove_all(dir);
 }
