@@ -197,7 +197,9 @@ class H5HeaderCheck {
   // the data segment's address. libhdf5 allocates the declared size before reading it.
   void local_heap(std::uint64_t address) {
     const std::size_t at = absolute(address, 8 + 2 * lengths_ + offsets_, "the local heap");
-    if (b_.substr(at, 8) != std::string_view("HEAP\0\0\0\0", 8)) return;  // libhdf5 refuses it itself
+    // libhdf5 checks the signature and the version, not the reserved bytes (fuzz_hdf5: "HEAP", 0, then
+    // 0x00 0x00 0xf3 and a size of 1.1e19); without them it refuses the heap itself.
+    if (b_.substr(at, 4) != "HEAP" || b_[at + 4] != '\0') return;
     const std::uint64_t size = u(at + 8, lengths_);
     if (size > b_.size())
       detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
@@ -222,8 +224,9 @@ class H5HeaderCheck {
     const auto version = u(p, 1, end);
     if (version < 3) {
       const auto rank = u(p + 1, 1, end), cls = u(p + 2, 1, end);
-      std::size_t q = p + 8 + (cls == 0 ? 0 : offsets_) + 4 * static_cast<std::size_t>(rank);
+      const std::size_t dims = p + 8 + (cls == 0 ? 0 : offsets_), q = dims + 4 * static_cast<std::size_t>(rank);
       if (cls == 0) (void)u(q + 4, static_cast<std::size_t>(u(q, 4, end)), end);
+      else if (cls == 2) chunk_dims(dims, rank, 4, end);
       else (void)u(p, q - p, end);
       return;
     }
@@ -231,15 +234,24 @@ class H5HeaderCheck {
     const std::size_t q = p + 2;
     if (cls == 0) (void)u(q + 2, static_cast<std::size_t>(u(q, 2, end)), end);
     if (cls == 1) (void)u(q, offsets_ + lengths_, end);
-    if (cls == 2 && version == 3) (void)u(q + 1 + offsets_, 4 * static_cast<std::size_t>(u(q, 1, end)), end);
+    if (cls == 2 && version == 3) chunk_dims(q + 1 + offsets_, u(q, 1, end), 4, end);
     if (cls == 2 && version > 3) chunk_index(q, end);
+  }
+  // A chunk's dimensions (the last is the element size): libhdf5 divides the dataset's extent by
+  // them (fuzz_hdf5: a zero one, an FPE in H5D__chunk_set_info under H5Dopen2).
+  void chunk_dims(std::size_t at, std::uint64_t rank, std::size_t width, std::size_t end) {
+    if (rank < 1 || rank > 33) fail(at, "a chunked layout of rank " + std::to_string(rank));
+    for (std::size_t k = 0; k < rank; ++k)
+      if (u(at + k * width, width, end) == 0) fail(at, "a chunk dimension of 0");
   }
   // Version 4 chunked layout: flags, rank, the bytes of each dimension, the dimensions, the index type
   // and its parameters (single chunk: filtered size and mask if flagged; fixed array: 1 byte;
   // extensible array: 5; version 2 B-tree: 6), then the index's address.
   void chunk_index(std::size_t q, std::size_t end) {
     const auto flags = u(q, 1, end), rank = u(q + 1, 1, end), width = u(q + 2, 1, end);
-    std::size_t r = q + 3 + static_cast<std::size_t>(rank * width);
+    if (width < 1 || width > 8) fail(q, "chunk dimensions of " + std::to_string(width) + " bytes");
+    chunk_dims(q + 3, rank, static_cast<std::size_t>(width), end);
+    const std::size_t r = q + 3 + static_cast<std::size_t>(rank * width);
     const auto index = u(r, 1, end);
     const std::size_t parameters = index == 1 ? ((flags & 2) != 0 ? lengths_ + 4 : 0) : index == 3 ? 1 : index == 4 ? 5
                                    : index == 5 ? 6 : 0;
@@ -582,9 +594,8 @@ class MappedFile {
     if (S_ISDIR(info.st_mode))
       detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(EISDIR),
                                    " (a folder was given where a file is expected)");
-    regular_ = S_ISREG(info.st_mode);
     size_ = static_cast<std::size_t>(info.st_size);
-    if (!regular_ || size_ == 0) return;
+    if (!S_ISREG(info.st_mode) || size_ == 0) return;
     void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
     if (at == MAP_FAILED) detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
     data_ = static_cast<const char*>(at);
@@ -595,24 +606,24 @@ class MappedFile {
     if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
     if (fd_ >= 0) ::close(fd_);
   }
-  /// False for a pipe or device, which cannot be mapped (nor opened twice).
-  [[nodiscard]] bool regular() const { return regular_; }
   [[nodiscard]] std::string_view bytes() const { return data_ == nullptr ? std::string_view() : std::string_view(data_, size_); }
 
  private:
   int fd_ = -1;
-  bool regular_ = false;
   std::size_t size_ = 0;
   const char* data_ = nullptr;
 };
 
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   const std::string where = path.string();
-  const MappedFile mapped(path);
-  if (!mapped.regular()) {  // a pipe is read once, into memory
+  // A pipe is read once, into memory (it cannot be mapped, and its writer may be gone before a second
+  // open): told apart before any open.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode) && !S_ISDIR(info.st_mode)) {
     const std::string bytes = read_file(path);
     return read_hdf5_image(std::as_bytes(std::span(bytes.data(), bytes.size())), where, o);
   }
+  const MappedFile mapped(path);
   H5HeaderCheck check(mapped.bytes(), where);
   if (check.usable()) check.object(check.root(), "/");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints

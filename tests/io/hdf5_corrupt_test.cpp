@@ -120,3 +120,20 @@ TEST_CASE("a dataset of oversized elements, or claiming more stored bytes than t
     REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
   }
 }
+
+// Two findings of the runs with hdf5 back in the CI pass, the reproducers byte for byte: a chunked
+// layout with a chunk dimension of 0 (libhdf5 divides by it in H5D__chunk_set_info under H5Dopen2:
+// SIGFPE, main's phm exits 136), and a local heap whose three reserved bytes are not zero, which
+// the heap check passed over although libhdf5 reads it and allocated its 1.1e19 declared bytes.
+TEST_CASE("a zero chunk dimension, and a local heap with non-zero reserved bytes, are refused", "[io][hdf5]") {
+  const fs::path data = fs::path(PHM_TEST_DATA_DIR) / "io" / "hdf5";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"chunk_dim_zero.h5", "the object header of '/x', message of type 0x08 at byte 936: a chunk dimension of 0"},
+      {"heap_reserved.h5", "the local heap at byte 680 declares 11227082719138713760 bytes of link names, the file has 4634"}};
+  for (const auto& [name, message] : cases) {
+    INFO(name);
+    REQUIRE_THROWS_AS(io::read_table(data / name, io::ReadOptions{}), phm::invalid_argument);
+    REQUIRE_THROWS_WITH(io::read_table(data / name, io::ReadOptions{}),
+                        Catch::Contains(name + ": corrupt HDF5 file: " + message));
+  }
+}
