@@ -103,12 +103,16 @@ class H5HeaderCheck {
   }
   void superblock(std::size_t at) {
     const unsigned version = static_cast<unsigned char>(b_[at + 8]);
-    const std::size_t o = version < 2 ? static_cast<unsigned char>(b_[at + 13]) : static_cast<unsigned char>(b_[at + 9]);
-    const std::size_t l = version < 2 ? static_cast<unsigned char>(b_[at + 14]) : static_cast<unsigned char>(b_[at + 10]);
+    const std::size_t o =
+        version < 2 ? static_cast<unsigned char>(b_[at + 13]) : static_cast<unsigned char>(b_[at + 9]);
+    const std::size_t l =
+        version < 2 ? static_cast<unsigned char>(b_[at + 14]) : static_cast<unsigned char>(b_[at + 10]);
     if ((o != 2 && o != 4 && o != 8) || (l != 2 && l != 4 && l != 8) || version > 3) return;
     // The root group's object header address: in the root symbol table entry after the four
     // addresses (versions 0 and 1, which has 4 more bytes before them), or the fourth address (2, 3).
-    const std::size_t root_field = version == 0 ? at + 24 + 4 * o + o : version == 1 ? at + 28 + 4 * o + o : at + 12 + 3 * o;
+    const std::size_t root_field = version == 0   ? at + 24 + 4 * o + o
+                                   : version == 1 ? at + 28 + 4 * o + o
+                                                  : at + 12 + 3 * o;
     if (root_field + o > b_.size()) return;
     start_ = at, offsets_ = o, lengths_ = l;
     root_ = u(root_field, o);
@@ -170,13 +174,27 @@ class H5HeaderCheck {
       return;
     }
     switch (type) {
-      case 0x01: (void)dataspace(p, end); break;
-      case 0x03: (void)datatype(p, end, 0); break;
-      case 0x04: (void)u(p + 4, static_cast<std::size_t>(u(p, 4, end)), end); break;  // old fill value: size, value
-      case 0x05: fill_value(p, end); break;
-      case 0x08: layout(p, end); break;
-      case 0x0B: filter_pipeline(p, end); break;
-      case 0x0C: attribute(p, end); break;
+      case 0x01:
+        (void)dataspace(p, end);
+        break;
+      case 0x03:
+        (void)datatype(p, end, 0);
+        break;
+      case 0x04:  // old fill value: size, value
+        (void)u(p + 4, static_cast<std::size_t>(u(p, 4, end)), end);
+        break;
+      case 0x05:
+        fill_value(p, end);
+        break;
+      case 0x08:
+        layout(p, end);
+        break;
+      case 0x0B:
+        filter_pipeline(p, end);
+        break;
+      case 0x0C:
+        attribute(p, end);
+        break;
       case 0x10: {  // continuation: offset and length of the next chunk
         const std::uint64_t address = u(p, offsets_, end), length = u(p + offsets_, lengths_, end);
         const std::size_t at = absolute(address, length, "a continuation chunk");
@@ -188,8 +206,11 @@ class H5HeaderCheck {
         }
         break;
       }
-      case 0x11: local_heap(u(p + offsets_, offsets_, end)); break;  // symbol table: B-tree, then local heap
-      default: break;
+      case 0x11:  // symbol table: B-tree, then local heap
+        local_heap(u(p + offsets_, offsets_, end));
+        break;
+      default:
+        break;
     }
   }
 
@@ -218,16 +239,20 @@ class H5HeaderCheck {
   }
 
   // IV.A.2.i: the storage of a dataset's values. Versions 1 and 2: rank, class, 5 reserved bytes, an
-  // address unless compact, rank 4-byte dimensions, (compact) the size and the values. Version 3: class, then compact (size, values), contiguous (address, size) or
-  // chunked (rank, address, rank 4-byte dimensions). Version 4 adds chunk indexes to chunked storage.
+  // address unless compact, rank 4-byte dimensions, (compact) the size and the values. Version 3:
+  // class, then compact (size, values), contiguous (address, size) or chunked (rank, address, rank
+  // 4-byte dimensions). Version 4 adds chunk indexes to chunked storage.
   void layout(std::size_t p, std::size_t end) {
     const auto version = u(p, 1, end);
     if (version < 3) {
       const auto rank = u(p + 1, 1, end), cls = u(p + 2, 1, end);
       const std::size_t dims = p + 8 + (cls == 0 ? 0 : offsets_), q = dims + 4 * static_cast<std::size_t>(rank);
-      if (cls == 0) (void)u(q + 4, static_cast<std::size_t>(u(q, 4, end)), end);
-      else if (cls == 2) chunk_dims(dims, rank, 4, end);
-      else (void)u(p, q - p, end);
+      if (cls == 0)
+        (void)u(q + 4, static_cast<std::size_t>(u(q, 4, end)), end);
+      else if (cls == 2)
+        chunk_dims(dims, rank, 4, end);
+      else
+        (void)u(p, q - p, end);
       return;
     }
     const auto cls = u(p + 1, 1, end);
@@ -253,8 +278,11 @@ class H5HeaderCheck {
     chunk_dims(q + 3, rank, static_cast<std::size_t>(width), end);
     const std::size_t r = q + 3 + static_cast<std::size_t>(rank * width);
     const auto index = u(r, 1, end);
-    const std::size_t parameters = index == 1 ? ((flags & 2) != 0 ? lengths_ + 4 : 0) : index == 3 ? 1 : index == 4 ? 5
-                                   : index == 5 ? 6 : 0;
+    const std::size_t parameters = index == 1   ? ((flags & 2) != 0 ? lengths_ + 4 : 0)
+                                   : index == 3 ? 1
+                                   : index == 4 ? 5
+                                   : index == 5 ? 6
+                                                : 0;
     (void)u(r + 1, parameters + offsets_, end);
   }
 
@@ -313,31 +341,50 @@ class H5HeaderCheck {
     const auto cls = static_cast<unsigned>(head & 0x0f), version = static_cast<unsigned>(head >> 4);
     const std::uint64_t bits = u(p + 1, 3, end), size = u(p + 4, 4, end);
     std::size_t q = p + 8;
-    const auto skip = [&](std::uint64_t n) { (void)u(q, static_cast<std::size_t>(n), end), q += static_cast<std::size_t>(n); };
+    const auto skip = [&](std::uint64_t n) {
+      (void)u(q, static_cast<std::size_t>(n), end), q += static_cast<std::size_t>(n);
+    };
     switch (cls) {
-      case 0: case 4: skip(4); break;    // integer, bitfield: bit offset, precision
-      case 1: skip(12); break;           // float: offset, precision, exponent and mantissa fields
-      case 2: skip(2); break;            // time: precision
-      case 3: case 7: break;             // string, reference: no properties
-      case 5: skip(bits & 0xff); break;  // opaque: its ASCII tag
-      case 6: q = compound(q, end, version, bits & 0xffff, size, depth); break;
-      case 8: {                          // enumeration: base type, member names, then their values
+      case 0:
+      case 4:  // integer, bitfield: bit offset, precision
+        skip(4);
+        break;
+      case 1:  // float: offset, precision, exponent and mantissa fields
+        skip(12);
+        break;
+      case 2:  // time: precision
+        skip(2);
+        break;
+      case 3:
+      case 7:  // string, reference: no properties
+        break;
+      case 5:  // opaque: its ASCII tag
+        skip(bits & 0xff);
+        break;
+      case 6:
+        q = compound(q, end, version, bits & 0xffff, size, depth);
+        break;
+      case 8: {  // enumeration: base type, member names, then their values
         const Parsed base = datatype(q, end, depth + 1);
         q = base.end;
         for (std::uint64_t k = 0; k < (bits & 0xffff); ++k) q = name_end(q, end, version < 3);
-        if (base.size != 0 && (bits & 0xffff) > (end - q) / base.size) fail(q, "enumeration values run past the message");
+        if (base.size != 0 && (bits & 0xffff) > (end - q) / base.size)
+          fail(q, "enumeration values run past the message");
         q += static_cast<std::size_t>((bits & 0xffff) * base.size);
         break;
       }
-      case 9: q = datatype(q, end, depth + 1).end; break;  // variable-length: base type
-      case 10: {                                            // array: rank, dimensions (+ permutation in v2), base
+      case 9:
+        q = datatype(q, end, depth + 1).end;
+        break;    // variable-length: base type
+      case 10: {  // array: rank, dimensions (+ permutation in v2), base
         const auto rank = u(q, 1, end);
         if (rank > 32) fail(q, "an array datatype of more than 32 dimensions");
         skip(version < 3 ? 4 + 8 * rank : 1 + 4 * rank);
         q = datatype(q, end, depth + 1).end;
         break;
       }
-      default: fail(p, "a datatype of unknown class " + std::to_string(cls));
+      default:
+        fail(p, "a datatype of unknown class " + std::to_string(cls));
     }
     return {size, q};
   }
@@ -364,8 +411,10 @@ class H5HeaderCheck {
   void attribute(std::size_t p, std::size_t end) {
     const auto version = u(p, 1, end), flags = u(p + 1, 1, end);
     if (version < 1 || version > 3) fail(p, "an attribute message of unknown version");
-    if (version > 1 && (flags & 3) != 0) fail(p, "an attribute with a shared datatype or dataspace, which phm does not read");
-    const std::size_t name = static_cast<std::size_t>(u(p + 2, 2, end)), type = static_cast<std::size_t>(u(p + 4, 2, end)),
+    if (version > 1 && (flags & 3) != 0)
+      fail(p, "an attribute with a shared datatype or dataspace, which phm does not read");
+    const std::size_t name = static_cast<std::size_t>(u(p + 2, 2, end)),
+                      type = static_cast<std::size_t>(u(p + 4, 2, end)),
                       space = static_cast<std::size_t>(u(p + 6, 2, end));
     const auto padded = [&](std::size_t n) { return version == 1 ? (n + 7) / 8 * 8 : n; };
     std::size_t q = p + 8 + (version == 3 ? 1 : 0);
@@ -430,10 +479,12 @@ herr_t check_link(hid_t group, const char* name, const LinkInfo* link, void* dat
 bool is_dataset(hid_t file, const std::string& name) {
 #if H5_VERSION_GE(1, 12, 0)
   H5O_info2_t info;
-  return H5Oget_info_by_name3(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET;
+  return H5Oget_info_by_name3(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 &&
+         info.type == H5O_TYPE_DATASET;
 #else
   H5O_info_t info;
-  return H5Oget_info_by_name2(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET;
+  return H5Oget_info_by_name2(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 &&
+         info.type == H5O_TYPE_DATASET;
 #endif
 }
 
@@ -487,18 +538,18 @@ void check_stored_size(hid_t dataset, hid_t type, double elements, double file_s
                                     " stored in a file of ", format_bytes(file_size));
   // Filters apply to chunked storage only: a compact dataset claiming a filter (fuzz_hdf5: 0 bytes
   // stored, 32 doubles declared) made libhdf5 copy from a null buffer.
-  const bool filtered =
-      plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED && H5Pget_nfilters(plist.id) > 0;
+  const bool filtered = plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED && H5Pget_nfilters(plist.id) > 0;
   const double reach = filtered ? 1032.0 * stored + 1024.0 : stored;
   if (declared > reach)
-    detail::raise<invalid_argument>(where, ": dataset '", path, "' declares ", format_bytes(declared), " but the file stores ",
-                                    format_bytes(stored), filtered ? " (compressed)" : "",
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' declares ", format_bytes(declared),
+                                    " but the file stores ", format_bytes(stored), filtered ? " (compressed)" : "",
                                     ": chunks never written or a truncated file");
 }
 
 Variable h5_variable(hid_t file, const std::string& path, double file_size, std::string_view where) {
   const H5Handle d{H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose};
-  if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "' (corrupt or truncated file)");
+  if (d.id < 0)
+    detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "' (corrupt or truncated file)");
   const H5Handle type{H5Dget_type(d.id), H5Tclose};
   const H5T_class_t cls = H5Tget_class(type.id);
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
@@ -510,7 +561,8 @@ Variable h5_variable(hid_t file, const std::string& path, double file_size, std:
                                     " bytes; phm reads integers and floats of at most 16 bytes");
   const H5Handle space{H5Dget_space(d.id), H5Sclose};
   const int rank = H5Sget_simple_extent_ndims(space.id);
-  if (rank < 1 || rank > 2) detail::raise<invalid_argument>(where, ": dataset '", path, "' must be 1-D or 2-D, it is ", rank, "-D");
+  if (rank < 1 || rank > 2)
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' must be 1-D or 2-D, it is ", rank, "-D");
   hsize_t dims[2] = {1, 1};
   if (H5Sget_simple_extent_dims(space.id, dims, nullptr) < 0)
     detail::raise<invalid_argument>(where, ": cannot read the shape of dataset '", path, "'");
@@ -564,7 +616,8 @@ Recording read_hdf5_file(const H5Handle& file, H5HeaderCheck& check, const std::
   if (o.variables.empty()) {
     for (const auto& p : datasets) {
       const H5Handle d{H5Dopen2(file.id, p.c_str(), H5P_DEFAULT), H5Dclose};
-      if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", p, "' (corrupt or truncated file)");
+      if (d.id < 0)
+        detail::raise<invalid_argument>(where, ": cannot open dataset '", p, "' (corrupt or truncated file)");
       const H5Handle type{H5Dget_type(d.id), H5Tclose};
       const H5T_class_t cls = H5Tget_class(type.id);
       if (cls == H5T_FLOAT || cls == H5T_INTEGER) chosen.push_back(p);
@@ -577,12 +630,12 @@ Recording read_hdf5_file(const H5Handle& file, H5HeaderCheck& check, const std::
   return r;
 }
 
-
 }  // namespace
 
 // The file's bytes for the header walk, mapped rather than read: the walk touches the pages of the
-// headers only, and libhdf5 reads the values once (a 200 MB file was read whole by phm, then again by
-// libhdf5: docs/io.md). The mapping is private and read-only. Errors give the OS reason, as read_file.
+// headers only, and libhdf5 reads the values once (a 200 MB file was read whole by phm, then again
+// by libhdf5: docs/fuzzing.md, "Findings"). The mapping is private and read-only. Errors give the
+// OS reason, as read_file's do.
 class MappedFile {
  public:
   explicit MappedFile(const std::filesystem::path& path) {
@@ -590,7 +643,8 @@ class MappedFile {
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) detail::raise<runtime_error>("cannot open '", path.string(), "' for reading: ", std::strerror(errno));
     struct stat info {};
-    if (::fstat(fd_, &info) != 0) detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
+    if (::fstat(fd_, &info) != 0)
+      detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
     if (S_ISDIR(info.st_mode))
       detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(EISDIR),
                                    " (a folder was given where a file is expected)");
@@ -606,7 +660,9 @@ class MappedFile {
     if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
     if (fd_ >= 0) ::close(fd_);
   }
-  [[nodiscard]] std::string_view bytes() const { return data_ == nullptr ? std::string_view() : std::string_view(data_, size_); }
+  [[nodiscard]] std::string_view bytes() const {
+    return data_ == nullptr ? std::string_view() : std::string_view(data_, size_);
+  }
 
  private:
   int fd_ = -1;

@@ -48,10 +48,10 @@ io::Recording from_memory(const fs::path& file, const std::string& name) {
 // reproducer byte for byte (it is the ASan failure before the fix); attribute_overrun.h5 is the h5py
 // seed with only that byte changed (before the fix the dev build read a value from beyond the
 // message instead of refusing the file).
-TEST_CASE("hdf5: an attribute message whose parts run past it is refused before libhdf5 decodes it",
-          "[io][hdf5]") {
-  const std::string message = "corrupt HDF5 file: the object header of '/bearing1/acc', message of type 0x0c at "
-                              "byte 1976: an attribute's dataspace runs past the message";
+TEST_CASE("hdf5: an attribute message whose parts run past it is refused before libhdf5 decodes it", "[io][hdf5]") {
+  const std::string message =
+      "corrupt HDF5 file: the object header of '/bearing1/acc', message of type 0x0c at "
+      "byte 1976: an attribute's dataspace runs past the message";
   for (const char* name : {"attribute_overrun.h5", "attribute_uaf.h5"}) {
     INFO(name);
     REQUIRE_THROWS_AS(io::read_recording(data / name), phm::invalid_argument);
@@ -84,7 +84,8 @@ TEST_CASE("hdf5: values that look like a local heap header do not make a valid f
   const unsigned char header[16] = {'H', 'E', 'A', 'P', 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x10};
   double expected[2];
   std::memcpy(expected, header, sizeof header);
-  for (const io::Recording& r : {io::read_recording(data / "heap_lookalike.h5"), from_memory(data / "heap_lookalike.h5", "m")}) {
+  for (const io::Recording& r :
+       {io::read_recording(data / "heap_lookalike.h5"), from_memory(data / "heap_lookalike.h5", "m")}) {
     REQUIRE(r.table.rows() == 8);
     const auto x = r.table.column("x");
     for (phm::Index i = 0; i < 8; ++i) CHECK(std::memcmp(&x(i), &expected[i % 2], 8) == 0);

@@ -13,11 +13,31 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
 namespace io = phm::io;
+
+namespace {
+
+// `file` is refused with `message` after its name, read from its path and from memory.
+void check_refused(const fs::path& file, const std::string& message) {
+  INFO(file.filename().string());
+  REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
+  REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
+                      Catch::Contains(file.filename().string() + ": " + message));
+  std::ifstream in(file, std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::byte> bytes(raw.size());
+  std::memcpy(bytes.data(), raw.data(), raw.size());
+  io::ReadOptions o;
+  o.format = io::Format::hdf5;
+  REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
+}
+
+const fs::path fixtures = fs::path(PHM_TEST_DATA_DIR) / "io" / "hdf5";
+
+}  // namespace
 
 TEST_CASE("a dataset with a corrupt layout message is refused with the file and dataset named", "[io][hdf5]") {
   const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "corrupt_layout.h5";
@@ -67,18 +87,9 @@ TEST_CASE("a 0 x N dataset declaring 10^12 empty columns is refused before any c
 // (malloc of 9.5e17 bytes in H5HL_protect while phm listed the links; make_corrupt_heap.py sets 2^60).
 // Refused before libhdf5 opens the file, from a file and from memory, naming the heap and the sizes.
 TEST_CASE("a local heap declaring more bytes than the file is refused before libhdf5 allocates it", "[io][hdf5]") {
-  const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "corrupt_heap.h5";
-  const std::string message = "corrupt HDF5 file: the local heap at byte 680 declares 1152921504606846976 bytes of "
-                              "link names, the file has 4752";
-  REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
-  REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}), Catch::Contains("corrupt_heap.h5: " + message));
-  std::ifstream in(file, std::ios::binary);
-  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::byte> bytes(raw.size());
-  std::memcpy(bytes.data(), raw.data(), raw.size());
-  io::ReadOptions o;
-  o.format = io::Format::hdf5;
-  REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
+  check_refused(fs::path(PHM_TEST_DATA_DIR) / "io" / "corrupt_heap.h5",
+                "corrupt HDF5 file: the local heap at byte 680 declares 1152921504606846976 bytes of link names, the "
+                "file has 4752");
 }
 
 // A fuzz_hdf5 finding (the reproducer, byte for byte; a mutation of the chunked + gzip seed): a
@@ -101,24 +112,12 @@ TEST_CASE("a compact dataset storing fewer bytes than it declares is refused, wh
 // bytes each, for which libhdf5 asked for a 2 GB conversion buffer inside H5Dread (76 s in main's
 // release tool); and the same file with 8-byte floats, whose chunk index claims 160 MB stored in
 // 4.5 kB, so the filtered dataset's allowance (1032 x stored) let it through. Both refused before
-// H5Dread, from a file and from memory.
+// H5Dread.
 TEST_CASE("a dataset of oversized elements, or claiming more stored bytes than the file, is refused", "[io][hdf5]") {
-  const fs::path data = fs::path(PHM_TEST_DATA_DIR) / "io" / "hdf5";
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"element_size_oom.h5", "dataset '/x' has elements of 268435464 bytes; phm reads integers and floats of at most 16 bytes"},
-      {"chunk_claims.h5", "corrupt HDF5 file: dataset '/x' claims 168 MB stored in a file of 4.52 kB"}};
-  for (const auto& [name, message] : cases) {
-    INFO(name);
-    REQUIRE_THROWS_AS(io::read_table(data / name, io::ReadOptions{}), phm::invalid_argument);
-    REQUIRE_THROWS_WITH(io::read_table(data / name, io::ReadOptions{}), Catch::Contains(name + ": " + message));
-    std::ifstream in(data / name, std::ios::binary);
-    const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::vector<std::byte> bytes(raw.size());
-    std::memcpy(bytes.data(), raw.data(), raw.size());
-    io::ReadOptions o;
-    o.format = io::Format::hdf5;
-    REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
-  }
+  check_refused(fixtures / "element_size_oom.h5",
+                "dataset '/x' has elements of 268435464 bytes; phm reads integers and floats of at most 16 bytes");
+  check_refused(fixtures / "chunk_claims.h5",
+                "corrupt HDF5 file: dataset '/x' claims 168 MB stored in a file of 4.52 kB");
 }
 
 // Two findings of the runs with hdf5 back in the CI pass, the reproducers byte for byte: a chunked
@@ -126,14 +125,10 @@ TEST_CASE("a dataset of oversized elements, or claiming more stored bytes than t
 // SIGFPE, main's phm exits 136), and a local heap whose three reserved bytes are not zero, which
 // the heap check passed over although libhdf5 reads it and allocated its 1.1e19 declared bytes.
 TEST_CASE("a zero chunk dimension, and a local heap with non-zero reserved bytes, are refused", "[io][hdf5]") {
-  const fs::path data = fs::path(PHM_TEST_DATA_DIR) / "io" / "hdf5";
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"chunk_dim_zero.h5", "the object header of '/x', message of type 0x08 at byte 936: a chunk dimension of 0"},
-      {"heap_reserved.h5", "the local heap at byte 680 declares 11227082719138713760 bytes of link names, the file has 4634"}};
-  for (const auto& [name, message] : cases) {
-    INFO(name);
-    REQUIRE_THROWS_AS(io::read_table(data / name, io::ReadOptions{}), phm::invalid_argument);
-    REQUIRE_THROWS_WITH(io::read_table(data / name, io::ReadOptions{}),
-                        Catch::Contains(name + ": corrupt HDF5 file: " + message));
-  }
+  check_refused(fixtures / "chunk_dim_zero.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte "
+                "936: a chunk dimension of 0");
+  check_refused(fixtures / "heap_reserved.h5",
+                "corrupt HDF5 file: the local heap at byte 680 declares 11227082719138713760 "
+                "bytes of link names, the file has 4634");
 }
