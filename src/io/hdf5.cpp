@@ -12,6 +12,7 @@
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <span>
 #include <string>
 #include <string_view>
@@ -63,6 +64,7 @@ class H5HeaderCheck {
 
   /// Checks the object header at `address` (relative to the superblock) of the object `name`.
   void object(std::uint64_t address, const std::string& name) {
+    if (!checked_.insert(address).second) return;  // another link to an object already walked
     name_ = name;
     message_type_ = -1;
     const std::size_t at = absolute(address, 16, "its object header");
@@ -79,6 +81,7 @@ class H5HeaderCheck {
   std::string name_;
   std::size_t start_ = 0, offsets_ = 0, lengths_ = 0;
   std::uint64_t root_ = 0;
+  std::set<std::uint64_t> checked_;  // the object headers walked so far
 
   // The message being checked (its header's byte and type), for the refusal; -1 between messages.
   std::size_t message_at_ = 0;
@@ -149,8 +152,12 @@ class H5HeaderCheck {
   void walk(std::vector<std::pair<std::size_t, std::size_t>>& chunks, std::size_t layout) {
     const bool v1 = layout == 1;
     const std::size_t head = v1 ? 8 : 4 + layout;
+    std::size_t walked = 0;
     for (std::size_t c = 0; c < chunks.size(); ++c) {
-      if (c > 4096) fail(chunks[c].first, "more than 4096 continuation chunks");
+      // The chunks of a header do not overlap, so they add up to at most the file: a continuation
+      // back into a chunk already walked (a loop) is refused instead of walked again and again.
+      walked += chunks[c].second - chunks[c].first;
+      if (c > 4096 || walked > b_.size()) fail(chunks[c].first, "continuation chunks that overlap or loop");
       for (std::size_t p = chunks[c].first, end = chunks[c].second; end - p >= head;) {
         const auto type = static_cast<unsigned>(v1 ? u(p, 2) : u(p, 1));
         const std::size_t size = static_cast<std::size_t>(v1 ? u(p + 2, 2) : u(p + 1, 2));

@@ -120,3 +120,13 @@ TEST_CASE("hdf5 path reader: a pipe is read once, a folder or a missing file is 
                       Catch::Contains("cannot open '" + (dir / "missing.h5").string() + "' for reading: No such file"));
   fs::remove_all(dir);
 }
+
+// A continuation message pointing back at its own chunk (make_attribute_h5.py): the chunks of one
+// header add up to more than the file, so the walk stops instead of going round.
+TEST_CASE("hdf5: an object header whose continuation loops back is refused", "[io][hdf5]") {
+  const std::string message = "corrupt HDF5 file: the object header of '/bearing1/acc' (byte 1848): continuation "
+                              "chunks that overlap or loop";
+  REQUIRE_THROWS_WITH(io::read_recording(data / "continuation_loop.h5"),
+                      Catch::Contains("continuation_loop.h5: " + message));
+  REQUIRE_THROWS_WITH(from_memory(data / "continuation_loop.h5", "m.h5"), Catch::Contains("m.h5: " + message));
+}

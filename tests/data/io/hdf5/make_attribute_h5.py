@@ -8,11 +8,16 @@ changed, the one the fuzzer changed: the dataspace size of the `sample_rate` att
 /bearing1/acc goes from 8 to 264 bytes in a 64-byte message, so libhdf5 copies the attribute's value
 from 192 bytes past the object header's chunk.
 
+continuation_loop.h5: the same seed with the null message that ends /bearing1/acc's object header
+(48 bytes at byte 2048) turned into a continuation message pointing back at the header's own chunk:
+a walk that followed it would go round the same chunk again and again.
+
 attributes_v1.h5, attributes_latest.h5: valid files (h5py, libver "earliest" = version 1 object
 headers, and "latest" = version 2 headers) whose dataset and group carry attributes of every datatype
 class h5py writes (integers, floats, fixed and variable-length strings, a compound, an enumeration,
 an array, a boolean, an empty attribute, a multi-dimensional one): phm must read them as before, with
 the sample rate of the group's `sample_rate` attribute.
+Version 2 headers hold modification times, so attributes_latest.h5 differs in those bytes at each run.
 """
 import struct
 from pathlib import Path
@@ -26,6 +31,16 @@ at = seed.find(b"\x01\x00\x0c\x00\x14\x00\x08\x00sample_rate\x00")
 assert at > 0 and seed.find(b"sample_rate", at + 20) < 0, "the seed changed"
 struct.pack_into("<H", seed, at + 6, 264)
 Path("attribute_overrun.h5").write_bytes(bytes(seed))
+struct.pack_into("<H", seed, at + 6, 8)  # the seed again
+
+# The null message (type 0, 48 bytes) after the attribute: type 0x10, its chunk's address and size.
+null = at - 8 + 8 + 64
+assert struct.unpack_from("<HH", seed, null) == (0, 48), "the seed changed"
+chunk = 0x738  # /bearing1/acc's header at 0x728, its messages from 16 bytes on, 256 of them
+assert struct.unpack_from("<BxHII", seed, chunk - 16) == (1, 6, 1, 256), "the seed changed"
+struct.pack_into("<HH", seed, null, 0x10, 48)
+struct.pack_into("<QQ", seed, null + 8, chunk, 256)
+Path("continuation_loop.h5").write_bytes(bytes(seed))
 
 
 def attributes(obj):
