@@ -61,6 +61,7 @@ class H5HeaderCheck {
   [[nodiscard]] bool usable() const { return offsets_ != 0; }
   [[nodiscard]] std::uint64_t root() const { return root_; }
   [[nodiscard]] double file_size() const { return static_cast<double>(b_.size()); }
+  [[nodiscard]] const std::string& where() const { return where_; }
 
   /// Checks the object header at `address` (relative to the superblock) of the object `name`.
   void object(std::uint64_t address, const std::string& name) {
@@ -471,6 +472,13 @@ herr_t check_link(hid_t group, const char* name, const LinkInfo* link, void* dat
   auto& listing = *static_cast<Listing*>(data);
   const bool hard = link->type == H5L_TYPE_HARD;
   try {
+    // libhdf5 skips a group it has visited only if its header counts more than one link, so a corrupt
+    // count on a group linked into itself made H5Lvisit recurse until the stack overflowed (fuzz_hdf5);
+    // it calls back before each step down, so the depth is bounded here.
+    if (std::count(name, name + std::strlen(name), '/') >= 64)
+      detail::raise<invalid_argument>(listing.check->where(),
+                                      ": corrupt HDF5 file: groups nested more than 64 deep at '/",
+                                      std::string_view(name).substr(0, 200), "...' (a link cycle)");
     if (hard) listing.check->object(link_address(group, link), std::string("/") + name);
   } catch (...) {
     listing.failure = std::current_exception();

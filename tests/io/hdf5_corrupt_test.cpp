@@ -132,3 +132,11 @@ TEST_CASE("a zero chunk dimension, and a local heap with non-zero reserved bytes
                 "corrupt HDF5 file: the local heap at byte 680 declares 11227082719138713760 "
                 "bytes of link names, the file has 4634");
 }
+
+// A fuzz_hdf5 stack overflow (the reproducer, seed 7 of the 200,000-run run): the group
+// /bearing1/acc links to itself and its header counts one link, so libhdf5's H5Lvisit does not
+// remember it and recurses until the stack overflows (main's phm never ends: killed after 20 s).
+TEST_CASE("a group linked into itself is refused at 64 levels instead of recursing without end", "[io][hdf5]") {
+  check_refused(fixtures / "link_cycle.h5",
+                "corrupt HDF5 file: groups nested more than 64 deep at '/bearing1/acc/acc/acc/acc/acc");
+}
