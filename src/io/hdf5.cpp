@@ -26,6 +26,9 @@
 #ifdef PHM_HAVE_HDF5
 #include <hdf5.h>
 #endif
+#if __has_include(<zlib.h>)
+#include <zlib.h>
+#endif
 
 namespace phm::io::detail {
 
@@ -561,6 +564,82 @@ void check_stored_size(hid_t dataset, hid_t type, double elements, double file_s
                                     ": chunks never written or a truncated file");
 }
 
+#if __has_include(<zlib.h>)
+// The bytes a deflate stream inflates to, at most `limit` + 1 (zlib, RFC 1950).
+std::size_t inflated_size(std::vector<unsigned char>& in, std::size_t size, std::size_t limit) {
+  std::vector<unsigned char> out(limit + 1);
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return 0;
+  z.next_in = in.data();
+  z.avail_in = static_cast<uInt>(size);
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  while (inflate(&z, Z_NO_FLUSH) == Z_OK && z.avail_out > 0) {
+  }
+  const std::size_t got = z.total_out;
+  inflateEnd(&z);
+  out.resize(got);
+  in.swap(out);
+  return got;
+}
+
+// libhdf5 1.10.8 copies a whole chunk out of its unfiltered buffer without comparing their sizes
+// (fuzz_hdf5: a 295-byte deflate stream inflating to 75 bytes for a 256-byte chunk, a heap buffer
+// overflow in H5D__select_read). For the pipelines phm can undo itself (deflate, with shuffle and
+// fletcher32, undone in reverse order and skipped per chunk by its filter mask), every chunk is
+// inflated first and must give the chunk's size. Other filters are left to libhdf5.
+void check_chunks_inflate(hid_t dataset, hid_t plist, hid_t type, const std::string& path, std::string_view where) {
+  const int filters = H5Pget_nfilters(plist);
+  std::vector<H5Z_filter_t> ids;
+  for (int i = 0; i < filters; ++i) {
+    unsigned flags = 0, config = 0;
+    std::size_t values = 0;
+    ids.push_back(H5Pget_filter2(plist, static_cast<unsigned>(i), &flags, &values, nullptr, 0, nullptr, &config));
+    if (ids.back() != H5Z_FILTER_DEFLATE && ids.back() != H5Z_FILTER_SHUFFLE && ids.back() != H5Z_FILTER_FLETCHER32)
+      return;
+  }
+  if (std::find(ids.begin(), ids.end(), H5Z_FILTER_DEFLATE) == ids.end()) return;
+  hsize_t dims[H5S_MAX_RANK];
+  const int rank = H5Pget_chunk(plist, H5S_MAX_RANK, dims);
+  std::size_t chunk = H5Tget_size(type);
+  for (int k = 0; k < rank; ++k) chunk *= static_cast<std::size_t>(dims[k]);
+  hsize_t count = 0;
+  const auto unreadable = [&] {
+    detail::raise<invalid_argument>(where, ": corrupt HDF5 file: cannot read the chunks of dataset '", path, "'");
+  };
+  const H5Handle space{H5Dget_space(dataset), H5Sclose};  // H5S_ALL is refused by these calls in 1.10.8
+  if (rank < 1 || space.id < 0 || H5Dget_num_chunks(dataset, space.id, &count) < 0) unreadable();
+  std::vector<unsigned char> raw;
+  for (hsize_t c = 0; c < count; ++c) {
+    hsize_t offset[H5S_MAX_RANK];
+    unsigned mask = 0;
+    haddr_t address = 0;
+    hsize_t stored = 0;
+    // H5Dread_chunk reads the chunk its index finds at this offset, which may not be the c-th (fuzz_hdf5:
+    // four chunks all at offset 0), so the buffer is sized by the same lookup.
+    if (H5Dget_chunk_info(dataset, space.id, c, offset, &mask, &address, &stored) < 0 ||
+        H5Dget_chunk_storage_size(dataset, offset, &stored) < 0)
+      unreadable();
+    if (static_cast<double>(chunk) > 1032.0 * static_cast<double>(stored) + 1024.0)  // deflate's bound, no allocation
+      detail::raise<invalid_argument>(where, ": corrupt HDF5 file: chunk ", c, " of dataset '", path, "' stores ",
+                                      stored, " bytes for a chunk of ", chunk);
+    raw.resize(static_cast<std::size_t>(stored));
+    if (H5Dread_chunk(dataset, H5P_DEFAULT, offset, &mask, raw.data()) < 0) unreadable();
+    std::size_t size = raw.size();
+    for (auto i = ids.size(); i-- > 0;) {
+      if ((mask >> i) & 1U) continue;
+      if (ids[i] == H5Z_FILTER_FLETCHER32) size = size < 4 ? 0 : size - 4;
+      if (ids[i] == H5Z_FILTER_DEFLATE) size = inflated_size(raw, size, chunk);
+    }
+    if (size != chunk)
+      detail::raise<invalid_argument>(where, ": corrupt HDF5 file: chunk ", c, " of dataset '", path, "' holds ", size,
+                                      " bytes once inflated, its chunks are ", chunk);
+  }
+}
+#else
+void check_chunks_inflate(hid_t, hid_t, hid_t, const std::string&, std::string_view) {}  // without zlib: libhdf5's
+#endif
+
 Variable h5_variable(hid_t file, const std::string& path, double file_size, std::string_view where) {
   const H5Handle d{H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose};
   if (d.id < 0)
@@ -588,6 +667,9 @@ Variable h5_variable(hid_t file, const std::string& path, double file_size, std:
   check_memory(16.0 * static_cast<double>(dims[0]) * static_cast<double>(dims[1]) + 256.0 * columns,
                std::string(where) + ": dataset '" + path + "'", "read a smaller dataset");
   check_stored_size(d.id, type.id, static_cast<double>(dims[0]) * static_cast<double>(dims[1]), file_size, path, where);
+  if (const H5Handle plist{H5Dget_create_plist(d.id), H5Pclose};
+      plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED)
+    check_chunks_inflate(d.id, plist.id, type.id, path, where);
   std::vector<double> rowmajor(static_cast<std::size_t>(dims[0] * dims[1]));
   if (H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data()) < 0)
     detail::raise<invalid_argument>(where, ": cannot read dataset '", path, "' (corrupt or truncated file)");

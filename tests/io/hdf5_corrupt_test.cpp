@@ -140,3 +140,11 @@ TEST_CASE("a group linked into itself is refused at 64 levels instead of recursi
   check_refused(fixtures / "link_cycle.h5",
                 "corrupt HDF5 file: groups nested more than 64 deep at '/bearing1/acc/acc/acc/acc/acc");
 }
+
+// A fuzz_hdf5 heap-buffer-overflow (the reproducer, seed 3): a gzip dataset whose chunks declare 72
+// elements (576 bytes) and inflate to 63 or 64; libhdf5 copied whole chunks out of the shorter buffer in
+// H5D__select_read. phm inflates every chunk of a deflate pipeline first (main's phm read it).
+TEST_CASE("a compressed chunk that inflates to fewer bytes than a chunk is refused before H5Dread", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_inflate.h5",
+                "corrupt HDF5 file: chunk 0 of dataset '/x' holds 64 bytes once inflated, its chunks are 576");
+}
