@@ -130,3 +130,21 @@ TEST_CASE("hdf5: an object header whose continuation loops back is refused", "[i
                       Catch::Contains("continuation_loop.h5: " + message));
   REQUIRE_THROWS_WITH(from_memory(data / "continuation_loop.h5", "m.h5"), Catch::Contains("m.h5: " + message));
 }
+
+// Valid compressed datasets (make_filters_h5.py): every chunk inflates to a whole chunk, edge chunks
+// included, so phm's inflation check refuses none and the values read are exact.
+TEST_CASE("hdf5: valid deflate, shuffle and fletcher32 chunks pass the inflation check", "[io][hdf5]") {
+  io::ReadOptions o;
+  o.variables = {"gzip", "all"};
+  const io::Table t = io::read_table(data / "filters.h5", o);
+  REQUIRE(t.rows() == 1000);
+  for (phm::Index i = 0; i < 1000; i += 111) {
+    CHECK(t.column("gzip")(i) == static_cast<double>(i));
+    CHECK(t.column("all")(i) == 3.0 * static_cast<double>(i));
+  }
+  o.variables = {"edges"};
+  const io::Table e = io::read_table(data / "filters.h5", o);
+  REQUIRE(e.rows() == 500);
+  CHECK(e.column("edges:2")(499) == 999.0);
+  CHECK(e.column("edges:1")(321) == 642.0);
+}
