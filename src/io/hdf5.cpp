@@ -565,21 +565,24 @@ void check_stored_size(hid_t dataset, hid_t type, double elements, double file_s
 }
 
 #if __has_include(<zlib.h>)
-// The bytes a deflate stream inflates to, at most `limit` + 1 (zlib, RFC 1950).
+// The bytes a deflate stream inflates to, counted up to `limit` + 1 (zlib, RFC 1950) through a 64 kB
+// scratch buffer: only the size matters, so nothing of the chunk's size is allocated.
 std::size_t inflated_size(std::vector<unsigned char>& in, std::size_t size, std::size_t limit) {
-  std::vector<unsigned char> out(limit + 1);
+  std::vector<unsigned char> scratch(1 << 16);
   z_stream z{};
   if (inflateInit(&z) != Z_OK) return 0;
   z.next_in = in.data();
   z.avail_in = static_cast<uInt>(size);
-  z.next_out = out.data();
-  z.avail_out = static_cast<uInt>(out.size());
-  while (inflate(&z, Z_NO_FLUSH) == Z_OK && z.avail_out > 0) {
+  int status = Z_OK;
+  while (status == Z_OK && z.total_out <= limit) {
+    z.next_out = scratch.data();
+    z.avail_out = static_cast<uInt>(scratch.size());
+    status = inflate(&z, Z_NO_FLUSH);
+    if (status == Z_BUF_ERROR && z.avail_out > 0) break;  // the input ended before the stream
+    if (status == Z_BUF_ERROR) status = Z_OK;
   }
   const std::size_t got = z.total_out;
   inflateEnd(&z);
-  out.resize(got);
-  in.swap(out);
   return got;
 }
 
