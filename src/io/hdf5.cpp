@@ -9,12 +9,25 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #ifdef PHM_HAVE_HDF5
 #include <hdf5.h>
+#endif
+#if __has_include(<zlib.h>)
+#include <zlib.h>
 #endif
 
 namespace phm::io::detail {
@@ -30,19 +43,478 @@ struct H5Handle {
   }
 };
 
+// libhdf5 1.10.8 decodes an object header's messages without comparing the sizes they declare with
+// the message that holds them (the fuzz_hdf5 use-after-free: an attribute message of 64 bytes whose
+// dataspace claims 264, so H5Aexists copied the attribute's value from 192 bytes past the header's
+// chunk, out of a buffer libhdf5 had freed). So phm walks every object header before libhdf5 reads
+// it, as the HDF5 file format specification lays it out (IV.A.1: version 1 and 2 prefixes, messages,
+// continuation chunks), and checks that each chunk lies in the file, each message in its chunk, and
+// what libhdf5 decodes of the messages it reads for phm (dataspace, datatype, attribute) in the
+// message; a group's symbol table names its local heap, whose declared size is checked too (III.D).
+class H5HeaderCheck {
+ public:
+  H5HeaderCheck(std::string_view bytes, const std::string& where) : b_(bytes), where_(where) {
+    for (std::size_t at = 0; at + 16 <= b_.size(); at = at == 0 ? 512 : 2 * at)
+      if (b_.substr(at, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8)) {
+        superblock(at);
+        break;
+      }
+  }
+  /// False without a superblock phm can read (libhdf5 then refuses the file itself).
+  [[nodiscard]] bool usable() const { return offsets_ != 0; }
+  [[nodiscard]] std::uint64_t root() const { return root_; }
+  [[nodiscard]] double file_size() const { return static_cast<double>(b_.size()); }
+  [[nodiscard]] const std::string& where() const { return where_; }
+
+  /// Checks the object header at `address` (relative to the superblock) of the object `name`.
+  void object(std::uint64_t address, const std::string& name) {
+    if (!checked_.insert(address).second) return;  // another link to an object already walked
+    name_ = name;
+    message_type_ = -1;
+    const std::size_t at = absolute(address, 16, "its object header");
+    if (b_.substr(at, 4) == "OHDR") return header_v2(at);
+    if (static_cast<unsigned char>(b_[at]) != 1) fail(at, "unknown object header version");
+    // Version 1: version, reserved, message count (2), reference count (4), chunk size (4), padding.
+    std::vector<std::pair<std::size_t, std::size_t>> chunks{{at + 16, span(at + 16, u(at + 8, 4), "its first chunk")}};
+    walk(chunks, 1);
+  }
+
+ private:
+  std::string_view b_;
+  const std::string& where_;
+  std::string name_;
+  std::size_t start_ = 0, offsets_ = 0, lengths_ = 0;
+  std::uint64_t root_ = 0;
+  std::set<std::uint64_t> checked_;  // the object headers walked so far
+
+  // The message being checked (its header's byte and type), for the refusal; -1 between messages.
+  std::size_t message_at_ = 0;
+  int message_type_ = -1;
+
+  [[noreturn]] void fail(std::size_t at, std::string_view what) const {
+    char type[8];
+    std::snprintf(type, sizeof type, "0x%02x", message_type_ & 0xff);
+    if (message_type_ < 0)
+      detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the object header of '", name_, "' (byte ", at,
+                                      "): ", what);
+    detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the object header of '", name_, "', message of type ",
+                                    type, " at byte ", message_at_, ": ", what);
+  }
+  // Little-endian unsigned of n bytes at `at`, which must lie before `end`.
+  [[nodiscard]] std::uint64_t u(std::size_t at, std::size_t n, std::size_t end = SIZE_MAX) const {
+    if (end > b_.size()) end = b_.size();
+    if (at > end || n > end - at) fail(at, "a field runs past its message or chunk");
+    std::uint64_t v = 0;
+    for (std::size_t k = n; k-- > 0;) v = v << 8 | static_cast<unsigned char>(b_[at + k]);
+    return v;
+  }
+  void superblock(std::size_t at) {
+    const unsigned version = static_cast<unsigned char>(b_[at + 8]);
+    const std::size_t o =
+        version < 2 ? static_cast<unsigned char>(b_[at + 13]) : static_cast<unsigned char>(b_[at + 9]);
+    const std::size_t l =
+        version < 2 ? static_cast<unsigned char>(b_[at + 14]) : static_cast<unsigned char>(b_[at + 10]);
+    if ((o != 2 && o != 4 && o != 8) || (l != 2 && l != 4 && l != 8) || version > 3) return;
+    // The root group's object header address: in the root symbol table entry after the four
+    // addresses (versions 0 and 1, which has 4 more bytes before them), or the fourth address (2, 3).
+    const std::size_t root_field = version == 0   ? at + 24 + 4 * o + o
+                                   : version == 1 ? at + 28 + 4 * o + o
+                                                  : at + 12 + 3 * o;
+    if (root_field + o > b_.size()) return;
+    start_ = at, offsets_ = o, lengths_ = l;
+    root_ = u(root_field, o);
+  }
+  // The absolute byte of a relative address, with n bytes after it in the file (libhdf5 takes the
+  // superblock's position as the base address).
+  [[nodiscard]] std::size_t absolute(std::uint64_t address, std::uint64_t n, std::string_view what) const {
+    if (address > b_.size() - start_ || n > b_.size() - start_ - address)
+      detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: ", what, " of '", name_, "' at address ", address,
+                                      " runs past the end of the file (", b_.size(), " bytes)");
+    return start_ + static_cast<std::size_t>(address);
+  }
+  [[nodiscard]] std::size_t span(std::size_t at, std::uint64_t n, std::string_view what) const {
+    if (at > b_.size() || n > b_.size() - at)
+      fail(at, std::string(what) + " of " + std::to_string(n) + " bytes runs past the end of the file");
+    return at + static_cast<std::size_t>(n);
+  }
+
+  void header_v2(std::size_t at) {
+    if (u(at + 4, 1) != 2) fail(at, "unknown object header version");
+    const auto flags = static_cast<unsigned>(u(at + 5, 1));
+    std::size_t p = at + 6 + (flags & 0x20 ? 16 : 0) + (flags & 0x10 ? 4 : 0);
+    const std::size_t width = std::size_t{1} << (flags & 3);
+    const std::uint64_t size = u(p, width);
+    p += width;
+    std::vector<std::pair<std::size_t, std::size_t>> chunks{{p, span(p, size, "its first chunk")}};
+    (void)span(chunks[0].second, 4, "its first chunk's checksum");
+    walk(chunks, flags & 0x04 ? 2 : 0);
+  }
+
+  // The messages of every chunk, continuation chunks appended as they are met. `layout` 1 is a
+  // version 1 header (8-byte message headers, 8-byte aligned), else version 2 with `layout` extra
+  // bytes of creation order per message header.
+  void walk(std::vector<std::pair<std::size_t, std::size_t>>& chunks, std::size_t layout) {
+    const bool v1 = layout == 1;
+    const std::size_t head = v1 ? 8 : 4 + layout;
+    std::size_t walked = 0;
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      // The chunks of a header do not overlap, so they add up to at most the file: a continuation
+      // back into a chunk already walked (a loop) is refused instead of walked again and again.
+      walked += chunks[c].second - chunks[c].first;
+      if (c > 4096 || walked > b_.size()) fail(chunks[c].first, "continuation chunks that overlap or loop");
+      for (std::size_t p = chunks[c].first, end = chunks[c].second; end - p >= head;) {
+        const auto type = static_cast<unsigned>(v1 ? u(p, 2) : u(p, 1));
+        const std::size_t size = static_cast<std::size_t>(v1 ? u(p + 2, 2) : u(p + 1, 2));
+        const auto flags = static_cast<unsigned>(v1 ? u(p + 4, 1) : u(p + 3, 1));
+        const std::size_t body = p + head;
+        if (size > end - body)
+          fail(p, "a message of " + std::to_string(size) + " bytes runs past its chunk (" + std::to_string(end - body) +
+                      " bytes left)");
+        message_at_ = p, message_type_ = static_cast<int>(type);
+        message(type, flags, body, body + size, v1, chunks);
+        message_type_ = -1;
+        p = body + size;
+      }
+    }
+  }
+
+  void message(unsigned type, unsigned flags, std::size_t p, std::size_t end, bool v1,
+               std::vector<std::pair<std::size_t, std::size_t>>& chunks) {
+    if (flags & 0x02) {  // shared: a reference to the message elsewhere (IV.A.2.a), not the message
+      (void)u(p, 2 + offsets_, end);
+      return;
+    }
+    switch (type) {
+      case 0x01:
+        (void)dataspace(p, end);
+        break;
+      case 0x03:
+        (void)datatype(p, end, 0);
+        break;
+      case 0x04:  // old fill value: size, value
+        (void)u(p + 4, static_cast<std::size_t>(u(p, 4, end)), end);
+        break;
+      case 0x05:
+        fill_value(p, end);
+        break;
+      case 0x08:
+        layout(p, end);
+        break;
+      case 0x0B:
+        filter_pipeline(p, end);
+        break;
+      case 0x0C:
+        attribute(p, end);
+        break;
+      case 0x10: {  // continuation: offset and length of the next chunk
+        const std::uint64_t address = u(p, offsets_, end), length = u(p + offsets_, lengths_, end);
+        const std::size_t at = absolute(address, length, "a continuation chunk");
+        if (v1) {
+          chunks.emplace_back(at, at + static_cast<std::size_t>(length));
+        } else {
+          if (length < 8 || b_.substr(at, 4) != "OCHK") fail(at, "a continuation chunk without its signature");
+          chunks.emplace_back(at + 4, at + static_cast<std::size_t>(length) - 4);
+        }
+        break;
+      }
+      case 0x11:  // symbol table: B-tree, then local heap
+        local_heap(u(p + offsets_, offsets_, end));
+        break;
+      default:
+        break;
+    }
+  }
+
+  // III.D: "HEAP", version 0, three reserved bytes, the data segment's size, the free list's offset,
+  // the data segment's address. libhdf5 allocates the declared size before reading it.
+  void local_heap(std::uint64_t address) {
+    const std::size_t at = absolute(address, 8 + 2 * lengths_ + offsets_, "the local heap");
+    // libhdf5 checks the signature and the version, not the reserved bytes (fuzz_hdf5: "HEAP", 0, then
+    // 0x00 0x00 0xf3 and a size of 1.1e19); without them it refuses the heap itself.
+    if (b_.substr(at, 4) != "HEAP" || b_[at + 4] != '\0') return;
+    const std::uint64_t size = u(at + 8, lengths_);
+    if (size > b_.size())
+      detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
+                                      " bytes of link names, the file has ", b_.size());
+    (void)absolute(u(at + 8 + 2 * lengths_, offsets_), size, "the local heap's data segment");
+  }
+
+  // IV.A.2.f: versions 1 and 2 (allocation and write times, "defined", then the size and the value,
+  // always in version 1), version 3 (flags; size and value if flag 0x20 says defined).
+  void fill_value(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end);
+    std::size_t size_at = 0;
+    if (version == 1 || (version == 2 && u(p + 3, 1, end) != 0)) size_at = p + 4;
+    if (version == 3 && (u(p + 1, 1, end) & 0x20) != 0) size_at = p + 2;
+    if (size_at != 0) (void)u(size_at + 4, static_cast<std::size_t>(u(size_at, 4, end)), end);
+  }
+
+  // IV.A.2.i: the storage of a dataset's values. Versions 1 and 2: rank, class, 5 reserved bytes, an
+  // address unless compact, rank 4-byte dimensions, (compact) the size and the values. Version 3:
+  // class, then compact (size, values), contiguous (address, size) or chunked (rank, address, rank
+  // 4-byte dimensions). Version 4 adds chunk indexes to chunked storage.
+  void layout(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end);
+    if (version < 3) {
+      const auto rank = u(p + 1, 1, end), cls = u(p + 2, 1, end);
+      const std::size_t dims = p + 8 + (cls == 0 ? 0 : offsets_), q = dims + 4 * static_cast<std::size_t>(rank);
+      if (cls == 0)
+        (void)u(q + 4, static_cast<std::size_t>(u(q, 4, end)), end);
+      else if (cls == 2)
+        chunk_dims(dims, rank, 4, end);
+      else
+        (void)u(p, q - p, end);
+      return;
+    }
+    const auto cls = u(p + 1, 1, end);
+    const std::size_t q = p + 2;
+    if (cls == 0) (void)u(q + 2, static_cast<std::size_t>(u(q, 2, end)), end);
+    if (cls == 1) (void)u(q, offsets_ + lengths_, end);
+    if (cls == 2 && version == 3) chunk_dims(q + 1 + offsets_, u(q, 1, end), 4, end);
+    if (cls == 2 && version > 3) chunk_index(q, end);
+  }
+  // A chunk's dimensions (the last is the element size): libhdf5 divides the dataset's extent by
+  // them (fuzz_hdf5: a zero one, an FPE in H5D__chunk_set_info under H5Dopen2).
+  void chunk_dims(std::size_t at, std::uint64_t rank, std::size_t width, std::size_t end) {
+    if (rank < 1 || rank > 33) fail(at, "a chunked layout of rank " + std::to_string(rank));
+    for (std::size_t k = 0; k < rank; ++k)
+      if (u(at + k * width, width, end) == 0) fail(at, "a chunk dimension of 0");
+  }
+  // Version 4 chunked layout: flags, rank, the bytes of each dimension, the dimensions, the index type
+  // and its parameters (single chunk: filtered size and mask if flagged; fixed array: 1 byte;
+  // extensible array: 5; version 2 B-tree: 6), then the index's address.
+  void chunk_index(std::size_t q, std::size_t end) {
+    const auto flags = u(q, 1, end), rank = u(q + 1, 1, end), width = u(q + 2, 1, end);
+    if (width < 1 || width > 8) fail(q, "chunk dimensions of " + std::to_string(width) + " bytes");
+    chunk_dims(q + 3, rank, static_cast<std::size_t>(width), end);
+    const std::size_t r = q + 3 + static_cast<std::size_t>(rank * width);
+    const auto index = u(r, 1, end);
+    const std::size_t parameters = index == 1   ? ((flags & 2) != 0 ? lengths_ + 4 : 0)
+                                   : index == 3 ? 1
+                                   : index == 4 ? 5
+                                   : index == 5 ? 6
+                                                : 0;
+    (void)u(r + 1, parameters + offsets_, end);
+  }
+
+  // IV.A.2.l: version 1 (8-byte header; each filter: id, name length, flags, value count, the name
+  // padded to 8 bytes, the values, 4 bytes of padding after an odd count) or version 2 (no padding, no
+  // name length or name below id 256). libhdf5 takes the name's length from its null byte.
+  void filter_pipeline(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end), filters = u(p + 1, 1, end);
+    if (filters > 32) fail(p, "a filter pipeline of more than 32 filters");
+    std::size_t q = p + (version == 1 ? 8 : 2);
+    for (std::uint64_t k = 0; k < filters; ++k) {
+      const auto id = u(q, 2, end);
+      const bool named = version == 1 || id >= 256;
+      const std::size_t name = named ? static_cast<std::size_t>(u(q + 2, 2, end)) : 0;
+      q += named ? 4 : 2;
+      const auto values = u(q + 2, 2, end);
+      q += 4;
+      if (name > 0 && (q > end || name > end - q || b_.substr(q, name).find('\0') == std::string_view::npos))
+        fail(q, "a filter name without its terminating null byte in the message");
+      q += name + 4 * static_cast<std::size_t>(values) + (version == 1 && values % 2 == 1 ? 4 : 0);
+      (void)u(q, 0, end);
+    }
+  }
+
+  // IV.A.2.b: version 1 (dims after 5 reserved bytes) or 2 (a type byte), then rank dimensions and, if
+  // flagged, as many maxima, each in "size of lengths" bytes. The element count (0 for a null space).
+  double dataspace(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end), rank = u(p + 1, 1, end), flags = u(p + 2, 1, end);
+    if (version < 1 || version > 2 || rank > 32) fail(p, "a dataspace message of unknown version or rank");
+    const bool null_space = version == 2 && u(p + 3, 1, end) == 2;
+    if (null_space && rank > 0) fail(p, "a null dataspace with dimensions");
+    const std::size_t dims = p + (version == 1 ? 8 : 4);
+    (void)u(dims, rank * lengths_ * (flags & 1 ? 2 : 1), end);
+    double count = null_space ? 0.0 : 1.0;
+    for (std::size_t k = 0; k < rank; ++k) count *= static_cast<double>(u(dims + k * lengths_, lengths_, end));
+    return count;
+  }
+
+  // The end of a null-terminated name starting at p, padded to 8 bytes if `padded`.
+  std::size_t name_end(std::size_t p, std::size_t end, bool padded) const {
+    const std::size_t nul = b_.substr(0, end).find('\0', p);
+    if (nul == std::string_view::npos) fail(p, "a name without its terminating null byte");
+    return padded ? p + (nul - p + 8) / 8 * 8 : nul + 1;
+  }
+
+  struct Parsed {
+    std::uint64_t size;  // the size the datatype declares, which libhdf5 uses for the values
+    std::size_t end;     // the byte after it
+  };
+
+  // IV.A.2.d: 8 bytes of class and version, class bits and size, then the class's properties, with
+  // nested datatypes for compound, enumerated, variable-length and array types.
+  Parsed datatype(std::size_t p, std::size_t end, int depth) {
+    if (depth > 16) fail(p, "datatypes nested more than 16 deep");
+    const auto head = u(p, 1, end);
+    const auto cls = static_cast<unsigned>(head & 0x0f), version = static_cast<unsigned>(head >> 4);
+    const std::uint64_t bits = u(p + 1, 3, end), size = u(p + 4, 4, end);
+    std::size_t q = p + 8;
+    const auto skip = [&](std::uint64_t n) {
+      (void)u(q, static_cast<std::size_t>(n), end), q += static_cast<std::size_t>(n);
+    };
+    switch (cls) {
+      case 0:
+      case 4:  // integer, bitfield: bit offset, precision
+        skip(4);
+        break;
+      case 1:  // float: offset, precision, exponent and mantissa fields
+        skip(12);
+        break;
+      case 2:  // time: precision
+        skip(2);
+        break;
+      case 3:
+      case 7:  // string, reference: no properties
+        break;
+      case 5:  // opaque: its ASCII tag
+        skip(bits & 0xff);
+        break;
+      case 6:
+        q = compound(q, end, version, bits & 0xffff, size, depth);
+        break;
+      case 8: {  // enumeration: base type, member names, then their values
+        const Parsed base = datatype(q, end, depth + 1);
+        q = base.end;
+        for (std::uint64_t k = 0; k < (bits & 0xffff); ++k) q = name_end(q, end, version < 3);
+        if (base.size != 0 && (bits & 0xffff) > (end - q) / base.size)
+          fail(q, "enumeration values run past the message");
+        q += static_cast<std::size_t>((bits & 0xffff) * base.size);
+        break;
+      }
+      case 9:
+        q = datatype(q, end, depth + 1).end;
+        break;    // variable-length: base type
+      case 10: {  // array: rank, dimensions (+ permutation in v2), base
+        const auto rank = u(q, 1, end);
+        if (rank > 32) fail(q, "an array datatype of more than 32 dimensions");
+        skip(version < 3 ? 4 + 8 * rank : 1 + 4 * rank);
+        q = datatype(q, end, depth + 1).end;
+        break;
+      }
+      default:
+        fail(p, "a datatype of unknown class " + std::to_string(cls));
+    }
+    return {size, q};
+  }
+
+  // Compound members: a null-terminated name (padded to 8 bytes before version 3), the byte offset
+  // (4 bytes; version 3: as few bytes as the size needs), 28 bytes of array dimensions in version 1,
+  // then the member's datatype.
+  std::size_t compound(std::size_t q, std::size_t end, unsigned version, std::uint64_t members, std::uint64_t size,
+                       int depth) {
+    std::size_t offset_bytes = 1;
+    while (offset_bytes < 8 && (size >> (8 * offset_bytes)) != 0) ++offset_bytes;
+    for (std::uint64_t k = 0; k < members; ++k) {
+      q = name_end(q, end, version < 3);
+      const std::size_t fields = version < 3 ? 4 + (version == 1 ? 28 : 0) : offset_bytes;
+      (void)u(q, fields, end);
+      q = datatype(q + fields, end, depth + 1).end;
+    }
+    return q;
+  }
+
+  // IV.A.2.m: version, flags (shared parts), the sizes of name, datatype and dataspace, (version 3:
+  // the name's encoding), then the three parts (each padded to 8 bytes in version 1) and the value:
+  // as many elements of the datatype as the dataspace holds, which libhdf5 copies without looking.
+  void attribute(std::size_t p, std::size_t end) {
+    const auto version = u(p, 1, end), flags = u(p + 1, 1, end);
+    if (version < 1 || version > 3) fail(p, "an attribute message of unknown version");
+    if (version > 1 && (flags & 3) != 0)
+      fail(p, "an attribute with a shared datatype or dataspace, which phm does not read");
+    const std::size_t name = static_cast<std::size_t>(u(p + 2, 2, end)),
+                      type = static_cast<std::size_t>(u(p + 4, 2, end)),
+                      space = static_cast<std::size_t>(u(p + 6, 2, end));
+    const auto padded = [&](std::size_t n) { return version == 1 ? (n + 7) / 8 * 8 : n; };
+    std::size_t q = p + 8 + (version == 3 ? 1 : 0);
+    const auto part = [&](std::size_t n, std::string_view what) {
+      if (q > end || padded(n) > end - q) fail(p, "an attribute's " + std::string(what) + " runs past the message");
+      const std::size_t at = q;
+      q += padded(n);
+      return at;
+    };
+    const std::size_t name_at = part(name, "name");
+    if (name == 0 || b_.substr(name_at, name).find('\0') == std::string_view::npos)
+      fail(p, "an attribute name without its terminating null byte");
+    const std::size_t type_at = part(type, "datatype");
+    const std::uint64_t element = datatype(type_at, type_at + type, 0).size;
+    const std::size_t space_at = part(space, "dataspace");
+    const double value = dataspace(space_at, space_at + space) * static_cast<double>(element);
+    if (value > static_cast<double>(end - std::min(q, end)))
+      fail(p, "an attribute's value of " + format_bytes(value) + " runs past the message (" +
+                  std::to_string(end - std::min(q, end)) + " bytes left)");
+  }
+};
+
+// The links H5Lvisit walks, in its order. A hard link's object header is checked before libhdf5
+// reads it: H5Lvisit calls back for a link before it opens the group it leads to, and the parent
+// groups of a path are met before the path. Soft and external links are resolved after the walk, once
+// every object reachable by a hard link has been checked. Nothing is thrown through libhdf5's frames:
+// a failed check stops the walk and is rethrown after it.
+struct Listing {
+  H5HeaderCheck* check;
+  std::vector<std::pair<std::string, bool>> links;  // name, whether a hard link
+  std::exception_ptr failure;
+};
+
+#if H5_VERSION_GE(1, 12, 0)
+using LinkInfo = H5L_info2_t;  // the address is in a token from 1.12 on
+std::uint64_t link_address(hid_t group, const LinkInfo* link) {
+  haddr_t address = HADDR_UNDEF;
+  H5VLnative_token_to_addr(group, link->u.token, &address);
+  return address;
+}
+#else
+using LinkInfo = H5L_info_t;
+std::uint64_t link_address(hid_t, const LinkInfo* link) { return link->u.address; }
+#endif
+
+herr_t check_link(hid_t group, const char* name, const LinkInfo* link, void* data) {
+  auto& listing = *static_cast<Listing*>(data);
+  const bool hard = link->type == H5L_TYPE_HARD;
+  try {
+    // libhdf5 skips a group it has visited only if its header counts more than one link, so a corrupt
+    // count on a group linked into itself made H5Lvisit recurse until the stack overflowed (fuzz_hdf5);
+    // it calls back before each step down, so the depth is bounded here.
+    if (std::count(name, name + std::strlen(name), '/') >= 64)
+      detail::raise<invalid_argument>(listing.check->where(),
+                                      ": corrupt HDF5 file: groups nested more than 64 deep at '/",
+                                      std::string_view(name).substr(0, 200), "...' (a link cycle)");
+    if (hard) listing.check->object(link_address(group, link), std::string("/") + name);
+  } catch (...) {
+    listing.failure = std::current_exception();
+    return -1;
+  }
+  listing.links.emplace_back(name, hard);
+  return 0;
+}
+
 // The object's type comes from its header (H5Oget_info), without opening it: opening a dataset
 // decodes its layout message, and libhdf5 1.10.8 leaks that message when it is corrupt
 // (docs/fuzzing.md, "Findings"). Only the datasets asked for are opened.
-herr_t collect_dataset(hid_t group, const char* name, const H5L_info_t*, void* data) {
+bool is_dataset(hid_t file, const std::string& name) {
 #if H5_VERSION_GE(1, 12, 0)
   H5O_info2_t info;
-  if (H5Oget_info_by_name3(group, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return 0;
+  return H5Oget_info_by_name3(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 &&
+         info.type == H5O_TYPE_DATASET;
 #else
   H5O_info_t info;
-  if (H5Oget_info_by_name2(group, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return 0;
+  return H5Oget_info_by_name2(file, name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 &&
+         info.type == H5O_TYPE_DATASET;
 #endif
-  if (info.type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
-  return 0;
+}
+
+// The datasets of the file as "/group/name", in H5Lvisit's order, every object header checked first.
+std::vector<std::string> list_datasets(hid_t file, H5HeaderCheck& check) {
+  Listing listing{&check, {}, nullptr};
+  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, check_link, &listing);
+  if (listing.failure) std::rethrow_exception(listing.failure);
+  std::vector<std::string> datasets;
+  for (const auto& [name, hard] : listing.links)
+    if (is_dataset(file, name)) datasets.push_back("/" + name);
+  return datasets;
 }
 
 std::optional<double> h5_rate(hid_t file, const std::string& path, std::string& origin) {
@@ -71,32 +543,123 @@ std::optional<double> h5_rate(hid_t file, const std::string& path, std::string& 
 // fuzz_hdf5 timeout): the declared bytes must be stored, or, through a filter pipeline, be within
 // deflate's largest compression ratio of what is stored (1032:1, RFC 1951: a 258-byte match per
 // 2-bit code at best).
-void check_stored_size(hid_t dataset, hid_t type, double elements, const std::string& path, std::string_view where) {
+// What is stored is what the chunk index claims, so it must itself fit in the file (fuzz_hdf5: 160 MB
+// "stored" in a 4.5 kB file), unless the values live in external files.
+void check_stored_size(hid_t dataset, hid_t type, double elements, double file_size, const std::string& path,
+                       std::string_view where) {
   if (elements == 0) return;
   const double declared = elements * static_cast<double>(H5Tget_size(type));
   const double stored = static_cast<double>(H5Dget_storage_size(dataset));
   const H5Handle plist{H5Dget_create_plist(dataset), H5Pclose};
+  if (stored > file_size && plist.id >= 0 && H5Pget_external_count(plist.id) == 0)
+    detail::raise<invalid_argument>(where, ": corrupt HDF5 file: dataset '", path, "' claims ", format_bytes(stored),
+                                    " stored in a file of ", format_bytes(file_size));
   // Filters apply to chunked storage only: a compact dataset claiming a filter (fuzz_hdf5: 0 bytes
   // stored, 32 doubles declared) made libhdf5 copy from a null buffer.
-  const bool filtered =
-      plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED && H5Pget_nfilters(plist.id) > 0;
+  const bool filtered = plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED && H5Pget_nfilters(plist.id) > 0;
   const double reach = filtered ? 1032.0 * stored + 1024.0 : stored;
   if (declared > reach)
-    detail::raise<invalid_argument>(where, ": dataset '", path, "' declares ", format_bytes(declared), " but the file stores ",
-                                    format_bytes(stored), filtered ? " (compressed)" : "",
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' declares ", format_bytes(declared),
+                                    " but the file stores ", format_bytes(stored), filtered ? " (compressed)" : "",
                                     ": chunks never written or a truncated file");
 }
 
-Variable h5_variable(hid_t file, const std::string& path, std::string_view where) {
+#if __has_include(<zlib.h>)
+// The bytes a deflate stream inflates to, counted up to `limit` + 1 (zlib, RFC 1950) through a 64 kB
+// scratch buffer: only the size matters, so nothing of the chunk's size is allocated.
+std::size_t inflated_size(std::vector<unsigned char>& in, std::size_t size, std::size_t limit) {
+  std::vector<unsigned char> scratch(1 << 16);
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return 0;
+  z.next_in = in.data();
+  z.avail_in = static_cast<uInt>(size);
+  int status = Z_OK;
+  while (status == Z_OK && z.total_out <= limit) {
+    z.next_out = scratch.data();
+    z.avail_out = static_cast<uInt>(scratch.size());
+    status = inflate(&z, Z_NO_FLUSH);
+    if (status == Z_BUF_ERROR && z.avail_out > 0) break;  // the input ended before the stream
+    if (status == Z_BUF_ERROR) status = Z_OK;
+  }
+  const std::size_t got = z.total_out;
+  inflateEnd(&z);
+  return got;
+}
+
+// libhdf5 1.10.8 copies a whole chunk out of its unfiltered buffer without comparing their sizes
+// (fuzz_hdf5: a 295-byte deflate stream inflating to 75 bytes for a 256-byte chunk, a heap buffer
+// overflow in H5D__select_read). For the pipelines phm can undo itself (deflate, with shuffle and
+// fletcher32, undone in reverse order and skipped per chunk by its filter mask), every chunk is
+// inflated first and must give the chunk's size. Other filters are left to libhdf5.
+void check_chunks_inflate(hid_t dataset, hid_t plist, hid_t type, const std::string& path, std::string_view where) {
+  const int filters = H5Pget_nfilters(plist);
+  std::vector<H5Z_filter_t> ids;
+  for (int i = 0; i < filters; ++i) {
+    unsigned flags = 0, config = 0;
+    std::size_t values = 0;
+    ids.push_back(H5Pget_filter2(plist, static_cast<unsigned>(i), &flags, &values, nullptr, 0, nullptr, &config));
+    if (ids.back() != H5Z_FILTER_DEFLATE && ids.back() != H5Z_FILTER_SHUFFLE && ids.back() != H5Z_FILTER_FLETCHER32)
+      return;
+  }
+  if (std::find(ids.begin(), ids.end(), H5Z_FILTER_DEFLATE) == ids.end()) return;
+  hsize_t dims[H5S_MAX_RANK];
+  const int rank = H5Pget_chunk(plist, H5S_MAX_RANK, dims);
+  std::size_t chunk = H5Tget_size(type);
+  for (int k = 0; k < rank; ++k) chunk *= static_cast<std::size_t>(dims[k]);
+  hsize_t count = 0;
+  const auto unreadable = [&] {
+    detail::raise<invalid_argument>(where, ": corrupt HDF5 file: cannot read the chunks of dataset '", path, "'");
+  };
+  const H5Handle space{H5Dget_space(dataset), H5Sclose};  // H5S_ALL is refused by these calls in 1.10.8
+  if (rank < 1 || space.id < 0 || H5Dget_num_chunks(dataset, space.id, &count) < 0) unreadable();
+  std::vector<unsigned char> raw;
+  for (hsize_t c = 0; c < count; ++c) {
+    hsize_t offset[H5S_MAX_RANK];
+    unsigned mask = 0;
+    haddr_t address = 0;
+    hsize_t stored = 0;
+    // H5Dread_chunk reads the chunk its index finds at this offset, which may not be the c-th (fuzz_hdf5:
+    // four chunks all at offset 0), so the buffer is sized by the same lookup.
+    if (H5Dget_chunk_info(dataset, space.id, c, offset, &mask, &address, &stored) < 0 ||
+        H5Dget_chunk_storage_size(dataset, offset, &stored) < 0)
+      unreadable();
+    if (static_cast<double>(chunk) > 1032.0 * static_cast<double>(stored) + 1024.0)  // deflate's bound, no allocation
+      detail::raise<invalid_argument>(where, ": corrupt HDF5 file: chunk ", c, " of dataset '", path, "' stores ",
+                                      stored, " bytes for a chunk of ", chunk);
+    raw.resize(static_cast<std::size_t>(stored));
+    if (H5Dread_chunk(dataset, H5P_DEFAULT, offset, &mask, raw.data()) < 0) unreadable();
+    std::size_t size = raw.size();
+    for (auto i = ids.size(); i-- > 0;) {
+      if ((mask >> i) & 1U) continue;
+      if (ids[i] == H5Z_FILTER_FLETCHER32) size = size < 4 ? 0 : size - 4;
+      if (ids[i] == H5Z_FILTER_DEFLATE) size = inflated_size(raw, size, chunk);
+    }
+    if (size != chunk)
+      detail::raise<invalid_argument>(where, ": corrupt HDF5 file: chunk ", c, " of dataset '", path, "' holds ", size,
+                                      " bytes once inflated, its chunks are ", chunk);
+  }
+}
+#else
+void check_chunks_inflate(hid_t, hid_t, hid_t, const std::string&, std::string_view) {}  // without zlib: libhdf5's
+#endif
+
+Variable h5_variable(hid_t file, const std::string& path, double file_size, std::string_view where) {
   const H5Handle d{H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose};
-  if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "' (corrupt or truncated file)");
+  if (d.id < 0)
+    detail::raise<invalid_argument>(where, ": cannot open dataset '", path, "' (corrupt or truncated file)");
   const H5Handle type{H5Dget_type(d.id), H5Tclose};
   const H5T_class_t cls = H5Tget_class(type.id);
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
     detail::raise<invalid_argument>(where, ": dataset '", path, "' is not numeric (integer or float)");
+  // libhdf5 sizes its conversion buffer by the file's element size (fuzz_hdf5: a 268,435,464-byte
+  // "double" made it allocate 2 GB for 32 values); no integer or float phm can use is wider than 16.
+  if (H5Tget_size(type.id) > 16)
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' has elements of ", H5Tget_size(type.id),
+                                    " bytes; phm reads integers and floats of at most 16 bytes");
   const H5Handle space{H5Dget_space(d.id), H5Sclose};
   const int rank = H5Sget_simple_extent_ndims(space.id);
-  if (rank < 1 || rank > 2) detail::raise<invalid_argument>(where, ": dataset '", path, "' must be 1-D or 2-D, it is ", rank, "-D");
+  if (rank < 1 || rank > 2)
+    detail::raise<invalid_argument>(where, ": dataset '", path, "' must be 1-D or 2-D, it is ", rank, "-D");
   hsize_t dims[2] = {1, 1};
   if (H5Sget_simple_extent_dims(space.id, dims, nullptr) < 0)
     detail::raise<invalid_argument>(where, ": cannot read the shape of dataset '", path, "'");
@@ -106,7 +669,10 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   const double columns = rank == 2 ? static_cast<double>(dims[1]) : 1.0;
   check_memory(16.0 * static_cast<double>(dims[0]) * static_cast<double>(dims[1]) + 256.0 * columns,
                std::string(where) + ": dataset '" + path + "'", "read a smaller dataset");
-  check_stored_size(d.id, type.id, static_cast<double>(dims[0]) * static_cast<double>(dims[1]), path, where);
+  check_stored_size(d.id, type.id, static_cast<double>(dims[0]) * static_cast<double>(dims[1]), file_size, path, where);
+  if (const H5Handle plist{H5Dget_create_plist(d.id), H5Pclose};
+      plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED)
+    check_chunks_inflate(d.id, plist.id, type.id, path, where);
   std::vector<double> rowmajor(static_cast<std::size_t>(dims[0] * dims[1]));
   if (H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data()) < 0)
     detail::raise<invalid_argument>(where, ": cannot read dataset '", path, "' (corrupt or truncated file)");
@@ -114,6 +680,10 @@ Variable h5_variable(hid_t file, const std::string& path, std::string_view where
   v.name = path.substr(path.rfind('/') + 1);
   v.rows = static_cast<std::size_t>(dims[0]);
   v.cols = rank == 2 ? static_cast<std::size_t>(dims[1]) : 1;
+  if (v.cols == 1) {  // one column: row-major is column-major, no second copy of the values
+    v.values = std::move(rowmajor);
+    return v;
+  }
   v.values.resize(rowmajor.size());
   // Not a loop over declared rows: an N x 0 dataset declares any N and holds nothing (fuzz_hdf5:
   // 5.6e14 rows of nothing, 10^14 empty iterations).
@@ -133,34 +703,9 @@ void keep_hdf5_cache_structure() {
   (void)done;
 }
 
-// libhdf5 1.10.8 allocates a group's local heap (the names of its links) at the size the heap's
-// header declares before reading it (H5Lvisit -> H5HL_protect; fuzz_hdf5: 9.5e17 bytes asked for by
-// a 4.7 kB file). So every local heap header in the file (HDF5 file format specification, III.D:
-// "HEAP", version 0, three reserved zero bytes, then the data segment size in the superblock's "size
-// of lengths") must declare a data segment that fits in the file. The superblock (at byte 0, 512,
-// 1024, ...) gives the size of lengths: byte 14 in versions 0 and 1, byte 10 in versions 2 and 3.
-void check_hdf5_local_heaps(std::string_view bytes, const std::string& where) {
-  std::size_t lengths = 0;
-  for (std::size_t at = 0; at + 16 <= bytes.size(); at = at == 0 ? 512 : 2 * at)
-    if (bytes.substr(at, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8)) {
-      lengths = static_cast<unsigned char>(bytes[at + (static_cast<unsigned char>(bytes[at + 8]) < 2 ? 14 : 10)]);
-      break;
-    }
-  if (lengths != 2 && lengths != 4 && lengths != 8) return;  // no superblock, or one libhdf5 refuses itself
-  for (auto at = bytes.find("HEAP"); at != std::string_view::npos; at = bytes.find("HEAP", at + 1)) {
-    if (at + 8 + lengths > bytes.size() || bytes.substr(at + 4, 4) != std::string_view("\0\0\0\0", 4)) continue;
-    std::uint64_t size = 0;
-    for (std::size_t k = lengths; k-- > 0;) size = size << 8 | static_cast<unsigned char>(bytes[at + 8 + k]);
-    if (size > bytes.size())
-      detail::raise<invalid_argument>(where, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
-                                      " bytes of link names, the file has ", bytes.size());
-  }
-}
-
 // The datasets of an open file, as read_recording() describes.
-Recording read_hdf5_file(const H5Handle& file, const std::string& where, const ReadOptions& o) {
-  std::vector<std::string> datasets;
-  H5Lvisit(file.id, H5_INDEX_NAME, H5_ITER_NATIVE, collect_dataset, &datasets);
+Recording read_hdf5_file(const H5Handle& file, H5HeaderCheck& check, const std::string& where, const ReadOptions& o) {
+  const std::vector<std::string> datasets = list_datasets(file.id, check);
   std::vector<std::string> chosen;
   for (auto s : o.variables) {
     s = variable_of(s);
@@ -171,31 +716,78 @@ Recording read_hdf5_file(const H5Handle& file, const std::string& where, const R
   if (o.variables.empty()) {
     for (const auto& p : datasets) {
       const H5Handle d{H5Dopen2(file.id, p.c_str(), H5P_DEFAULT), H5Dclose};
-      if (d.id < 0) detail::raise<invalid_argument>(where, ": cannot open dataset '", p, "' (corrupt or truncated file)");
+      if (d.id < 0)
+        detail::raise<invalid_argument>(where, ": cannot open dataset '", p, "' (corrupt or truncated file)");
       const H5Handle type{H5Dget_type(d.id), H5Tclose};
       const H5T_class_t cls = H5Tget_class(type.id);
       if (cls == H5T_FLOAT || cls == H5T_INTEGER) chosen.push_back(p);
     }
   }
-  for (const auto& p : chosen) vars.push_back(h5_variable(file.id, p, where));
+  for (const auto& p : chosen) vars.push_back(h5_variable(file.id, p, check.file_size(), where));
   Recording r;
   r.table = assemble(std::move(vars), o.variables.empty(), where);
   if (!chosen.empty()) r.sample_rate = h5_rate(file.id, chosen.front(), r.rate_origin);
   return r;
 }
 
-
 }  // namespace
+
+// The file's bytes for the header walk, mapped rather than read: the walk touches the pages of the
+// headers only, and libhdf5 reads the values once (a 200 MB file was read whole by phm, then again
+// by libhdf5: docs/fuzzing.md, "Findings"). The mapping is private and read-only. Errors give the
+// OS reason, as read_file's do.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path) {
+    if (auto* outputs = OutputSet::current()) outputs->note_input(path);  // outputs may not alias inputs
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) detail::raise<runtime_error>("cannot open '", path.string(), "' for reading: ", std::strerror(errno));
+    struct stat info {};
+    if (::fstat(fd_, &info) != 0)
+      detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
+    if (S_ISDIR(info.st_mode))
+      detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(EISDIR),
+                                   " (a folder was given where a file is expected)");
+    size_ = static_cast<std::size_t>(info.st_size);
+    if (!S_ISREG(info.st_mode) || size_ == 0) return;
+    void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+    if (at == MAP_FAILED) detail::raise<runtime_error>("cannot read '", path.string(), "': ", std::strerror(errno));
+    data_ = static_cast<const char*>(at);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  [[nodiscard]] std::string_view bytes() const {
+    return data_ == nullptr ? std::string_view() : std::string_view(data_, size_);
+  }
+
+ private:
+  int fd_ = -1;
+  std::size_t size_ = 0;
+  const char* data_ = nullptr;
+};
 
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions& o) {
   const std::string where = path.string();
-  check_hdf5_local_heaps(read_file(path), where);  // read_file: the OS reason for a missing file or a folder
+  // A pipe is read once, into memory (it cannot be mapped, and its writer may be gone before a second
+  // open): told apart before any open.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode) && !S_ISDIR(info.st_mode)) {
+    const std::string bytes = read_file(path);
+    return read_hdf5_image(std::as_bytes(std::span(bytes.data(), bytes.size())), where, o);
+  }
+  const MappedFile mapped(path);
+  H5HeaderCheck check(mapped.bytes(), where);
+  if (check.usable()) check.object(check.root(), "/");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library never prints
   keep_hdf5_cache_structure();
   if (H5Fis_hdf5(path.c_str()) <= 0) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
   const H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
-  return read_hdf5_file(file, where, o);
+  return read_hdf5_file(file, check, where, o);
 }
 
 // HDF5 from bytes: the core (in-memory) driver opened on a copy of the bytes as its file image,
@@ -216,10 +808,11 @@ Recording read_hdf5_image(std::span<const std::byte> bytes, const std::string& w
   for (std::size_t at = 0; at + 8 <= bytes.size() && !signature; at = at == 0 ? 512 : 2 * at)
     signature = std::memcmp(bytes.data() + at, "\x89HDF\r\n\x1a\n", 8) == 0;
   if (!signature) detail::raise<invalid_argument>(where, ": not an HDF5 file (or corrupt)");
-  check_hdf5_local_heaps(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
+  H5HeaderCheck check(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
+  if (check.usable()) check.object(check.root(), "/");
   const H5Handle file{H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose};
   if (file.id < 0) detail::raise<invalid_argument>(where, ": cannot open the HDF5 file (corrupt or truncated)");
-  return read_hdf5_file(file, where, o);
+  return read_hdf5_file(file, check, where, o);
 }
 #else
 Recording read_hdf5(const std::filesystem::path& path, const ReadOptions&) {

@@ -18,6 +18,27 @@
 namespace fs = std::filesystem;
 namespace io = phm::io;
 
+namespace {
+
+// `file` is refused with `message` after its name, read from its path and from memory.
+void check_refused(const fs::path& file, const std::string& message) {
+  INFO(file.filename().string());
+  REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
+  REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
+                      Catch::Contains(file.filename().string() + ": " + message));
+  std::ifstream in(file, std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::byte> bytes(raw.size());
+  std::memcpy(bytes.data(), raw.data(), raw.size());
+  io::ReadOptions o;
+  o.format = io::Format::hdf5;
+  REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
+}
+
+const fs::path fixtures = fs::path(PHM_TEST_DATA_DIR) / "io" / "hdf5";
+
+}  // namespace
+
 TEST_CASE("a dataset with a corrupt layout message is refused with the file and dataset named", "[io][hdf5]") {
   const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "corrupt_layout.h5";
   io::ReadOptions o;
@@ -66,28 +87,64 @@ TEST_CASE("a 0 x N dataset declaring 10^12 empty columns is refused before any c
 // (malloc of 9.5e17 bytes in H5HL_protect while phm listed the links; make_corrupt_heap.py sets 2^60).
 // Refused before libhdf5 opens the file, from a file and from memory, naming the heap and the sizes.
 TEST_CASE("a local heap declaring more bytes than the file is refused before libhdf5 allocates it", "[io][hdf5]") {
-  const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "corrupt_heap.h5";
-  const std::string message = "corrupt HDF5 file: the local heap at byte 680 declares 1152921504606846976 bytes of "
-                              "link names, the file has 4752";
-  REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
-  REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}), Catch::Contains("corrupt_heap.h5: " + message));
-  std::ifstream in(file, std::ios::binary);
-  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::byte> bytes(raw.size());
-  std::memcpy(bytes.data(), raw.data(), raw.size());
-  io::ReadOptions o;
-  o.format = io::Format::hdf5;
-  REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
+  check_refused(fs::path(PHM_TEST_DATA_DIR) / "io" / "corrupt_heap.h5",
+                "corrupt HDF5 file: the local heap at byte 680 declares 1152921504606846976 bytes of link names, the "
+                "file has 4752");
 }
 
 // A fuzz_hdf5 finding (the reproducer, byte for byte; a mutation of the chunked + gzip seed): a
 // compact dataset of 32 doubles storing 0 bytes and still listing the seed's filter. The filter's
 // allowance (1032 x stored + 1 kB) let it pass, and libhdf5 copied from a null buffer (SIGSEGV).
-// Filters apply to chunked storage only, so a compact dataset must store what it declares.
+// Filters apply to chunked storage only, so a compact dataset must store what it declares. The
+// layout libhdf5 takes is the first: the seed's fill value message with its type changed to layout
+// (version 2, compact, rank 3 in 8 bytes), whose dimensions libhdf5 decoded from past the message.
+// Since phm walks the object headers first (hdf5_attribute_test.cpp), that is where it is refused.
 TEST_CASE("a compact dataset storing fewer bytes than it declares is refused, whatever filters it lists",
           "[io][hdf5]") {
   const fs::path file = fs::path(PHM_TEST_DATA_DIR) / "io" / "compact_filtered.h5";
   REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
   REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
-                      Catch::Contains("compact_filtered.h5: dataset '/x' declares 256 bytes but the file stores 0.00 bytes"));
+                      Catch::Contains("compact_filtered.h5: corrupt HDF5 file: the object header of '/x', message of "
+                                      "type 0x08 at byte 880: a field runs past its message or chunk"));
+}
+
+// A fuzz_hdf5 out-of-memory (tests/data/io/hdf5/make_chunk_claims_h5.py): 32 floats of 268,435,464
+// bytes each, for which libhdf5 asked for a 2 GB conversion buffer inside H5Dread (76 s in main's
+// release tool); and the same file with 8-byte floats, whose chunk index claims 160 MB stored in
+// 4.5 kB, so the filtered dataset's allowance (1032 x stored) let it through. Both refused before
+// H5Dread.
+TEST_CASE("a dataset of oversized elements, or claiming more stored bytes than the file, is refused", "[io][hdf5]") {
+  check_refused(fixtures / "element_size_oom.h5",
+                "dataset '/x' has elements of 268435464 bytes; phm reads integers and floats of at most 16 bytes");
+  check_refused(fixtures / "chunk_claims.h5",
+                "corrupt HDF5 file: dataset '/x' claims 168 MB stored in a file of 4.52 kB");
+}
+
+// Two findings of the runs with hdf5 back in the CI pass, the reproducers byte for byte: a chunked
+// layout with a chunk dimension of 0 (libhdf5 divides by it in H5D__chunk_set_info under H5Dopen2:
+// SIGFPE, main's phm exits 136), and a local heap whose three reserved bytes are not zero, which
+// the heap check passed over although libhdf5 reads it and allocated its 1.1e19 declared bytes.
+TEST_CASE("a zero chunk dimension, and a local heap with non-zero reserved bytes, are refused", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_dim_zero.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte "
+                "936: a chunk dimension of 0");
+  check_refused(fixtures / "heap_reserved.h5",
+                "corrupt HDF5 file: the local heap at byte 680 declares 11227082719138713760 "
+                "bytes of link names, the file has 4634");
+}
+
+// A fuzz_hdf5 stack overflow (the reproducer, seed 7 of the 200,000-run run): the group
+// /bearing1/acc links to itself and its header counts one link, so libhdf5's H5Lvisit does not
+// remember it and recurses until the stack overflows (main's phm never ends: killed after 20 s).
+TEST_CASE("a group linked into itself is refused at 64 levels instead of recursing without end", "[io][hdf5]") {
+  check_refused(fixtures / "link_cycle.h5",
+                "corrupt HDF5 file: groups nested more than 64 deep at '/bearing1/acc/acc/acc/acc/acc");
+}
+
+// A fuzz_hdf5 heap-buffer-overflow (the reproducer, seed 3): a gzip dataset whose chunks declare 72
+// elements (576 bytes) and inflate to 63 or 64; libhdf5 copied whole chunks out of the shorter buffer in
+// H5D__select_read. phm inflates every chunk of a deflate pipeline first (main's phm read it).
+TEST_CASE("a compressed chunk that inflates to fewer bytes than a chunk is refused before H5Dread", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_inflate.h5",
+                "corrupt HDF5 file: chunk 0 of dataset '/x' holds 64 bytes once inflated, its chunks are 576");
 }
