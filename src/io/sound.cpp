@@ -28,13 +28,37 @@ namespace {
 // metadata of a FLAC stream ("fLaC" at byte 0 or after an ID3v2 tag, where libsndfile looks for it)
 // is walked first: every block header (FLAC format, METADATA_BLOCK_HEADER: a last-block bit, a 7-bit
 // type, a 24-bit big-endian length) must declare a block that ends within the bytes.
-void check_flac_metadata(std::string_view bytes, const std::string& where) {
-  const auto byte = [&](std::size_t at) { return static_cast<std::size_t>(static_cast<unsigned char>(bytes[at])); };
+std::size_t byte_at(std::string_view bytes, std::size_t at) {
+  return static_cast<std::size_t>(static_cast<unsigned char>(bytes[at]));
+}
+
+// Where a FLAC stream's "fLaC" is: byte 0, or after an ID3v2 tag (10 bytes, then a 28-bit
+// "syncsafe" size, 10 more with a footer); npos when the bytes are not FLAC.
+std::size_t flac_signature(std::string_view bytes) {
   std::size_t at = 0;
-  if (bytes.size() >= 10 && bytes.starts_with("ID3")) {  // ID3v2: 10 bytes, then a 28-bit "syncsafe" size
-    at = 10 + (byte(6) << 21 | byte(7) << 14 | byte(8) << 7 | byte(9)) + ((byte(5) & 0x10) != 0 ? 10 : 0);
-  }
-  if (at > bytes.size() || bytes.size() - at < 4 || bytes.substr(at, 4) != "fLaC") return;  // not FLAC
+  if (bytes.size() >= 10 && bytes.starts_with("ID3"))
+    at = 10 + (byte_at(bytes, 6) << 21 | byte_at(bytes, 7) << 14 | byte_at(bytes, 8) << 7 | byte_at(bytes, 9)) +
+         ((byte_at(bytes, 5) & 0x10) != 0 ? 10 : 0);
+  return at <= bytes.size() && bytes.size() - at >= 4 && bytes.substr(at, 4) == "fLaC" ? at : std::string_view::npos;
+}
+
+// libsndfile reads many containers and takes anything that starts like an MPEG frame or an ID3 tag
+// as MPEG audio, whose decoder (libmpg123) writes warnings to stderr: a library must not print, and
+// the tool's one-line error became two. phm reads WAV and FLAC (docs/io.md), so the container is
+// identified by its signature before libsndfile sees the bytes: RIFF, RIFX or RF64 with WAVE at
+// byte 8, or FLAC's.
+void check_wav_or_flac(std::string_view bytes, const std::string& where) {
+  const bool riff = bytes.size() >= 12 &&
+                    (bytes.starts_with("RIFF") || bytes.starts_with("RIFX") || bytes.starts_with("RF64")) &&
+                    bytes.substr(8, 4) == "WAVE";
+  if (!riff && flac_signature(bytes) == std::string_view::npos)
+    detail::raise<invalid_argument>(where, ": not a WAV file (RIFF, RIFX or RF64 with WAVE) nor a FLAC file (fLaC)");
+}
+
+void check_flac_metadata(std::string_view bytes, const std::string& where) {
+  const auto byte = [&](std::size_t at) { return byte_at(bytes, at); };
+  std::size_t at = flac_signature(bytes);
+  if (at == std::string_view::npos) return;  // not FLAC
   at += 4;
   for (std::size_t block = 1; bytes.size() - at >= 4; ++block) {
     const bool last = (byte(at) & 0x80) != 0;
@@ -118,7 +142,9 @@ struct SoundBytes {
 }  // namespace
 
 Recording read_sound(const std::filesystem::path& path) {
-  check_flac_metadata(read_file(path), path.string());  // read_file: the OS reason for a missing file or a folder
+  const std::string bytes = read_file(path);  // read_file: the OS reason for a missing file or a folder
+  check_wav_or_flac(bytes, path.string());
+  check_flac_metadata(bytes, path.string());
   SF_INFO info{};
   SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
   if (f == nullptr)
@@ -127,7 +153,9 @@ Recording read_sound(const std::filesystem::path& path) {
 }
 
 Recording read_sound_bytes(std::span<const std::byte> bytes, const std::string& where) {
-  check_flac_metadata(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where);
+  const std::string_view view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  check_wav_or_flac(view, where);
+  check_flac_metadata(view, where);
   SF_VIRTUAL_IO io{SoundBytes::length, SoundBytes::seek, SoundBytes::read, SoundBytes::write, SoundBytes::tell};
   SoundBytes cursor{bytes};
   SF_INFO info{};

@@ -3,7 +3,7 @@
 // both sizes, from bytes in memory and from a file; libFLAC would otherwise allocate the declared
 // length (up to 16 MB) before finding the file short. The valid stream, built by libFLAC 1.4.2
 // (fuzz/corpus/sound/stereo_i16.flac: STREAMINFO at byte 4, a VORBIS_COMMENT block at byte 42 of 40
-// bytes, the last one), still reads.
+// bytes, the last one), still reads. Bytes that are neither WAV nor FLAC never reach libsndfile.
 #include <phm/io.hpp>
 
 #include <catch2/catch.hpp>
@@ -75,8 +75,17 @@ TEST_CASE("a FLAC metadata block longer than the file is refused before libFLAC 
   }
 }
 
-TEST_CASE("a stream that is not FLAC is left to libsndfile", "[io][flac]") {
-  // "fLaC" not at the start (nor after an ID3v2 tag): no walk, libsndfile's own refusal.
-  const std::string text = "RIFF not a sound file, fLaC later";
+TEST_CASE("a RIFF WAVE stream is left to libsndfile", "[io][flac]") {
+  // "fLaC" not at the start (nor after an ID3v2 tag): no walk; a WAV signature: libsndfile's refusal.
+  const std::string text = std::string("RIFF\x10\0\0\0WAVEfmt ", 16) + " not a sound file, fLaC later";
   CHECK(message_of(text).starts_with("mem.flac: not a readable sound file"));
+}
+
+TEST_CASE("bytes that are neither WAV nor FLAC are refused before libsndfile", "[io][flac]") {
+  // libsndfile would take these as MPEG audio, and libmpg123 printed a warning to stderr.
+  const std::string mpeg_like = std::string("\xff\xfb\x90\0garbagegarbagegarbage\xff\xe6\0\xe6", 29);
+  const std::string expected = "mem.flac: not a WAV file (RIFF, RIFX or RF64 with WAVE) nor a FLAC file (fLaC)";
+  CHECK(message_of(mpeg_like) == expected);
+  CHECK(message_of(std::string("ID3\x04\0\0\0\0\0\0", 10) + mpeg_like) == expected);  // an MP3's ID3 tag
+  CHECK(message_of("RIFF") == expected);                                                 // too short for WAVE
 }
