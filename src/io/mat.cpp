@@ -162,6 +162,13 @@ void check_mat5_header(std::string_view bytes, std::size_t begin, std::size_t en
     for (std::size_t k = 0; k < dims_count / 4; ++k) elements *= mat_u32(bytes, begin + 24 + 4 * k, swap);
     name_at += (static_cast<std::size_t>(dims_count) + 7) / 8 * 8;
   }
+  // libmatio reads the name tag at its fixed place whatever the array declares: it must lie in the
+  // array, and so must the name it declares (fuzz_mat: a 35-byte array whose name tag straddled its
+  // end declared a 4.1 GB name). A small name element (upper 16 bits set) holds its bytes in the tag.
+  if (name_at + 8 > begin + body) refuse(begin, "of ", body, " bytes has no room for its name tag at byte ", name_at);
+  if (name_at + 8 <= end && (mat_u32(bytes, name_at, swap) >> 16) == 0 &&
+      mat_u32(bytes, name_at + 4, swap) > begin + body - name_at - 8)
+    refuse(begin, "declares a name of ", mat_u32(bytes, name_at + 4, swap), " bytes in ", begin + body - name_at - 8);
   if (cls != 1 && cls != 2 && cls != 16) return;  // only cells, structs and function handles list elements
   double listed = elements;
   if (cls == 2 && name_at + 8 <= end) listed *= mat5_struct_fields(bytes, name_at, end, swap);

@@ -19,8 +19,8 @@ TEST_CASE("a .mat array whose dimensions are not miINT32 is refused before libma
 
 TEST_CASE("a compressed .mat variable declaring a 4 GB name is refused from its inflated header", "[io][mat]") {
   require_refused("mat_compressed_name.mat",
-                  "(inside the compressed element at byte 128): corrupt .mat file: the variable name at byte 40 "
-                  "declares 4294967280 bytes");
+                  "(inside the compressed element at byte 128): corrupt .mat file: the array at byte 8 declares a "
+                  "name of 4294967280 bytes in 528");
 }
 
 TEST_CASE("a .mat cell declaring more cells than its bytes can hold is refused before libmatio lists them",

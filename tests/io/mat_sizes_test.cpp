@@ -66,3 +66,11 @@ TEST_CASE("the variables of a .mat file are checked against memory together, not
   one.variables = {"X097_DE_time"};
   REQUIRE(phm::io::read_table(fixture("cwru_like.mat"), one).rows() == 64);
 }
+
+// fuzz_mat, the lead's campaign on the merged tree (seed 21, after 1,475,935 executions): the second
+// array of this 608-byte file declares 35 bytes, and its name tag (libmatio reads it at its fixed
+// place, bytes 32-39) straddles that end and declares a 4,143,972,359-byte name. Before the check,
+// libmatio allocated it while listing (the release tool: 17.5 s, 4.06 GB).
+TEST_CASE("a .mat name tag must lie in its array, and so must the name it declares", "[io][mat]") {
+  require_refused("mat_name_past_end.mat", "the array at byte 464 of 35 bytes has no room for its name tag at byte 496");
+}
