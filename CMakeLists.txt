@@ -44,7 +44,7 @@ phm_set_warnings(phm_phm)
 include(cmake/backends.cmake)  # the format backend modules libphm_io_<name>.so (docs/io.md, "Backends")
 
 # ---- phm_mpi: the MPI executor of phm::sweep (docs/sweep.md), built only when MPI is found,
-# so that the core library never links MPI.
+# so that the core library never links MPI; the tool reaches it through the module below.
 if(PHM_HAVE_MPI)
   file(GLOB phm_mpi_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/sweep/mpi/*.cpp")
   add_library(phm_mpi STATIC ${phm_mpi_sources})
@@ -52,7 +52,9 @@ if(PHM_HAVE_MPI)
   set_target_properties(phm_mpi PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(phm_mpi PUBLIC phm::phm MPI::MPI_CXX)
   target_compile_definitions(phm_mpi PUBLIC PHM_HAVE_MPI)
+  target_compile_definitions(phm_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)  # the C API only: no libmpi_cxx
   phm_set_warnings(phm_mpi)
+  phm_add_mpi_module()  # libphm_sweep_mpi.so, what phm::phm opens for an MPI run (cmake/backends.cmake)
 endif()
 
 # ---- The command line tool --------------------------------------------------------

@@ -9,6 +9,7 @@ set(phm_backend_targets "")
 set(phm_backend_built_MAT 0)
 set(phm_backend_built_HDF5 0)
 set(phm_backend_built_SOUND 0)
+set(phm_backend_built_MPI 0)
 
 function(phm_add_backend name macro)  # further arguments: the imported targets it links
   add_library(phm_io_${name} MODULE "${PROJECT_SOURCE_DIR}/src/io/${name}.cpp"
@@ -47,6 +48,30 @@ if(phm_SNDFILE_FOUND)
   phm_add_backend(sound PHM_HAVE_SNDFILE PkgConfig::phm_SNDFILE)
   set(phm_backend_built_SOUND 1)
 endif()
+# The MPI executor as a module, libphm_sweep_mpi.so (docs/sweep.md, "Building"): phm_mpi (the executor,
+# linking MPI) behind the entry table of src/sweep/mpi_module.hpp; the core opens it only for an MPI
+# run. Called from the MPI part of the top-level CMakeLists.txt once phm_mpi exists.
+macro(phm_add_mpi_module)
+  add_library(phm_sweep_mpi MODULE "${PROJECT_SOURCE_DIR}/src/sweep/mpi/module/mpi_module.cpp")
+  set_target_properties(phm_sweep_mpi PROPERTIES
+    OUTPUT_NAME phm_sweep_mpi
+    PREFIX "lib"
+    EXPORT_NAME sweep_mpi
+    LIBRARY_OUTPUT_DIRECTORY "${phm_backend_module_dir}"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(phm_sweep_mpi PRIVATE "${PROJECT_BINARY_DIR}/generated")
+  target_link_libraries(phm_sweep_mpi PRIVATE phm_mpi)
+  # As the format backends: libphm.a's and phm_mpi's copies stay local; only the entry is exported
+  # (it is opened RTLD_GLOBAL, so nothing else of it may enter the global scope). --as-needed drops
+  # libmpi_cxx, which MPI::MPI_CXX brings and the executor (MPI's C API only) does not use.
+  target_link_options(phm_sweep_mpi PRIVATE -Wl,--exclude-libs,ALL -Wl,--as-needed)
+  phm_set_warnings(phm_sweep_mpi)
+  list(APPEND phm_backend_targets phm_sweep_mpi)
+  add_dependencies(phm_backends phm_sweep_mpi)
+  set(phm_backend_built_MPI 1)
+endmacro()
+
 add_custom_target(phm_backends)
 if(phm_backend_targets)
   add_dependencies(phm_backends ${phm_backend_targets})
@@ -85,6 +110,7 @@ ${CMAKE_CXX_FLAGS_${config}} ${PHM_SANITIZE} ${PHM_FUZZ} ${PROJECT_BINARY_DIR}")
 #define PHM_BACKEND_BUILT_MAT ${phm_backend_built_MAT}
 #define PHM_BACKEND_BUILT_HDF5 ${phm_backend_built_HDF5}
 #define PHM_BACKEND_BUILT_SOUND ${phm_backend_built_SOUND}
+#define PHM_BACKEND_BUILT_MPI ${phm_backend_built_MPI}
 ")
   phm_depend_on_backends("${PROJECT_SOURCE_DIR}")
 endfunction()

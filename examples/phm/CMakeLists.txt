@@ -6,6 +6,4 @@ add_executable(phm_cli ${phm_cli_sources})
 set_target_properties(phm_cli PROPERTIES OUTPUT_NAME phm RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 target_link_libraries(phm_cli PRIVATE phm::phm CLI11::CLI11)
 phm_set_warnings(phm_cli)
-if(PHM_HAVE_MPI)
-  target_link_libraries(phm_cli PRIVATE phm::phm_mpi)  # `phm sweep` under mpirun (docs/sweep.md)
-endif()
+# `phm sweep` under mpirun opens the MPI module libphm_sweep_mpi.so (docs/sweep.md): no MPI link.

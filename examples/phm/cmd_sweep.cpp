@@ -11,9 +11,7 @@
 
 #include <phm/io.hpp>
 #include <phm/sweep.hpp>
-#ifdef PHM_HAVE_MPI
-#include <phm/sweep/mpi.hpp>
-#endif
+#include <phm/sweep/mpi_module.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -78,35 +76,20 @@ void run_job(const SweepArgs& a, Executor& executor, const char* what, Job&& job
   }
 }
 
-#ifdef PHM_HAVE_MPI
-constexpr bool built_with_mpi = true;
-#else
-constexpr bool built_with_mpi = false;
-#endif
-
-bool launched_by_mpi() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(name)) return true;
-  return false;
-}
-
-/// The job on threads, or on MPI ranks when started by mpirun/srun (or --mpi on).
+/// The job on threads, or on MPI ranks when started by mpirun/srun (or --mpi on). Only then is the
+/// MPI module opened (phm/sweep/mpi_module.hpp): a run on threads never maps libmpi.
 template <class Job>
 void with_executor(const SweepArgs& a, const CLI::App& cmd, const char* what, Job&& job) {
-  const bool use_mpi = a.mpi == "on" || (a.mpi == "auto" && launched_by_mpi());
+  const bool use_mpi = a.mpi == "on" || (a.mpi == "auto" && phm::sweep::launched_by_mpi());
   if (!use_mpi) {
     phm::sweep::ThreadExecutor executor(a.threads);
     run_job(a, executor, what, job);
     return;
   }
-  PHM_CHECK(built_with_mpi, "--mpi", "this phm was built without MPI (see phm --version); run without mpirun, on threads");
-#ifdef PHM_HAVE_MPI
   // Under MPI every rank computes one point at a time; --threads adds worker threads on rank 0 only.
-  phm::sweep::MpiExecutor executor(nullptr, nullptr, cmd.count("--threads") ? a.threads : 1u);
+  phm::sweep::MpiModuleExecutor executor(cmd.count("--threads") ? a.threads : 1u,
+                                         a.mpi == "on" ? "--mpi on" : "--mpi auto (started by an MPI launcher)");
   run_job(a, executor, what, job);
-#else
-  (void)cmd;
-#endif
 }
 
 void run(const SweepArgs& a, const CLI::App& cmd) {

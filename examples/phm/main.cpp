@@ -7,9 +7,7 @@
 #include <phm/core.hpp>
 #include <phm/io.hpp>
 #include <phm/io/backends.hpp>
-#ifdef PHM_HAVE_MPI
-#include <phm/sweep/mpi.hpp>
-#endif
+#include <phm/sweep/mpi_module.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -145,14 +143,15 @@ void install_interrupt_handler() {
   }).detach();
 }
 
-// `phm --version`: the version, the MPI executor, and each format backend with its library and file.
+// `phm --version`: the version, the MPI module, and each format backend with its library and file.
 std::string version_text() {
   std::string version = std::string("phm ") + phm::version_string();
-#ifdef PHM_HAVE_MPI  // phm sweep across ranks (docs/sweep.md)
-  version += "\nMPI: built in (" + phm::sweep::MpiExecutor::library_version() + "): phm sweep runs across mpirun ranks";
-#else
-  version += "\nMPI: not built in: phm sweep runs on threads only";
-#endif
+  // phm sweep across ranks (docs/sweep.md): the MPI module, loaded here as a run on MPI would.
+  const phm::sweep::MpiModuleStatus mpi = phm::sweep::mpi_module_status();
+  version += "\nMPI: ";
+  version += mpi.loaded ? mpi.module + " (" + mpi.library + ") from " + mpi.file.parent_path().string() +
+                              ": phm sweep runs across mpirun ranks"
+                        : "not available, phm sweep runs on threads only: " + mpi.failure;
   for (const auto& b : phm::io::backend_status()) {
     version += "\n" + b.formats + ": ";
     version += b.loaded ? b.module + " (" + b.library + ") from " + b.file.parent_path().string()

@@ -10,6 +10,7 @@
 
 #include <phm/sweep/design.hpp>
 #include <phm/sweep/fleet.hpp>
+#include <phm/sweep/mpi_module.hpp>
 #include <phm/sweep/run.hpp>
 
 #endif  // PHM_SWEEP_HPP

@@ -51,46 +51,34 @@ bool env_set(const char* name) {
   return v != nullptr && *v != '\0' && std::string_view(v) != "0";
 }
 
-// Why the module at `file` is not this build's, or "" when it is.
-std::string refusal(const BackendEntry* e) {
-  if (e == nullptr) return "its entry function returned no table";
-  if (e->abi != backend_abi || e->entry_size != sizeof(BackendEntry))
-    return "entry table of another ABI (" + std::to_string(e->abi) + "/" + std::to_string(e->entry_size) + " bytes, this phm " +
-           std::to_string(backend_abi) + "/" + std::to_string(sizeof(BackendEntry)) + ")";
-  if (std::string_view(e->phm_version) != phm::version_string())
-    return std::string("module of phm ") + e->phm_version + ", this is phm " + phm::version_string();
-  if (std::string_view(e->build_stamp) != PHM_BACKEND_BUILD_STAMP)
-    return std::string("module of another build (stamp ") + e->build_stamp + ", this build " + PHM_BACKEND_BUILD_STAMP + ")";
-  if (e->layout != layout_signature()) return "module built with other type layouts";
-  if (e->read_file == nullptr || e->read_bytes == nullptr || e->library == nullptr) return "entry table incomplete";
-  return "";
+// Why a format backend's table is not this build's, or "" when it is.
+std::string backend_refusal(void* entry_function, const void*& table) {
+  const BackendEntry* e = call_entry<BackendEntry>(entry_function);
+  table = e;
+  std::string why = header_refusal(e, backend_abi, layout_signature());
+  if (why.empty() && (e->read_file == nullptr || e->read_bytes == nullptr || e->library == nullptr))
+    why = "entry table incomplete";
+  return why;
 }
 
-// One folder: the accepted entry, or why not (appended to `why`).
-const BackendEntry* try_folder(const std::filesystem::path& file, std::string& why) {
+// One folder: the accepted table, or why not (appended to `why`).
+const void* try_folder(const ModuleSpec& spec, const std::filesystem::path& file, std::string& why) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     why += file.parent_path().string() + " (no " + file.filename().string() + ")";
     return nullptr;
   }
   // RTLD_NOW: a missing third-party library or symbol shows here, not at the first call.
-  void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* handle = ::dlopen(file.c_str(), RTLD_NOW | (spec.global ? RTLD_GLOBAL : RTLD_LOCAL));
   if (handle == nullptr) {
     const char* err = ::dlerror();
     why += file.string() + " (cannot be loaded: " + (err ? err : "unknown dlopen error") + ")";
     return nullptr;
   }
-  void* symbol = ::dlsym(handle, backend_entry_symbol);
-  const BackendEntry* entry = nullptr;
-  std::string reason = "no symbol " + std::string(backend_entry_symbol);
-  if (symbol != nullptr) {
-    BackendEntryFunction function{};
-    static_assert(sizeof(function) == sizeof(symbol));
-    std::memcpy(&function, &symbol, sizeof(symbol));  // POSIX: a dlsym address may be called as a function
-    entry = function();
-    reason = refusal(entry);
-  }
-  if (reason.empty()) return entry;  // stays loaded for the life of the process
+  const void* table = nullptr;
+  std::string reason = "no symbol " + std::string(spec.symbol);
+  if (void* symbol = ::dlsym(handle, spec.symbol)) reason = spec.accept(symbol, table);
+  if (reason.empty()) return table;  // stays loaded for the life of the process
   ::dlclose(handle);
   why += file.string() + " (refused: " + reason + ")";
   return nullptr;
@@ -123,6 +111,33 @@ std::vector<std::filesystem::path> backend_search_path() {
   return dirs;
 }
 
+std::string build_refusal(const char* phm_version, const char* build_stamp) {
+  if (phm_version == nullptr || build_stamp == nullptr) return "entry table without version or build stamp";
+  if (std::string_view(phm_version) != phm::version_string())
+    return std::string("module of phm ") + phm_version + ", this is phm " + phm::version_string();
+  if (std::string_view(build_stamp) != PHM_BACKEND_BUILD_STAMP)
+    return std::string("module of another build (stamp ") + build_stamp + ", this build " + PHM_BACKEND_BUILD_STAMP + ")";
+  return "";
+}
+
+ModuleLoad load_module_from(const ModuleSpec& spec, const std::vector<std::filesystem::path>& dirs) {
+  ModuleLoad out;
+  std::string why;
+  for (const auto& dir : dirs) {
+    if (!why.empty()) why += "; ";
+    const std::filesystem::path file = dir / spec.file;
+    if (const void* table = try_folder(spec, file, why)) {
+      out.table = table;
+      out.file = file;
+      return out;
+    }
+  }
+  out.failure = std::string("the backend module ") + spec.file + " was not found or refused; searched: " +
+                (why.empty() ? std::string("no folder (PHM_BACKEND_PATH_ONLY set, PHM_BACKEND_PATH empty)") : why) +
+                " (set PHM_BACKEND_PATH to the folder that holds it; docs/io.md, \"Backends\")";
+  return out;
+}
+
 BackendLoad load_backend_from(Backend b, const std::vector<std::filesystem::path>& dirs) {
   const BackendDescription& d = describe(b);
   BackendLoad out;
@@ -130,19 +145,10 @@ BackendLoad load_backend_from(Backend b, const std::vector<std::filesystem::path
     out.failure = std::string("this phm was built without ") + d.package + " (install it and rebuild)";
     return out;
   }
-  std::string why;
-  for (const auto& dir : dirs) {
-    if (!why.empty()) why += "; ";
-    const std::filesystem::path file = dir / d.file;
-    if (const BackendEntry* e = try_folder(file, why)) {
-      out.entry = e;
-      out.file = file;
-      return out;
-    }
-  }
-  out.failure = std::string("the backend module ") + d.file + " was not found or refused; searched: " +
-                (why.empty() ? std::string("no folder (PHM_BACKEND_PATH_ONLY set, PHM_BACKEND_PATH empty)") : why) +
-                " (set PHM_BACKEND_PATH to the folder that holds it; docs/io.md, \"Backends\")";
+  const ModuleLoad load = load_module_from(ModuleSpec{d.file, backend_entry_symbol, false, backend_refusal}, dirs);
+  out.entry = static_cast<const BackendEntry*>(load.table);
+  out.file = load.file;
+  out.failure = load.failure;
   return out;
 }
 

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -50,7 +51,6 @@ struct BackendEntry {
 
 /// The module exporting BackendEntry; the core looks it up with dlsym.
 inline constexpr const char* backend_entry_symbol = "phm_io_backend_entry";
-using BackendEntryFunction = const BackendEntry* (*)();
 
 /// The modules of this build.
 enum class Backend { mat, hdf5, sound };
@@ -73,6 +73,57 @@ struct BackendLoad {
   std::filesystem::path file;
   std::string failure;
 };
+
+/// The generic part of the loader, shared with the MPI executor's module (src/sweep/mpi_module.hpp):
+/// a kind of module is its file name, its entry symbol, how it is opened and how its table is checked.
+struct ModuleSpec {
+  const char* file;    ///< libphm_io_mat.so, libphm_sweep_mpi.so
+  const char* symbol;  ///< the one exported entry function
+  /// RTLD_GLOBAL instead of RTLD_LOCAL: only for a module whose library loads plugins of its own that
+  /// need its symbols (Open MPI), never for the format backends.
+  bool global;
+  /// Calls the entry function found at `entry_function` and sets `table` to what it returned;
+  /// returns why the table is refused, "" when it is accepted.
+  std::string (*accept)(void* entry_function, const void*& table);
+};
+
+/// The outcome of one search for a module of any kind (BackendLoad with an untyped table).
+struct ModuleLoad {
+  const void* table = nullptr;
+  std::filesystem::path file;
+  std::string failure;
+};
+
+/// Searches `dirs` for `spec.file` now (no cache) and keeps the first module accepted loaded (never
+/// unloaded). Never throws: the failure names every folder and what was wrong there, and PHM_BACKEND_PATH.
+[[nodiscard]] ModuleLoad load_module_from(const ModuleSpec& spec, const std::vector<std::filesystem::path>& dirs);
+
+/// Why a module with this phm version and build stamp is not of this build ("" when it is).
+[[nodiscard]] std::string build_refusal(const char* phm_version, const char* build_stamp);
+
+/// The checks every entry table starts with, in this order: ABI number and table size (before any
+/// other field is read: a table of another ABI may be shorter), then version and build stamp, then
+/// the layout signature. `Entry` has the members abi, entry_size, phm_version, build_stamp, layout.
+template <class Entry>
+[[nodiscard]] std::string header_refusal(const Entry* e, std::uint32_t abi, std::uint64_t layout) {
+  if (e == nullptr) return "its entry function returned no table";
+  if (e->abi != abi || e->entry_size != sizeof(Entry))
+    return "entry table of another ABI (" + std::to_string(e->abi) + "/" + std::to_string(e->entry_size) +
+           " bytes, this phm " + std::to_string(abi) + "/" + std::to_string(sizeof(Entry)) + ")";
+  if (std::string why = build_refusal(e->phm_version, e->build_stamp); !why.empty()) return why;
+  if (e->layout != layout) return "module built with other type layouts";
+  return "";
+}
+
+/// The entry function at `address` (from dlsym) called: POSIX lets a dlsym address be called as a function.
+template <class Table>
+[[nodiscard]] const Table* call_entry(void* address) {
+  using Function = const Table* (*)();
+  Function function{};
+  static_assert(sizeof(function) == sizeof(address));
+  std::memcpy(&function, &address, sizeof(address));
+  return function();
+}
 
 /// The folders searched for modules, in order (docs/io.md, "Backends"): PHM_BACKEND_PATH (a `:` list);
 /// unless PHM_BACKEND_PATH_ONLY is set to a non-empty value other than 0, then the folders relative to

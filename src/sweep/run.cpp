@@ -16,28 +16,6 @@ namespace phm::sweep {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-json record_to_json(const PointRecord& r) {
-  return {{"index", r.index}, {"status", r.ok ? "ok" : "failed"}, {"error", r.error},
-          {"cells", r.cells}, {"seconds", r.seconds},             {"rank", r.rank}};
-}
-
-PointRecord record_from_json(const json& doc, std::string_view where) {
-  try {
-    PointRecord r;
-    r.index = doc.at("index").get<std::size_t>();
-    const auto status = doc.at("status").get<std::string>();
-    PHM_CHECK(status == "ok" || status == "failed", where, "status must be ok or failed, got '", status, "'");
-    r.ok = status == "ok";
-    r.error = doc.at("error").get<std::string>();
-    r.cells = doc.at("cells").get<std::vector<std::string>>();
-    r.seconds = doc.at("seconds").get<double>();
-    r.rank = doc.at("rank").get<int>();
-    return r;
-  } catch (const json::exception& e) {
-    phm::detail::raise<invalid_argument>(where, ": not a point record (", io::json_error_message(e), ")");
-  }
-}
-
 void ThreadExecutor::run(const std::vector<std::size_t>& todo, const PointTask& task, const PointSink& sink) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const auto threads = static_cast<unsigned>(std::min<std::size_t>(threads_ == 0 ? hw : threads_, todo.size()));

@@ -14,8 +14,8 @@ endfunction()
 
 set(tiny "${DATA}/sweep/tiny.json")
 phm_ok(version --version)
-if(NOT out MATCHES "\nMPI: (built in|not built in)")
-  message(FATAL_ERROR "phm --version does not say whether MPI is built in: ${out}")
+if(NOT out MATCHES "\nMPI: (libphm_sweep_mpi\\.so \\(.+\\) from |not available, phm sweep runs on threads only: )")
+  message(FATAL_ERROR "phm --version does not say whether the MPI module loads: ${out}")
 endif()
 
 phm_ok(threads1 sweep --config "${tiny}" --out t1 --threads 1)

@@ -1,6 +1,7 @@
 // phm::sweep::MpiExecutor — points handed out over MPI ranks (docs/sweep.md, "Cluster use").
 // Defined in the library phm::phm_mpi (CMake target phm_mpi), built only when CMake finds MPI;
-// the core library never links MPI.
+// the core library never links MPI. Without linking MPI, phm::phm reaches the same executor
+// through the module libphm_sweep_mpi.so: phm/sweep/mpi_module.hpp (what `phm sweep` uses).
 #ifndef PHM_SWEEP_MPI_HPP
 #define PHM_SWEEP_MPI_HPP
 

@@ -1,8 +1,10 @@
 // MpiExecutor (include/phm/sweep/mpi.hpp): a dispatcher on rank 0's main thread, points computed
-// on rank 0's worker threads and on every other rank. Compiled into phm_mpi only.
+// on rank 0's worker threads and on every other rank. Compiled into phm_mpi only, which the
+// module libphm_sweep_mpi.so links (phm/sweep/mpi_module.hpp).
 #include <phm/io.hpp>
 #include <phm/sweep/detail/local_pool.hpp>
 #include <phm/sweep/mpi.hpp>
+#include <phm/sweep/mpi_module.hpp>
 
 #include <mpi.h>
 
@@ -148,11 +150,7 @@ void MpiExecutor::run(const std::vector<std::size_t>& todo, const PointTask& tas
   }
 }
 
-bool MpiExecutor::launched_by_mpi() noexcept {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(name)) return true;
-  return false;
-}
+bool MpiExecutor::launched_by_mpi() noexcept { return sweep::launched_by_mpi(); }
 
 std::string MpiExecutor::library_version() {
   char text[MPI_MAX_LIBRARY_VERSION_STRING];
