@@ -45,6 +45,16 @@ if(TARGET phm_io_tests AND TARGET phm_io_mat)
     PHM_BACKEND_TEST_STALE_ABI_DIR="${CMAKE_CURRENT_BINARY_DIR}/backend_stale_abi")
 endif()
 
+# tests/sweep/mpi_module_test.cpp (docs/sweep.md, "Building"): the MPI module from the library; the
+# run on one rank in a process of its own (MPI_Init once; Open MPI's allocations are no leak of ours).
+if(TARGET phm_sweep_tests AND TARGET phm_sweep_mpi)
+  target_compile_definitions(phm_sweep_tests PRIVATE PHM_MPI_TEST_MODULE_DIR="${phm_backend_module_dir}")
+  add_test(NAME "sweep: MPI module on one rank, records as on threads, sink exception crosses back"
+           COMMAND phm_sweep_tests "[mpi_run]" --warn NoTests)  # fails if the tag matches nothing
+  set_tests_properties("sweep: MPI module on one rank, records as on threads, sink exception crosses back"
+                       PROPERTIES LABELS sweep ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # Tolerances as written: no Approx().margin() that silently keeps Catch2's relative epsilon.
 add_test(NAME "support: no Approx().margin() without .epsilon(0) in tests/"
   COMMAND "${CMAKE_COMMAND}" -DTESTS=${CMAKE_CURRENT_SOURCE_DIR} -P "${CMAKE_CURRENT_SOURCE_DIR}/support/check_tolerances.cmake")
@@ -110,6 +120,16 @@ if(PHM_BUILD_TOOLS AND TARGET phm_io_mat AND TARGET phm_io_hdf5 AND TARGET phm_i
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -DMODULES=${phm_backend_module_dir}
       -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/backend.cmake")
   set_tests_properties("cli: format backends missing, moved with the tool, listed by --version" PROPERTIES LABELS cli)
+endif()
+
+# The MPI module from the command line: not mapped on threads, moved with the tool, missing (docs/sweep.md, "Building").
+if(PHM_BUILD_TOOLS AND TARGET phm_sweep_mpi)
+  add_test(NAME "cli: MPI module not mapped on threads, opened by --mpi on, moved with the tool, missing"
+    COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi_module_work
+      -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -DMODULES=${phm_backend_module_dir}
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_module.cmake")
+  set_tests_properties("cli: MPI module not mapped on threads, opened by --mpi on, moved with the tool, missing"
+                       PROPERTIES LABELS "cli;sweep")
 endif()
 
 # `phm rul`: fit/predict round trips on snapshot folders and long tables, bad input.

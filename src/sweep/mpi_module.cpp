@@ -26,10 +26,13 @@ std::string mpi_refusal(void* entry_function, const void*& table) {
   return why;
 }
 
-// The module, searched once per process. Open MPI opens its own plugins (mca_*.so) with dlopen, and
-// they resolve libmpi's and libopen-pal's symbols from the global scope; a module opened RTLD_LOCAL
-// would keep those libraries out of it and MPI_Init would fail to find its components. RTLD_GLOBAL
-// adds the module's own exports too, which is only the entry function (its copy of libphm is hidden).
+// The module, searched once per process, opened RTLD_GLOBAL: Open MPI opens its components (mca_*.so)
+// with dlopen during MPI_Init, and some of them resolve libmpi's symbols from the global scope only
+// (Debian 12's mca_pml_ob1.so has no NEEDED entry for libmpi at all). Open MPI 4.1 moves its own
+// libraries into the global scope when it finds them local (a run opened RTLD_LOCAL works here), but
+// that is not promised by MPI, older Open MPI nor MPICH: the usual rule, which mpi4py follows too, is
+// that the program makes libmpi global. The module adds only its entry function to that scope (its
+// copies of libphm and phm_mpi are hidden by --exclude-libs, cmake/backends.cmake).
 const io::detail::ModuleLoad& mpi_load() {
   static std::once_flag once;
   static io::detail::ModuleLoad load;
