@@ -22,8 +22,8 @@ include(cmake/warnings.cmake)
 # formats, FFTW plans, explicit instantiations). Every src/<module>/*.cpp belongs to it.
 file(GLOB_RECURSE phm_sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.cpp")
 list(FILTER phm_sources EXCLUDE REGEX "/src/sweep/mpi/")  # phm_mpi below, only with MPI
-# The readers on libmatio, libhdf5, libsndfile: backend modules, cmake/backends.cmake.
-list(FILTER phm_sources EXCLUDE REGEX "/src/io/(mat|hdf5|sound)\\.cpp$|/src/io/backends/")
+# The readers on libmatio, libhdf5, libsndfile, libzip: backend modules, cmake/backends.cmake.
+list(FILTER phm_sources EXCLUDE REGEX "/src/io/(mat|hdf5|sound|npz)\\.cpp$|/src/io/backends/")
 add_library(phm_phm ${phm_sources})
 add_library(phm::phm ALIAS phm_phm)
 set_target_properties(phm_phm PROPERTIES

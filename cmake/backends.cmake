@@ -1,5 +1,5 @@
-# The format backend modules (docs/io.md, "Backends"): the readers on libmatio (+ zlib), libhdf5
-# and libsndfile are MODULE libraries libphm_io_<name>.so that alone link their library; the core
+# The format backend modules (docs/io.md, "Backends"): the readers on libmatio (+ zlib), libhdf5,
+# libsndfile and libzip (.npz) are MODULE libraries libphm_io_<name>.so that alone link their library; the core
 # (src/io/backend.cpp) dlopens one the first time its format is read. Each links the parts of the
 # static, position-independent libphm it needs and keeps them to itself (--exclude-libs): only
 # phm_io_backend_entry is exported. They are built with the flags of the library (the sanitizers
@@ -10,6 +10,7 @@ set(phm_backend_built_MAT 0)
 set(phm_backend_built_HDF5 0)
 set(phm_backend_built_SOUND 0)
 set(phm_backend_built_MPI 0)
+set(phm_backend_built_NPZ 0)
 
 function(phm_add_backend name macro)  # further arguments: the imported targets it links
   add_library(phm_io_${name} MODULE "${PROJECT_SOURCE_DIR}/src/io/${name}.cpp"
@@ -43,6 +44,10 @@ endif()
 if(phm_HDF5_FOUND)
   phm_add_backend(hdf5 PHM_HAVE_HDF5 PkgConfig::phm_HDF5)
   set(phm_backend_built_HDF5 1)
+endif()
+if(phm_LIBZIP_FOUND)
+  phm_add_backend(npz PHM_HAVE_LIBZIP PkgConfig::phm_LIBZIP)
+  set(phm_backend_built_NPZ 1)
 endif()
 if(phm_SNDFILE_FOUND)
   phm_add_backend(sound PHM_HAVE_SNDFILE PkgConfig::phm_SNDFILE)
@@ -111,6 +116,7 @@ ${CMAKE_CXX_FLAGS_${config}} ${PHM_SANITIZE} ${PHM_FUZZ} ${PROJECT_BINARY_DIR}")
 #define PHM_BACKEND_BUILT_HDF5 ${phm_backend_built_HDF5}
 #define PHM_BACKEND_BUILT_SOUND ${phm_backend_built_SOUND}
 #define PHM_BACKEND_BUILT_MPI ${phm_backend_built_MPI}
+#define PHM_BACKEND_BUILT_NPZ ${phm_backend_built_NPZ}
 ")
   phm_depend_on_backends("${PROJECT_SOURCE_DIR}")
 endfunction()

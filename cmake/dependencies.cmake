@@ -20,7 +20,7 @@ if(PkgConfig_FOUND)
     if(NOT DEFINED PHM_WITH_${macro} OR PHM_WITH_${macro})
       pkg_check_modules(phm_${macro} QUIET IMPORTED_TARGET GLOBAL ${module})
     endif()
-    if(phm_${macro}_FOUND AND macro MATCHES "^(MATIO|HDF5|SNDFILE)$")
+    if(phm_${macro}_FOUND AND macro MATCHES "^(MATIO|HDF5|SNDFILE|LIBZIP)$")
       # Linked only by its backend module libphm_io_<name>.so, loaded on first use (docs/io.md, "Backends").
       message(STATUS "phm: ${module} found: its reader is built as a backend module")
     elseif(phm_${macro}_FOUND)

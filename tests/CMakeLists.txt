@@ -68,6 +68,7 @@ if(PHM_INSTALL AND NOT PHM_SANITIZE)
       -DPHM_CONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package
       -DPHM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
       -DPHM_MAT_FILE=${CMAKE_CURRENT_SOURCE_DIR}/data/io/cwru_like.mat
+      -DPHM_MPI_MODULE=$<TARGET_EXISTS:phm_sweep_mpi>
       -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
       -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake")
   set_tests_properties("package: consumer builds against the installed tree" PROPERTIES LABELS package)
@@ -114,7 +115,7 @@ if(PHM_BUILD_TOOLS)
 endif()
 
 # Format backends from the command line: missing modules, a moved tree, --version (docs/io.md, "Backends").
-if(PHM_BUILD_TOOLS AND TARGET phm_io_mat AND TARGET phm_io_hdf5 AND TARGET phm_io_sound)
+if(PHM_BUILD_TOOLS AND TARGET phm_io_mat AND TARGET phm_io_hdf5 AND TARGET phm_io_sound AND TARGET phm_io_npz)
   add_test(NAME "cli: format backends missing, moved with the tool, listed by --version"
     COMMAND "${CMAKE_COMMAND}" -DPHM=$<TARGET_FILE:phm_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/backend_work
       -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -DMODULES=${phm_backend_module_dir}

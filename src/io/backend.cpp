@@ -160,6 +160,40 @@ const BackendLoad& backend_load(Backend b) {
   return loads[i];
 }
 
+namespace {
+
+std::string npz_refusal(void* entry_function, const void*& table) {
+  const NpzEntry* e = call_entry<NpzEntry>(entry_function);
+  table = e;
+  std::string why = header_refusal(e, npz_abi, npz_layout_signature());
+  if (why.empty() && (e->read_file == nullptr || e->read_bytes == nullptr || e->library == nullptr))
+    why = "entry table incomplete";
+  return why;
+}
+
+constexpr const char* npz_module_file = "libphm_io_npz.so";
+
+const ModuleLoad& npz_load() {
+  static std::once_flag once;
+  static ModuleLoad load;
+  std::call_once(once, [] {
+    if (PHM_BACKEND_BUILT_NPZ == 0) {
+      load.failure = "this phm was built without libzip-dev (install it and rebuild)";
+      return;
+    }
+    load = load_module_from(ModuleSpec{npz_module_file, npz_entry_symbol, false, npz_refusal}, backend_search_path());
+  });
+  return load;
+}
+
+}  // namespace
+
+const NpzEntry& npz_backend(const std::string& where) {
+  const ModuleLoad& load = npz_load();
+  if (load.table == nullptr) detail::raise<runtime_error>(where, ": reading NumPy .npz archives (.npz): ", load.failure);
+  return *static_cast<const NpzEntry*>(load.table);
+}
+
 const BackendEntry& backend(Backend b, const std::string& where) {
   const BackendLoad& load = backend_load(b);
   if (load.entry == nullptr) {
@@ -188,6 +222,17 @@ std::vector<BackendStatus> backend_status() {
     }
     out.push_back(std::move(s));
   }
+  BackendStatus npz;
+  npz.formats = ".npz";
+  npz.module = detail::npz_module_file;
+  if (const auto& load = detail::npz_load(); load.table != nullptr) {
+    npz.loaded = true;
+    npz.library = static_cast<const detail::NpzEntry*>(load.table)->library;
+    npz.file = load.file;
+  } else {
+    npz.failure = load.failure;
+  }
+  out.push_back(std::move(npz));
   return out;
 }
 

@@ -15,12 +15,16 @@
 
 #include "recording_readers.hpp"
 
+#include <phm/io/npy.hpp>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace phm::io::detail {
@@ -51,6 +55,35 @@ struct BackendEntry {
 
 /// The module exporting BackendEntry; the core looks it up with dlsym.
 inline constexpr const char* backend_entry_symbol = "phm_io_backend_entry";
+
+/// The .npz module libphm_io_npz.so (src/io/npz.cpp, libzip) has a table of its own: it gives the
+/// arrays of io::read_npz, which io::read_recording then turns into a table like any caller.
+using NpzArrays = std::vector<std::pair<std::string, NpyArray>>;
+inline constexpr std::uint32_t npz_abi = 1;
+[[nodiscard]] constexpr std::uint64_t npz_layout_signature() noexcept {
+  return (std::uint64_t{sizeof(NpyArray)} << 48) ^ (std::uint64_t{sizeof(NpzArrays::value_type)} << 32) ^
+         (std::uint64_t{sizeof(NpzArrays)} << 16) ^ (std::uint64_t{sizeof(std::filesystem::path)} << 8) ^
+         std::uint64_t{sizeof(std::string)};
+}
+struct NpzEntry {
+  std::uint32_t abi;         ///< npz_abi of the module's build
+  std::uint32_t entry_size;  ///< sizeof(NpzEntry) of the module's build
+  const char* phm_version;
+  const char* build_stamp;
+  std::uint64_t layout;      ///< npz_layout_signature()
+  const char* library;       ///< "libzip 1.9.2"
+  NpzArrays (*read_file)(const std::filesystem::path& path);
+  NpzArrays (*read_bytes)(std::span<const std::byte> bytes, std::string_view source);
+};
+inline constexpr const char* npz_entry_symbol = "phm_io_npz_entry";
+
+/// The readers of src/io/npz.cpp (in the module only).
+[[nodiscard]] NpzArrays read_npz_file(const std::filesystem::path& path);
+[[nodiscard]] NpzArrays read_npz_bytes(std::span<const std::byte> bytes, std::string_view source);
+
+/// The .npz module from backend_search_path(), searched once per process (thread-safe).
+/// @throws phm::runtime_error naming `where`, the format, the module file and the places searched.
+[[nodiscard]] const NpzEntry& npz_backend(const std::string& where);
 
 /// The modules of this build.
 enum class Backend { mat, hdf5, sound };
@@ -146,3 +179,5 @@ template <class Table>
 
 /// Defined by each module (src/io/backends/*_module.cpp); the only symbol a module exports.
 extern "C" __attribute__((visibility("default"))) const phm::io::detail::BackendEntry* phm_io_backend_entry();
+/// The .npz module's (src/io/backends/npz_module.cpp).
+extern "C" __attribute__((visibility("default"))) const phm::io::detail::NpzEntry* phm_io_npz_entry();

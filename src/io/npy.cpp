@@ -1,10 +1,11 @@
-// NumPy .npy / .npz (phm/io/npy.hpp). The layout follows numpy/lib/format.py: the magic
+// NumPy .npy / .npz (phm/io/npy.hpp; the .npz archive itself is read by src/io/npz.cpp). The layout follows numpy/lib/format.py: the magic
 // "\x93NUMPY", a version byte pair, a little-endian header length (2 bytes in 1.0, 4 in
 // 2.0/3.0), a Python dict literal {'descr', 'fortran_order', 'shape'} padded with spaces
 // to a multiple of 64 bytes and ended by '\n', then the raw items.
 #include <phm/io.hpp>
 #include <phm/io/npy.hpp>
 
+#include "backend.hpp"
 #include "column_names.hpp"
 
 #include <algorithm>
@@ -14,9 +15,6 @@
 #include <cstring>
 #include <limits>
 
-#ifdef PHM_HAVE_LIBZIP
-#include <zip.h>
-#endif
 
 namespace phm::io {
 
@@ -432,92 +430,13 @@ NpyArray parse_npy(std::string_view bytes, std::string_view source) {
 
 NpyArray read_npy(const std::filesystem::path& path) { return parse_npy(read_file(path), path.string()); }
 
-#ifdef PHM_HAVE_LIBZIP
-namespace {
-
-// The arrays of an open archive (discarded here); `source` names it in messages.
-std::vector<std::pair<std::string, NpyArray>> read_npz_archive(zip_t* archive, const std::string& source) {
-  struct Closer {
-    zip_t* z;
-    ~Closer() { zip_discard(z); }
-  } closer{archive};
-  std::vector<std::pair<std::string, NpyArray>> out;
-  const zip_int64_t n = zip_get_num_entries(archive, 0);
-  if (n <= 0) detail::raise<invalid_argument>(source, ": empty .npz archive (no arrays)");
-  for (zip_int64_t i = 0; i < n; ++i) {
-    const auto index = static_cast<zip_uint64_t>(i);
-    zip_stat_t st;
-    if (zip_stat_index(archive, index, 0, &st) != 0) continue;
-    std::string name = st.name;
-    const std::string where = source + ":" + name;
-    // The sizes come from the archive's directory: bounded before anything is allocated. Deflate
-    // expands at most 1032:1 (RFC 1951: 258 bytes per 2-bit code), so a larger claim is corrupt.
-    if ((st.valid & ZIP_STAT_SIZE) == 0 || (st.valid & ZIP_STAT_COMP_SIZE) == 0)
-      detail::raise<invalid_argument>(where, ": entry without a size in the zip directory");
-    if ((st.size - std::min<zip_uint64_t>(st.size, 1024)) / 1032 > st.comp_size)
-      detail::raise<invalid_argument>(where, ": corrupt entry (", st.size, " bytes from ", st.comp_size, " compressed)");
-    check_memory(2.0 * static_cast<double>(st.size), where + ": the entry", "use a smaller archive");
-    zip_file_t* file = zip_fopen_index(archive, index, 0);
-    if (file == nullptr) detail::raise<invalid_argument>(where, ": cannot read the entry: ", zip_strerror(archive));
-    std::string bytes(static_cast<std::size_t>(st.size), '\0');
-    const zip_int64_t got = zip_fread(file, bytes.data(), st.size);
-    const std::string reason = got < 0 ? zip_file_strerror(file) : "";
-    zip_fclose(file);
-    if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
-      detail::raise<invalid_argument>(where, ": truncated or corrupt entry ", reason);
-    if (name.size() > 4 && name.ends_with(".npy")) name.resize(name.size() - 4);
-    out.emplace_back(name, parse_npy(bytes, where));
-  }
-  return out;
-}
-
-std::string zip_reason(zip_error_t* error) {
-  std::string reason = zip_error_strerror(error);
-  zip_error_fini(error);
-  return reason;
-}
-
-}  // namespace
-#endif
-
+// .npz: libzip's reader is the module libphm_io_npz.so (src/io/npz.cpp; docs/io.md, "Backends").
 std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::path& path) {
-#ifdef PHM_HAVE_LIBZIP
-  int error = 0;
-  zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY, &error);
-  if (archive == nullptr) {
-    // Tell a missing or unreadable file (OS reason) from one that is not a zip archive.
-    (void)read_file(path);
-    zip_error_t ze;
-    zip_error_init_with_code(&ze, error);
-    detail::raise<invalid_argument>(path.string(), ": not a readable .npz (zip) archive: ", zip_reason(&ze));
-  }
-  return read_npz_archive(archive, path.string());
-#else
-  detail::raise<runtime_error>(path.string(), ": reading .npz needs libzip; this phm was built without it (install "
-                               "the Debian package libzip-dev and rebuild)");
-#endif
+  return detail::npz_backend(path.string()).read_file(path);
 }
 
 std::vector<std::pair<std::string, NpyArray>> read_npz(std::span<const std::byte> bytes, std::string_view source) {
-#ifdef PHM_HAVE_LIBZIP
-  // libzip reads the bytes in place (zip_source_buffer, no copy); the archive owns the source.
-  // No bytes: the file reader's message (libzip opens an empty source as an empty archive).
-  if (bytes.empty()) detail::raise<invalid_argument>(source, ": not a readable .npz (zip) archive: Not a zip archive");
-  zip_error_t ze;
-  zip_error_init(&ze);
-  zip_source_t* src = zip_source_buffer_create(bytes.empty() ? nullptr : bytes.data(), bytes.size(), 0, &ze);
-  if (src == nullptr) detail::raise<runtime_error>(source, ": libzip refused the buffer: ", zip_reason(&ze));
-  zip_t* archive = zip_open_from_source(src, ZIP_RDONLY, &ze);
-  if (archive == nullptr) {
-    zip_source_free(src);
-    detail::raise<invalid_argument>(source, ": not a readable .npz (zip) archive: ", zip_reason(&ze));
-  }
-  zip_error_fini(&ze);
-  return read_npz_archive(archive, std::string(source));
-#else
-  detail::raise<runtime_error>(source, ": reading .npz needs libzip; this phm was built without it (install "
-                               "the Debian package libzip-dev and rebuild)");
-#endif
+  return detail::npz_backend(std::string(source)).read_bytes(bytes, source);
 }
 
 std::string format_npy(const Eigen::Ref<const Matrix>& values) {

@@ -45,6 +45,13 @@ execute_process(COMMAND "${prefix}/bin/phm" --version RESULT_VARIABLE rc OUTPUT_
 if(rc OR NOT out MATCHES "[0-9]+\\.[0-9]+\\.[0-9]+" OR NOT out MATCHES "\\.mat: libphm_io_mat\\.so \\([^)]*\\) from ${prefix}/lib/phm")
   message(FATAL_ERROR "the installed phm tool failed (${rc}) or did not load its modules from ${prefix}/lib/phm: ${out}")
 endif()
+# The MPI executor's module, when built (docs/sweep.md, "Building"): installed beside the format
+# backends and found there by the installed tool.
+if(PHM_MPI_MODULE)
+  if(NOT EXISTS "${prefix}/lib/phm/libphm_sweep_mpi.so" OR NOT out MATCHES "\nMPI: libphm_sweep_mpi\\.so \\([^)]*\\) from ${prefix}/lib/phm")
+    message(FATAL_ERROR "the installed phm tool did not load the MPI module from ${prefix}/lib/phm: ${out}")
+  endif()
+endif()
 # The installed examples run as shipped: the CWRU data path is an argument.
 execute_process(COMMAND "${PHM_WORK_DIR}/build/cwru_health_indicator"
                         "${examples}/data/cwru/cwru_48k_drive_end_1hp_features.csv" "${PHM_WORK_DIR}/cwru"

@@ -1,6 +1,6 @@
 // NumPy's binary formats (the .npy format specification, numpy/lib/format.py, versions
-// 1.0-3.0): .npy read and write, .npz (a zip of .npy files) read when phm was built with
-// libzip (PHM_HAVE_LIBZIP). See docs/file_formats.md.
+// 1.0-3.0): .npy read and write, .npz (a zip of .npy files) read by libzip in the module
+// libphm_io_npz.so, loaded on the first .npz read (docs/io.md, "Backends"). See docs/file_formats.md.
 #ifndef PHM_IO_NPY_HPP
 #define PHM_IO_NPY_HPP
 
@@ -64,7 +64,8 @@ struct NpyHeader {
 [[nodiscard]] NpyArray read_npy(const std::filesystem::path& path);
 
 /// The arrays of an .npz file (stored or deflate-compressed), by name without ".npy".
-/// @throws phm::runtime_error if phm was built without libzip (naming the package).
+/// @throws phm::runtime_error if phm was built without libzip or its module libphm_io_npz.so is not
+///         found (naming the package, or every folder searched and PHM_BACKEND_PATH).
 [[nodiscard]] std::vector<std::pair<std::string, NpyArray>> read_npz(const std::filesystem::path& path);
 /// The same from the bytes of an archive in memory (libzip reads them in place); `source` names
 /// them in messages.
