@@ -236,7 +236,28 @@ class H5HeaderCheck {
     if (size > b_.size())
       detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
                                       " bytes of link names, the file has ", b_.size());
-    (void)absolute(u(at + 8 + 2 * lengths_, offsets_), size, "the local heap's data segment");
+    const std::size_t data = absolute(u(at + 8 + 2 * lengths_, offsets_), size, "the local heap's data segment");
+    free_list(at, data, static_cast<std::size_t>(size), u(at + 8 + lengths_, lengths_));
+  }
+
+  // III.D: the heap's free blocks, each starting with the offset of the next (1 ends the list, as
+  // libhdf5 writes it) and its own size. libhdf5 (H5HL__fl_deserialize) reads both lengths of a block
+  // before checking that the block fits the segment, and follows the offsets without looking back, so
+  // a list that returns to an earlier block made it allocate 32 bytes per step until memory ran out
+  // (fuzz_hdf5, 2026-12-17: 1 GB in 33.5 million steps from a 3.8 kB file, main's tool never ended).
+  // Blocks of a valid list are disjoint and at least 2 lengths long, so there are at most
+  // size / (2 lengths) of them; a longer walk is a cycle.
+  void free_list(std::size_t heap_at, std::size_t data, std::size_t size, std::uint64_t block) {
+    const std::size_t entry = 2 * lengths_;
+    for (std::size_t steps = 0; block != 1; ++steps) {
+      if (block >= size || size - block < entry)
+        detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the local heap at byte ", heap_at,
+                                        " has a free block at offset ", block, " of its ", size, "-byte data segment");
+      if (steps == size / entry)
+        detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the free list of the local heap at byte ",
+                                        heap_at, " returns to an earlier block");
+      block = u(data + static_cast<std::size_t>(block), lengths_);
+    }
   }
 
   // IV.A.2.f: versions 1 and 2 (allocation and write times, "defined", then the size and the value,

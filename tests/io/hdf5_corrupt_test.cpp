@@ -148,3 +148,20 @@ TEST_CASE("a compressed chunk that inflates to fewer bytes than a chunk is refus
   check_refused(fixtures / "chunk_inflate.h5",
                 "corrupt HDF5 file: chunk 0 of dataset '/x' holds 64 bytes once inflated, its chunks are 576");
 }
+
+// A fuzz_hdf5 out-of-memory (the campaign of 2026-12-17, seed 31, after 176,040 executions; the
+// reproducer byte for byte): the root group's local heap has one free block, which names itself as
+// the next. libhdf5 follows the list without looking back and allocated 32 bytes per step (1 GB in
+// 33.5 million steps; main's tool did not end in 120 s). A valid list of three blocks out of offset
+// order (make_heap_free_list_h5.py) still reads.
+TEST_CASE("a local heap whose free list returns to an earlier block is refused; a valid list reads",
+          "[io][hdf5]") {
+  check_refused(fixtures / "heap_free_cycle.h5",
+                "corrupt HDF5 file: the free list of the local heap at byte 680 returns to an earlier block");
+  const io::Table t = io::read_table(fixtures / "heap_free_list.h5", io::ReadOptions{});
+  REQUIRE(t.names() == std::vector<std::string>{"alpha_long_name_1", "charlie_long_name_3", "echo_long_name_5"});
+  for (phm::Index i = 0; i < 8; ++i) {
+    CHECK(t.column("charlie_long_name_3")(i) == static_cast<double>(i) + 20.0);
+    CHECK(t.column("echo_long_name_5")(i) == static_cast<double>(i) + 40.0);
+  }
+}
