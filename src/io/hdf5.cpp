@@ -84,8 +84,10 @@ class H5HeaderCheck {
   const std::string& where_;
   std::string name_;
   std::size_t start_ = 0, offsets_ = 0, lengths_ = 0;
+  std::size_t leaf_k_ = 0, internal_k_ = 0;  // the group B-tree's K values (superblocks 0 and 1; else unknown: 0)
   std::uint64_t root_ = 0;
   std::set<std::uint64_t> checked_;  // the object headers walked so far
+  std::set<std::size_t> group_nodes_;  // the group B-tree and symbol table nodes walked so far
 
   // The message being checked (its header's byte and type), for the refusal; -1 between messages.
   std::size_t message_at_ = 0;
@@ -122,6 +124,7 @@ class H5HeaderCheck {
                                                   : at + 12 + 3 * o;
     if (root_field + o > b_.size()) return;
     start_ = at, offsets_ = o, lengths_ = l;
+    if (version < 2) leaf_k_ = static_cast<std::size_t>(u(at + 16, 2)), internal_k_ = static_cast<std::size_t>(u(at + 18, 2));
     root_ = u(root_field, o);
   }
   // The absolute byte of a relative address, with n bytes after it in the file (libhdf5 takes the
@@ -217,9 +220,11 @@ class H5HeaderCheck {
         }
         break;
       }
-      case 0x11:  // symbol table: B-tree, then local heap
-        local_heap(u(p + offsets_, offsets_, end));
+      case 0x11: {  // symbol table: B-tree, then local heap (IV.A.2.r)
+        const Heap heap = local_heap(u(p + offsets_, offsets_, end));
+        group_tree(u(p, offsets_, end), -1, heap);
         break;
+      }
       default:
         break;
     }
@@ -227,17 +232,72 @@ class H5HeaderCheck {
 
   // III.D: "HEAP", version 0, three reserved bytes, the data segment's size, the free list's offset,
   // the data segment's address. libhdf5 allocates the declared size before reading it.
-  void local_heap(std::uint64_t address) {
+  struct Heap {
+    std::size_t data = 0, size = 0;  // the data segment's first byte and size; size 0: not a heap phm reads
+  };
+  Heap local_heap(std::uint64_t address) {
     const std::size_t at = absolute(address, 8 + 2 * lengths_ + offsets_, "the local heap");
     // libhdf5 checks the signature and the version, not the reserved bytes (fuzz_hdf5: "HEAP", 0, then
     // 0x00 0x00 0xf3 and a size of 1.1e19); without them it refuses the heap itself.
-    if (b_.substr(at, 4) != "HEAP" || b_[at + 4] != '\0') return;
+    if (b_.substr(at, 4) != "HEAP" || b_[at + 4] != '\0') return {};
     const std::uint64_t size = u(at + 8, lengths_);
     if (size > b_.size())
       detail::raise<invalid_argument>(where_, ": corrupt HDF5 file: the local heap at byte ", at, " declares ", size,
                                       " bytes of link names, the file has ", b_.size());
     const std::size_t data = absolute(u(at + 8 + 2 * lengths_, offsets_), size, "the local heap's data segment");
     free_list(at, data, static_cast<std::size_t>(size), u(at + 8 + lengths_, lengths_));
+    return {data, static_cast<std::size_t>(size)};
+  }
+
+  // III.A.1: a group's version 1 B-tree node: "TREE", node type 0, level, entries used (2), left and
+  // right siblings, then keys and children alternately (a group's keys are heap offsets, one length
+  // each). libhdf5 1.10.8 descends into every child without comparing its level with its parent's, so
+  // a level-1 node listing itself as a child recursed until the stack overflowed (SIGSEGV; crafted from
+  // an h5py file of 600 links). A node's children must have its level minus one, which makes every
+  // path end; a node reached twice (a cycle or shared subtree, which libhdf5 would walk again and again)
+  // is refused, and so is a node with more entries than 2K (the superblock's K, where it has one).
+  void group_tree(std::uint64_t address, int level_expected, const Heap& heap) {
+    const std::size_t at = absolute(address, 8 + 2 * offsets_, "a group B-tree node");
+    if (b_.substr(at, 4) != "TREE" || b_[at + 4] != '\0') return;  // libhdf5 refuses the node itself
+    if (!group_nodes_.insert(at).second) fail(at, "the group B-tree reaches its node at byte " + std::to_string(at) + " twice");
+    const auto level = static_cast<int>(u(at + 5, 1));
+    const auto entries = static_cast<std::size_t>(u(at + 6, 2));
+    if (level_expected >= 0 && level != level_expected)
+      fail(at, "the group B-tree node at byte " + std::to_string(at) + " has level " + std::to_string(level) +
+                   ", its parent's children have level " + std::to_string(level_expected));
+    if (internal_k_ != 0 && entries > 2 * internal_k_)
+      fail(at, "the group B-tree node at byte " + std::to_string(at) + " lists " + std::to_string(entries) +
+                   " children, at most 2K = " + std::to_string(2 * internal_k_));
+    for (std::size_t i = 0, p = at + 8 + 2 * offsets_ + lengths_; i < entries; ++i, p += offsets_ + lengths_) {
+      const std::uint64_t child = u(p, offsets_);
+      if (level > 0)
+        group_tree(child, level - 1, heap);
+      else
+        symbol_node(child, heap);
+    }
+  }
+
+  // III.C: "SNOD", version 1, reserved, the number of symbols (2), then the entries: the link name's
+  // offset in the group's local heap, the object header's address, cache type (4), reserved (4) and a
+  // 16-byte scratch pad. At most 2K entries (leaf K), all in the file; each name must start inside the
+  // heap's data segment and end there (libhdf5 copies it up to its terminating zero).
+  void symbol_node(std::uint64_t address, const Heap& heap) {
+    const std::size_t at = absolute(address, 8, "a symbol table node");
+    if (b_.substr(at, 4) != "SNOD") return;  // libhdf5 refuses the node itself
+    if (!group_nodes_.insert(at).second) fail(at, "the group B-tree reaches the symbol table node at byte " + std::to_string(at) + " twice");
+    const auto symbols = static_cast<std::size_t>(u(at + 6, 2)), entry = 2 * offsets_ + 24;
+    if (leaf_k_ != 0 && symbols > 2 * leaf_k_)
+      fail(at, "the symbol table node at byte " + std::to_string(at) + " holds " + std::to_string(symbols) +
+                   " links, at most 2K = " + std::to_string(2 * leaf_k_));
+    (void)span(at + 8, symbols * entry, "the symbol table node's entries");
+    if (heap.size == 0) return;
+    for (std::size_t i = 0; i < symbols; ++i) {
+      const std::uint64_t name = u(at + 8 + i * entry, offsets_);
+      if (name >= heap.size || b_.substr(heap.data + name, heap.size - name).find('\0') == std::string_view::npos)
+        fail(at, "link " + std::to_string(i) + " of the symbol table node at byte " + std::to_string(at) +
+                     " has its name at offset " + std::to_string(name) + ", which does not end within the " +
+                     std::to_string(heap.size) + "-byte local heap");
+    }
   }
 
   // III.D: the heap's free blocks, each starting with the offset of the next (1 ends the list, as
@@ -530,8 +590,13 @@ bool is_dataset(hid_t file, const std::string& name) {
 // The datasets of the file as "/group/name", in H5Lvisit's order, every object header checked first.
 std::vector<std::string> list_datasets(hid_t file, H5HeaderCheck& check) {
   Listing listing{&check, {}, nullptr};
-  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, check_link, &listing);
+  const herr_t visited = H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, check_link, &listing);
   if (listing.failure) std::rethrow_exception(listing.failure);
+  // libhdf5 stops at a group it cannot read (a link name outside its heap, a node it refuses); the
+  // links met before would be a silent part of the file.
+  if (visited < 0)
+    detail::raise<invalid_argument>(check.where(), ": corrupt HDF5 file: libhdf5 cannot list its groups after ",
+                                    listing.links.size(), " links (a group's index or names are damaged)");
   std::vector<std::string> datasets;
   for (const auto& [name, hard] : listing.links)
     if (is_dataset(file, name)) datasets.push_back("/" + name);

@@ -136,9 +136,46 @@ TEST_CASE("a zero chunk dimension, and a local heap with non-zero reserved bytes
 // A fuzz_hdf5 stack overflow (the reproducer, seed 7 of the 200,000-run run): the group
 // /bearing1/acc links to itself and its header counts one link, so libhdf5's H5Lvisit does not
 // remember it and recurses until the stack overflows (main's phm never ends: killed after 20 s).
+// The reproducer's /bearing1/acc shares its parent's B-tree, which the group B-tree walk refuses
+// first; selfref_count1.h5 (make_group_btree_h5.py) is the same cycle through a link to the group
+// itself, refused at 64 levels, while the valid cycle it was made from (link count 2) reads.
 TEST_CASE("a group linked into itself is refused at 64 levels instead of recursing without end", "[io][hdf5]") {
   check_refused(fixtures / "link_cycle.h5",
-                "corrupt HDF5 file: groups nested more than 64 deep at '/bearing1/acc/acc/acc/acc/acc");
+                "corrupt HDF5 file: the object header of '/bearing1/acc', message of type 0x11 at byte 1848: "
+                "the group B-tree reaches its node at byte 840 twice");
+  check_refused(fixtures / "selfref_count1.h5",
+                "corrupt HDF5 file: groups nested more than 64 deep at '/bearing1/self/self/self/self/self");
+  const io::Table t = io::read_table(fixtures / "selfref.h5", io::ReadOptions{});
+  REQUIRE(t.names() == std::vector<std::string>{"x"});
+  CHECK(t.column("x")(3) == 3.0);
+}
+
+// A group's B-tree and symbol table nodes are walked before libhdf5 iterates them
+// (make_group_btree_h5.py: 12 links with K = 1, a B-tree ten levels deep). Main's tool crashed on
+// btree_self.h5 (the root listing itself: SIGSEGV, a stack overflow in libhdf5), and read
+// snod_symbols.h5 (3 links in a node libhdf5 allocates for 2: a write past its array that ASan cannot
+// see inside the uninstrumented library), snod_name.h5 and btree_level.h5 without complaint.
+TEST_CASE("hdf5: a group B-tree that loops, skips levels, or overfills its nodes is refused; a deep valid one reads",
+          "[io][hdf5]") {
+  const std::string at = "corrupt HDF5 file: the object header of '/', message of type 0x11 at byte 112: ";
+  check_refused(fixtures / "btree_self.h5", at + "the group B-tree reaches its node at byte 136 twice");
+  check_refused(fixtures / "btree_level.h5",
+                at + "the group B-tree node at byte 10112 has level 8, its parent's children have level 4");
+  check_refused(fixtures / "btree_entries.h5", at + "the group B-tree node at byte 136 lists 3 children, at most 2K = 2");
+  check_refused(fixtures / "snod_symbols.h5", at + "the symbol table node at byte 232 holds 3 links, at most 2K = 2");
+  check_refused(fixtures / "snod_name.h5", at + "link 0 of the symbol table node at byte 232 has its name at offset "
+                                                "1000000, which does not end within the 176-byte local heap");
+  // A node the walk passes but libhdf5 refuses (its version): H5Lvisit fails part way, which main's tool
+  // took for the end of the listing ("no dataset named '/d05' ... (present: )" on a damaged file).
+  check_refused(fixtures / "snod_version.h5",
+                "corrupt HDF5 file: libhdf5 cannot list its groups after 7 links (a group's index or names are damaged)");
+  const io::Table t = io::read_table(fixtures / "group_btree.h5", io::ReadOptions{});
+  REQUIRE(t.names().size() == 12);
+  for (int k = 0; k < 12; ++k) {
+    const std::string name = (k < 10 ? "d0" : "d") + std::to_string(k);
+    CHECK(t.column(name)(0) == static_cast<double>(k));
+    CHECK(t.column(name)(1) == static_cast<double>(k) + 0.5);
+  }
 }
 
 // A fuzz_hdf5 heap-buffer-overflow (the reproducer, seed 3): a gzip dataset whose chunks declare 72
