@@ -84,10 +84,11 @@ class H5HeaderCheck {
   const std::string& where_;
   std::string name_;
   std::size_t start_ = 0, offsets_ = 0, lengths_ = 0;
-  std::size_t leaf_k_ = 0, internal_k_ = 0;  // the group B-tree's K values (superblocks 0 and 1; else unknown: 0)
+  // The version 1 B-trees' K values: groups' leaf and internal nodes, chunk indexes (superblocks 0 and 1; 0: unknown)
+  std::size_t leaf_k_ = 0, internal_k_ = 0, chunk_k_ = 0;
   std::uint64_t root_ = 0;
-  std::set<std::uint64_t> checked_;  // the object headers walked so far
-  std::set<std::size_t> group_nodes_;  // the group B-tree and symbol table nodes walked so far
+  std::set<std::uint64_t> checked_;   // the object headers walked so far
+  std::set<std::size_t> tree_nodes_;  // the version 1 B-tree and symbol table nodes walked so far
 
   // The message being checked (its header's byte and type), for the refusal; -1 between messages.
   std::size_t message_at_ = 0;
@@ -124,7 +125,10 @@ class H5HeaderCheck {
                                                   : at + 12 + 3 * o;
     if (root_field + o > b_.size()) return;
     start_ = at, offsets_ = o, lengths_ = l;
-    if (version < 2) leaf_k_ = static_cast<std::size_t>(u(at + 16, 2)), internal_k_ = static_cast<std::size_t>(u(at + 18, 2));
+    if (version < 2) {
+      leaf_k_ = static_cast<std::size_t>(u(at + 16, 2)), internal_k_ = static_cast<std::size_t>(u(at + 18, 2));
+      chunk_k_ = version == 1 ? static_cast<std::size_t>(u(at + 24, 2)) : 32;  // 32: libhdf5's default, not stored
+    }
     root_ = u(root_field, o);
   }
   // The absolute byte of a relative address, with n bytes after it in the file (libhdf5 takes the
@@ -222,7 +226,7 @@ class H5HeaderCheck {
       }
       case 0x11: {  // symbol table: B-tree, then local heap (IV.A.2.r)
         const Heap heap = local_heap(u(p + offsets_, offsets_, end));
-        group_tree(u(p, offsets_, end), -1, heap);
+        btree(u(p, offsets_, end), 0, lengths_, -1, heap);
         break;
       }
       default:
@@ -249,29 +253,36 @@ class H5HeaderCheck {
     return {data, static_cast<std::size_t>(size)};
   }
 
-  // III.A.1: a group's version 1 B-tree node: "TREE", node type 0, level, entries used (2), left and
-  // right siblings, then keys and children alternately (a group's keys are heap offsets, one length
-  // each). libhdf5 1.10.8 descends into every child without comparing its level with its parent's, so
-  // a level-1 node listing itself as a child recursed until the stack overflowed (SIGSEGV; crafted from
-  // an h5py file of 600 links). A node's children must have its level minus one, which makes every
-  // path end; a node reached twice (a cycle or shared subtree, which libhdf5 would walk again and again)
-  // is refused, and so is a node with more entries than 2K (the superblock's K, where it has one).
-  void group_tree(std::uint64_t address, int level_expected, const Heap& heap) {
-    const std::size_t at = absolute(address, 8 + 2 * offsets_, "a group B-tree node");
-    if (b_.substr(at, 4) != "TREE" || b_[at + 4] != '\0') return;  // libhdf5 refuses the node itself
-    if (!group_nodes_.insert(at).second) fail(at, "the group B-tree reaches its node at byte " + std::to_string(at) + " twice");
+  // III.A.1: a version 1 B-tree node: "TREE", node type (0: a group's links, 1: a dataset's chunks),
+  // level, entries used (2), left and right siblings, then keys and children alternately. libhdf5
+  // 1.10.8 descends into every child without comparing its level with its parent's, so a level-1 node
+  // listing itself as a child recursed until the stack overflowed (SIGSEGV; crafted from h5py files of
+  // 600 links and of 200 chunks). A node's children must have its level minus one, which makes every
+  // path end; a node reached twice (a cycle or a shared subtree, which libhdf5 would walk again and
+  // again) is refused, and so is a node with more entries than 2K (the superblock's K, where known).
+  // The children of level 0 are symbol table nodes (groups) or chunks (not walked). `key`: the bytes
+  // of a key, a heap offset (one length) for a group; for chunks their size (4), filter mask (4) and
+  // one 8-byte offset per layout dimension (the dataset's rank plus one).
+  void btree(std::uint64_t address, unsigned type, std::size_t key, int level_expected, const Heap& heap) {
+    const char* tree = type == 0 ? "the group B-tree" : "the chunk B-tree";
+    const std::size_t at =
+        absolute(address, 8 + 2 * offsets_, type == 0 ? "a group B-tree node" : "a chunk B-tree node");
+    if (b_.substr(at, 4) != "TREE" || u(at + 4, 1) != type) return;  // libhdf5 refuses the node itself
+    if (!tree_nodes_.insert(at).second)
+      fail(at, std::string(tree) + " reaches its node at byte " + std::to_string(at) + " twice");
     const auto level = static_cast<int>(u(at + 5, 1));
-    const auto entries = static_cast<std::size_t>(u(at + 6, 2));
+    const auto entries = static_cast<std::size_t>(u(at + 6, 2)), k = type == 0 ? internal_k_ : chunk_k_;
     if (level_expected >= 0 && level != level_expected)
-      fail(at, "the group B-tree node at byte " + std::to_string(at) + " has level " + std::to_string(level) +
+      fail(at, std::string(tree) + " node at byte " + std::to_string(at) + " has level " + std::to_string(level) +
                    ", its parent's children have level " + std::to_string(level_expected));
-    if (internal_k_ != 0 && entries > 2 * internal_k_)
-      fail(at, "the group B-tree node at byte " + std::to_string(at) + " lists " + std::to_string(entries) +
-                   " children, at most 2K = " + std::to_string(2 * internal_k_));
-    for (std::size_t i = 0, p = at + 8 + 2 * offsets_ + lengths_; i < entries; ++i, p += offsets_ + lengths_) {
+    if (k != 0 && entries > 2 * k)
+      fail(at, std::string(tree) + " node at byte " + std::to_string(at) + " lists " + std::to_string(entries) +
+                   " children, at most 2K = " + std::to_string(2 * k));
+    if (level == 0 && type == 1) return;
+    for (std::size_t i = 0, p = at + 8 + 2 * offsets_ + key; i < entries; ++i, p += offsets_ + key) {
       const std::uint64_t child = u(p, offsets_);
       if (level > 0)
-        group_tree(child, level - 1, heap);
+        btree(child, type, key, level - 1, heap);
       else
         symbol_node(child, heap);
     }
@@ -284,7 +295,8 @@ class H5HeaderCheck {
   void symbol_node(std::uint64_t address, const Heap& heap) {
     const std::size_t at = absolute(address, 8, "a symbol table node");
     if (b_.substr(at, 4) != "SNOD") return;  // libhdf5 refuses the node itself
-    if (!group_nodes_.insert(at).second) fail(at, "the group B-tree reaches the symbol table node at byte " + std::to_string(at) + " twice");
+    if (!tree_nodes_.insert(at).second)
+      fail(at, "the group B-tree reaches the symbol table node at byte " + std::to_string(at) + " twice");
     const auto symbols = static_cast<std::size_t>(u(at + 6, 2)), entry = 2 * offsets_ + 24;
     if (leaf_k_ != 0 && symbols > 2 * leaf_k_)
       fail(at, "the symbol table node at byte " + std::to_string(at) + " holds " + std::to_string(symbols) +
@@ -342,7 +354,7 @@ class H5HeaderCheck {
       if (cls == 0)
         (void)u(q + 4, static_cast<std::size_t>(u(q, 4, end)), end);
       else if (cls == 2)
-        chunk_dims(dims, rank, 4, end);
+        chunk_dims(dims, rank, 4, end), chunk_tree(u(p + 8, offsets_, end), rank);
       else
         (void)u(p, q - p, end);
       return;
@@ -351,7 +363,10 @@ class H5HeaderCheck {
     const std::size_t q = p + 2;
     if (cls == 0) (void)u(q + 2, static_cast<std::size_t>(u(q, 2, end)), end);
     if (cls == 1) (void)u(q, offsets_ + lengths_, end);
-    if (cls == 2 && version == 3) chunk_dims(q + 1 + offsets_, u(q, 1, end), 4, end);
+    if (cls == 2 && version == 3) {
+      chunk_dims(q + 1 + offsets_, u(q, 1, end), 4, end);
+      chunk_tree(u(q + 1, offsets_, end), u(q, 1, end));
+    }
     if (cls == 2 && version > 3) chunk_index(q, end);
   }
   // A chunk's dimensions (the last is the element size): libhdf5 divides the dataset's extent by
@@ -360,6 +375,14 @@ class H5HeaderCheck {
     if (rank < 1 || rank > 33) fail(at, "a chunked layout of rank " + std::to_string(rank));
     for (std::size_t k = 0; k < rank; ++k)
       if (u(at + k * width, width, end) == 0) fail(at, "a chunk dimension of 0");
+  }
+  // Layouts 1-3 index a dataset's chunks by a version 1 B-tree (unless no chunk is written yet).
+  void chunk_tree(std::uint64_t address, std::uint64_t dimensions) {
+    if (address == undefined_address()) return;
+    btree(address, 1, 8 + 8 * static_cast<std::size_t>(dimensions), -1, Heap{});
+  }
+  [[nodiscard]] std::uint64_t undefined_address() const {
+    return offsets_ == 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * offsets_)) - 1;
   }
   // Version 4 chunked layout: flags, rank, the bytes of each dimension, the dimensions, the index type
   // and its parameters (single chunk: filtered size and mask if flagged; fixed array: 1 byte;

@@ -137,7 +137,7 @@ TEST_CASE("a zero chunk dimension, and a local heap with non-zero reserved bytes
 // /bearing1/acc links to itself and its header counts one link, so libhdf5's H5Lvisit does not
 // remember it and recurses until the stack overflows (main's phm never ends: killed after 20 s).
 // The reproducer's /bearing1/acc shares its parent's B-tree, which the group B-tree walk refuses
-// first; selfref_count1.h5 (make_group_btree_h5.py) is the same cycle through a link to the group
+// first; selfref_count1.h5 (make_btree_h5.py) is the same cycle through a link to the group
 // itself, refused at 64 levels, while the valid cycle it was made from (link count 2) reads.
 TEST_CASE("a group linked into itself is refused at 64 levels instead of recursing without end", "[io][hdf5]") {
   check_refused(fixtures / "link_cycle.h5",
@@ -151,7 +151,7 @@ TEST_CASE("a group linked into itself is refused at 64 levels instead of recursi
 }
 
 // A group's B-tree and symbol table nodes are walked before libhdf5 iterates them
-// (make_group_btree_h5.py: 12 links with K = 1, a B-tree ten levels deep). Main's tool crashed on
+// (make_btree_h5.py: 12 links with K = 1, a B-tree ten levels deep). Main's tool crashed on
 // btree_self.h5 (the root listing itself: SIGSEGV, a stack overflow in libhdf5), and read
 // snod_symbols.h5 (3 links in a node libhdf5 allocates for 2: a write past its array that ASan cannot
 // see inside the uninstrumented library), snod_name.h5 and btree_level.h5 without complaint.
@@ -161,14 +161,16 @@ TEST_CASE("hdf5: a group B-tree that loops, skips levels, or overfills its nodes
   check_refused(fixtures / "btree_self.h5", at + "the group B-tree reaches its node at byte 136 twice");
   check_refused(fixtures / "btree_level.h5",
                 at + "the group B-tree node at byte 10112 has level 8, its parent's children have level 4");
-  check_refused(fixtures / "btree_entries.h5", at + "the group B-tree node at byte 136 lists 3 children, at most 2K = 2");
+  check_refused(fixtures / "btree_entries.h5",
+                at + "the group B-tree node at byte 136 lists 3 children, at most 2K = 2");
   check_refused(fixtures / "snod_symbols.h5", at + "the symbol table node at byte 232 holds 3 links, at most 2K = 2");
   check_refused(fixtures / "snod_name.h5", at + "link 0 of the symbol table node at byte 232 has its name at offset "
                                                 "1000000, which does not end within the 176-byte local heap");
   // A node the walk passes but libhdf5 refuses (its version): H5Lvisit fails part way, which main's tool
   // took for the end of the listing ("no dataset named '/d05' ... (present: )" on a damaged file).
-  check_refused(fixtures / "snod_version.h5",
-                "corrupt HDF5 file: libhdf5 cannot list its groups after 7 links (a group's index or names are damaged)");
+  check_refused(
+      fixtures / "snod_version.h5",
+      "corrupt HDF5 file: libhdf5 cannot list its groups after 7 links (a group's index or names are damaged)");
   const io::Table t = io::read_table(fixtures / "group_btree.h5", io::ReadOptions{});
   REQUIRE(t.names().size() == 12);
   for (int k = 0; k < 12; ++k) {
@@ -191,8 +193,7 @@ TEST_CASE("a compressed chunk that inflates to fewer bytes than a chunk is refus
 // the next. libhdf5 follows the list without looking back and allocated 32 bytes per step (1 GB in
 // 33.5 million steps; main's tool did not end in 120 s). A valid list of three blocks out of offset
 // order (make_heap_free_list_h5.py) still reads.
-TEST_CASE("a local heap whose free list returns to an earlier block is refused; a valid list reads",
-          "[io][hdf5]") {
+TEST_CASE("a local heap whose free list returns to an earlier block is refused; a valid list reads", "[io][hdf5]") {
   check_refused(fixtures / "heap_free_cycle.h5",
                 "corrupt HDF5 file: the free list of the local heap at byte 680 returns to an earlier block");
   const io::Table t = io::read_table(fixtures / "heap_free_list.h5", io::ReadOptions{});
@@ -201,4 +202,16 @@ TEST_CASE("a local heap whose free list returns to an earlier block is refused; 
     CHECK(t.column("charlie_long_name_3")(i) == static_cast<double>(i) + 20.0);
     CHECK(t.column("echo_long_name_5")(i) == static_cast<double>(i) + 40.0);
   }
+}
+
+// The chunk index of layouts 1-3 is a version 1 B-tree too (node type 1), walked the same way before
+// H5Dopen: chunk_btree_self.h5 (make_btree_h5.py, 200 chunks of 2 values) lists its root as a child,
+// on which main's tool crashed (SIGSEGV, the stack overflowing in libhdf5); the valid file reads.
+TEST_CASE("hdf5: a chunk B-tree that loops is refused; a valid two-level one reads", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_btree_self.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 896: the chunk B-tree "
+                "reaches its node at byte 1400 twice");
+  const io::Table t = io::read_table(fixtures / "chunk_btree.h5", io::ReadOptions{});
+  REQUIRE(t.rows() == 400);
+  for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("x")(i) == static_cast<double>(i));
 }

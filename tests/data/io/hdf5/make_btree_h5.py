@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Group B-tree fixtures (tests/io/hdf5_corrupt_test.cpp), written by h5py with the earliest file format
+"""Version 1 B-tree fixtures (tests/io/hdf5_corrupt_test.cpp), written by h5py with the earliest file format
 (symbol-table groups) and K = 1 (2 children per B-tree node, 2 links per symbol table node), so that 12
 links make a B-tree of two levels in a 7 kB file; then damaged one field at a time. Run from this folder.
 
@@ -15,6 +15,8 @@ links make a B-tree of two levels in a 7 kB file; then damaged one field at a ti
   selfref.h5          valid: /bearing1/self is a hard link to /bearing1 (a cycle HDF5 allows; libhdf5
                       visits the group once because its header counts 2 links)
   selfref_count1.h5   the same with the header's link count set to 1: libhdf5 recursed without end
+  chunk_btree.h5      valid: /x = 0..399 in 200 chunks of 2, whose B-tree (type 1) has two levels
+  chunk_btree_self.h5 its root lists itself as its second child (main's phm: SIGSEGV in libhdf5)
 """
 import ctypes
 import struct
@@ -68,3 +70,11 @@ with h5py.File("selfref.h5", "w", libver="earliest") as f:
 raw = open("selfref.h5", "rb").read()
 assert raw[header] == 1 and struct.unpack_from("<I", raw, header + 4)[0] == 2
 patched("selfref.h5", "selfref_count1.h5", lambda b: struct.pack_into("<I", b, header + 4, 1))
+
+with h5py.File("chunk_btree.h5", "w", libver="earliest") as f:
+    f.create_dataset("x", data=np.arange(400.0), chunks=(2,))
+raw = open("chunk_btree.h5", "rb").read()
+tree = raw.find(b"TREE\x01")  # the chunk index (node type 1)
+assert raw[tree + 5] == 1 and struct.unpack_from("<H", raw, tree + 6)[0] >= 2
+key = 8 + 8 * 2  # chunk size, filter mask, one offset per layout dimension (rank 1 + the element)
+patched("chunk_btree.h5", "chunk_btree_self.h5", lambda b: struct.pack_into("<Q", b, tree + 8 + 2 * O + key + O + key, tree))
