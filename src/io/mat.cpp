@@ -1,5 +1,6 @@
 // MATLAB .mat v4, v5 and (through HDF5) v7.3, read with libmatio (docs/io.md says why), after phm
 // has checked every size libmatio would trust (docs/error_handling.md, "Limits").
+#include "hdf5_walk.hpp"
 #include "recording_readers.hpp"
 
 #include <algorithm>
@@ -379,6 +380,10 @@ MatLayout check_mat_layout(std::string_view bytes, const std::string& where) {
     if (swap) version = __builtin_bswap16(version);
     if ((native || swap) && version == 0x0100) return check_mat5_elements(bytes, swap, where);
     if ((native || swap) && version == 0x0200) {
+      // libmatio lists and reads a v7.3 file through libhdf5 on its own, so every object reachable
+      // from the root is walked first, as the HDF5 reader walks each before libhdf5 reads it.
+      H5HeaderCheck walk(bytes, where);
+      if (walk.usable()) walk.everything();
       MatLayout v73;
       v73.hdf5 = true;
       return v73;

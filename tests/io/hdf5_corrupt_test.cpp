@@ -215,3 +215,29 @@ TEST_CASE("hdf5: a chunk B-tree that loops is refused; a valid two-level one rea
   REQUIRE(t.rows() == 400);
   for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("x")(i) == static_cast<double>(i));
 }
+
+// libmatio reads a MATLAB v7.3 file through libhdf5 with no callback before each step, so the walk
+// covers every object reachable from the root before libmatio opens it (make_mat73_walk.py). Main's
+// tool crashed on the looping chunk B-tree (SIGSEGV) and did not end on the looping heap free list.
+TEST_CASE("MATLAB v7.3: the HDF5 walk runs before libmatio; loops in a nested object are refused", "[io][hdf5][mat]") {
+  const auto refused = [](const std::string& file, const std::string& message) {
+    INFO(file);
+    REQUIRE_THROWS_WITH(io::read_table(fixtures / file, io::ReadOptions{}), Catch::Contains(file + ": " + message));
+    std::ifstream in(fixtures / file, std::ios::binary);
+    const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::byte> bytes(raw.size());
+    std::memcpy(bytes.data(), raw.data(), raw.size());
+    io::ReadOptions o;
+    o.format = io::Format::mat;
+    REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.mat"), Catch::Contains("image.mat: " + message));
+  };
+  refused("mat73_chunk_loop.mat",
+          "corrupt HDF5 file: the object header of '/X105_DE_time', message of type 0x08 at "
+          "byte 1424: the chunk B-tree reaches its node at byte 1912 twice");
+  refused("mat73_heap_loop.mat",
+          "corrupt HDF5 file: the free list of the local heap at byte 1192 returns to an earlier "
+          "block");
+  const io::Table t = io::read_table(fixtures / "mat73_chunked.mat", io::ReadOptions{});
+  REQUIRE(t.rows() == 400);
+  for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("X105_DE_time")(i) == static_cast<double>(i));
+}
