@@ -7,3 +7,5 @@ foreach(target csv json_pipeline json_modes json_gmm json_lstm json_indicators j
   target_link_libraries(fuzz_${target} PRIVATE phm::phm)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# fuzz_hdf5 also runs the internal HDF5 walk of MATLAB v7.3 files (src/io/hdf5_walk.hpp) on its input.
+target_include_directories(fuzz_hdf5 PRIVATE "${PROJECT_SOURCE_DIR}/src/io")
