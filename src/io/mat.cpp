@@ -110,6 +110,16 @@ std::uint32_t mat_u32(std::string_view bytes, std::size_t at, bool swap) {
   return swap ? __builtin_bswap32(v) : v;
 }
 
+// Whether libmatio reads dimensions from the tag at `at` (an array's second tag). An uncompressed
+// array's (mat5.c ReadRankDims) only if the whole type word is miINT32 (5); a compressed one's
+// (inflate.c InflateRankDims) if its low 16 bits are, and then it takes the second word as the byte
+// count even where the upper bits mark a small element (fuzz_mat: type 0x08000005 and a count of
+// 0x42000000 made it calloc 4.4 GB for a 712-byte file).
+bool mat5_reads_dims(std::string_view bytes, std::size_t at, bool swap, bool compressed) {
+  const std::uint32_t type = mat_u32(bytes, at, swap);
+  return compressed ? (type & 0xffff) == 5 || (type >> 16) == 0 : (type >> 16) == 0;
+}
+
 // The number of fields of a struct whose name tag is at `at`: the field name length (an int32
 // element) and the names that follow (mat5.c ReadNextStructField: names bytes / name length).
 double mat5_struct_fields(std::string_view bytes, std::size_t at, std::size_t end, bool swap) {
@@ -143,7 +153,7 @@ double mat5_struct_fields(std::string_view bytes, std::size_t at, std::size_t en
 // `begin`/`end` bound the array body; `body` is the size it declares (larger than end - begin when
 // only a prefix of an inflated element is at hand).
 void check_mat5_header(std::string_view bytes, std::size_t begin, std::size_t end, std::size_t body, bool swap,
-                       const std::string& where) {
+                       bool compressed, const std::string& where) {
   const auto refuse = [&](std::size_t at, const auto&... what) {
     detail::raise<invalid_argument>(where, ": corrupt .mat file: the array at byte ", at, " ", what...);
   };
@@ -155,8 +165,8 @@ void check_mat5_header(std::string_view bytes, std::size_t begin, std::size_t en
   const std::uint32_t dims_type = mat_u32(bytes, begin + 16, swap), dims_count = mat_u32(bytes, begin + 20, swap);
   double elements = 1;
   std::size_t name_at = begin + 24;  // a small dimensions element: no dimensions read, the name follows
-  if ((dims_type >> 16) == 0) {
-    if (dims_type != 5 || dims_count % 4 != 0)
+  if (mat5_reads_dims(bytes, begin + 16, swap, compressed)) {
+    if ((dims_type & 0xffff) != 5 || dims_count % 4 != 0)
       refuse(begin, "has dimensions of type ", dims_type, " and ", dims_count,
              " bytes (libmatio reads miINT32 dimensions, 4 bytes each)");
     if (dims_count > end - begin - 24) refuse(begin, "declares ", dims_count, " bytes of dimensions, it has ", end - begin - 24);
@@ -183,8 +193,8 @@ void check_mat5_header(std::string_view bytes, std::size_t begin, std::size_t en
 // name of the length its tag declares (fuzz_mat: 3.9 GB for a 463-byte file). A tag whose upper 16
 // bits are set is a small element holding at most 4 bytes in the tag itself. An empty nested array
 // (0 bytes: an empty cell) is skipped by libmatio.
-void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t end, bool swap, int depth,
-                       const std::string& where) {
+void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t end, bool swap, bool compressed,
+                       int depth, const std::string& where) {
   if (depth > 64) detail::raise<invalid_argument>(where, ": corrupt .mat file: arrays nested more than 64 deep");
   if (depth > 1 && begin == end) return;
   for (std::size_t at = begin; at + 8 <= end;) {
@@ -201,19 +211,19 @@ void check_mat5_matrix(std::string_view bytes, std::size_t begin, std::size_t en
     if (count > left)
       detail::raise<invalid_argument>(where, ": corrupt .mat file: the subelement at byte ", at, " declares ", count,
                                       " bytes, its array has ", left, " after it");
-    if (type == 14) check_mat5_matrix(bytes, at + 8, at + 8 + count, swap, depth + 1, where);
+    if (type == 14) check_mat5_matrix(bytes, at + 8, at + 8 + count, swap, compressed, depth + 1, where);
     at += 8 + std::min<std::size_t>((static_cast<std::size_t>(count) + 7) / 8 * 8, left);
   }
-  check_mat5_header(bytes, begin, end, end - begin, swap, where);
+  check_mat5_header(bytes, begin, end, end - begin, swap, compressed, where);
 }
 
 // The name of the array whose body (after its miMATRIX tag) starts at `begin`, as libmatio reads it
 // (mat5.c, Mat_VarReadNextInfo5): the third tag, after 16 bytes of flags and the dimensions; a small
 // element holds it in its tag; it ends at its first zero byte. Empty if it is not within `end`.
-std::string mat5_array_name(std::string_view bytes, std::size_t begin, std::size_t end, bool swap) {
+std::string mat5_array_name(std::string_view bytes, std::size_t begin, std::size_t end, bool swap, bool compressed) {
   if (begin + 32 > end) return {};
   std::size_t at = begin + 24;
-  if ((mat_u32(bytes, begin + 16, swap) >> 16) == 0)
+  if (mat5_reads_dims(bytes, begin + 16, swap, compressed))
     at += (static_cast<std::size_t>(mat_u32(bytes, begin + 20, swap)) + 7) / 8 * 8;
   if (at + 8 > end) return {};
   const std::uint32_t type = mat_u32(bytes, at, swap);
@@ -268,10 +278,11 @@ std::string check_mat5_compressed(std::string_view bytes, std::size_t begin, std
                                     " compressed bytes inflate to at most ", 1032 * count + 1024);
   const std::size_t end = std::min(inner.size(), 8 + declared);
   const std::string inner_where = where + " (inside the compressed element at byte " + std::to_string(begin - 8) + ")";
-  check_mat5_header(inner, 8, end, declared, swap, inner_where);
+  check_mat5_header(inner, 8, end, declared, swap, true, inner_where);
   // The name: the third tag, after 16 bytes of flags and the dimensions.
   std::size_t at = 8 + 24;
-  if ((mat_u32(inner, 8 + 16, swap) >> 16) == 0) at += (static_cast<std::size_t>(mat_u32(inner, 8 + 20, swap)) + 7) / 8 * 8;
+  if (mat5_reads_dims(inner, 8 + 16, swap, true))
+    at += (static_cast<std::size_t>(mat_u32(inner, 8 + 20, swap)) + 7) / 8 * 8;
   if (at + 8 <= end && mat_u32(inner, at, swap) == 1 && mat_u32(inner, at + 4, swap) > end - at - 8)
     detail::raise<invalid_argument>(inner_where, ": corrupt .mat file: the variable name at byte ", at, " declares ",
                                     mat_u32(inner, at + 4, swap), " bytes (names of more than ", end - at - 8,
@@ -284,11 +295,11 @@ std::string check_mat5_compressed(std::string_view bytes, std::size_t begin, std
   if ((cls == 1 || cls == 2 || cls == 16) && 8 + declared > inner.size()) {
     check_memory(static_cast<double>(declared), inner_where, "store the cells uncompressed");
     const std::string whole = inflate_prefix(bytes, begin, count, 8 + declared, where);
-    check_mat5_matrix(whole, 8, whole.size(), swap, 1, inner_where);
+    check_mat5_matrix(whole, 8, whole.size(), swap, true, 1, inner_where);
   } else if (cls == 1 || cls == 2 || cls == 16) {
-    check_mat5_matrix(inner, 8, end, swap, 1, inner_where);
+    check_mat5_matrix(inner, 8, end, swap, true, 1, inner_where);
   }
-  return mat5_array_name(inner, 8, end, swap);
+  return mat5_array_name(inner, 8, end, swap, true);
 }
 #endif
 
@@ -315,8 +326,8 @@ MatLayout check_mat5_elements(std::string_view bytes, bool swap, const std::stri
     c = std::max(c, capacity);
   };
   for (const auto& [begin, end] : matrices) {
-    check_mat5_matrix(bytes, begin, end, swap, 1, where);
-    note(mat5_array_name(bytes, begin, end, swap), end - begin);
+    check_mat5_matrix(bytes, begin, end, swap, false, 1, where);
+    note(mat5_array_name(bytes, begin, end, swap, false), end - begin);
   }
 #ifdef PHM_HAVE_ZLIB
   for (const auto& [begin, count] : compressed)

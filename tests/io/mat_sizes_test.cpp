@@ -74,3 +74,13 @@ TEST_CASE("the variables of a .mat file are checked against memory together, not
 TEST_CASE("a .mat name tag must lie in its array, and so must the name it declares", "[io][mat]") {
   require_refused("mat_name_past_end.mat", "the array at byte 464 of 35 bytes has no room for its name tag at byte 496");
 }
+
+// fuzz_mat, the lead's campaign of 2026-12-17 (seed 31, after 2,244,504 executions; the reproducer
+// byte for byte): a compressed array whose dimensions tag is 0x08000005 with a count of 0x42000000.
+// phm took the upper bits for a small element (no dimensions read), as libmatio does for an
+// uncompressed array; for a compressed one libmatio (InflateRankDims) looks at the low 16 bits only
+// and callocs the count (4.4 GB for this 712-byte file; ASan's malloc limit stopped the fuzzer).
+TEST_CASE("a compressed .mat array's dimensions are read as libmatio inflates them", "[io][mat]") {
+  require_refused("mat_compressed_dims.mat", "(inside the compressed element at byte 128): corrupt .mat file: the array "
+                                             "at byte 8 declares 1107296256 bytes of dimensions, it has 646");
+}
