@@ -51,16 +51,6 @@ bool env_set(const char* name) {
   return v != nullptr && *v != '\0' && std::string_view(v) != "0";
 }
 
-// Why a format backend's table is not this build's, or "" when it is.
-std::string backend_refusal(void* entry_function, const void*& table) {
-  const BackendEntry* e = call_entry<BackendEntry>(entry_function);
-  table = e;
-  std::string why = header_refusal(e, backend_abi, layout_signature());
-  if (why.empty() && (e->read_file == nullptr || e->read_bytes == nullptr || e->library == nullptr))
-    why = "entry table incomplete";
-  return why;
-}
-
 // One folder: the accepted table, or why not (appended to `why`).
 const void* try_folder(const ModuleSpec& spec, const std::filesystem::path& file, std::string& why) {
   std::error_code ec;
@@ -145,7 +135,9 @@ BackendLoad load_backend_from(Backend b, const std::vector<std::filesystem::path
     out.failure = std::string("this phm was built without ") + d.package + " (install it and rebuild)";
     return out;
   }
-  const ModuleLoad load = load_module_from(ModuleSpec{d.file, backend_entry_symbol, false, backend_refusal}, dirs);
+  const ModuleLoad load = load_module_from(ModuleSpec{d.file, backend_entry_symbol, false,
+                                                     accept_table<BackendEntry, backend_abi, layout_signature,
+                                                                  readers_set<BackendEntry>>}, dirs);
   out.entry = static_cast<const BackendEntry*>(load.table);
   out.file = load.file;
   out.failure = load.failure;
@@ -162,15 +154,6 @@ const BackendLoad& backend_load(Backend b) {
 
 namespace {
 
-std::string npz_refusal(void* entry_function, const void*& table) {
-  const NpzEntry* e = call_entry<NpzEntry>(entry_function);
-  table = e;
-  std::string why = header_refusal(e, npz_abi, npz_layout_signature());
-  if (why.empty() && (e->read_file == nullptr || e->read_bytes == nullptr || e->library == nullptr))
-    why = "entry table incomplete";
-  return why;
-}
-
 constexpr const char* npz_module_file = "libphm_io_npz.so";
 
 const ModuleLoad& npz_load() {
@@ -181,7 +164,8 @@ const ModuleLoad& npz_load() {
       load.failure = "this phm was built without libzip-dev (install it and rebuild)";
       return;
     }
-    load = load_module_from(ModuleSpec{npz_module_file, npz_entry_symbol, false, npz_refusal}, backend_search_path());
+    load = load_module_from(ModuleSpec{npz_module_file, npz_entry_symbol, false,
+                                           accept_table<NpzEntry, npz_abi, npz_layout_signature, readers_set<NpzEntry>>}, backend_search_path());
   });
   return load;
 }

@@ -158,6 +158,23 @@ template <class Table>
   return function();
 }
 
+/// ModuleSpec::accept for a table type: calls the entry function, then header_refusal with `abi`
+/// and `layout()`, then `complete` (every pointer the core calls is set).
+template <class Entry, std::uint32_t abi, std::uint64_t (*layout)() noexcept, bool (*complete)(const Entry&) noexcept>
+[[nodiscard]] std::string accept_table(void* entry_function, const void*& table) {
+  const Entry* e = call_entry<Entry>(entry_function);
+  table = e;
+  std::string why = header_refusal(e, abi, layout());
+  if (why.empty() && !complete(*e)) why = "entry table incomplete";
+  return why;
+}
+
+/// The completeness of a reader table (BackendEntry, NpzEntry).
+template <class Entry>
+[[nodiscard]] bool readers_set(const Entry& e) noexcept {
+  return e.read_file != nullptr && e.read_bytes != nullptr && e.library != nullptr;
+}
+
 /// The folders searched for modules, in order (docs/io.md, "Backends"): PHM_BACKEND_PATH (a `:` list);
 /// unless PHM_BACKEND_PATH_ONLY is set to a non-empty value other than 0, then the folders relative to
 /// the binary that holds this code (dladdr: the executable or the Python extension), the configured

@@ -16,14 +16,9 @@ namespace {
 
 using detail::MpiEntry;
 
-std::string mpi_refusal(void* entry_function, const void*& table) {
-  const MpiEntry* e = io::detail::call_entry<MpiEntry>(entry_function);
-  table = e;
-  std::string why = io::detail::header_refusal(e, detail::mpi_module_abi, detail::mpi_layout_signature());
-  if (why.empty() && (e->library == nullptr || e->create == nullptr || e->destroy == nullptr || e->run == nullptr ||
-                      e->rank == nullptr || e->size == nullptr))
-    why = "entry table incomplete";
-  return why;
+bool complete(const MpiEntry& e) noexcept {
+  return e.library != nullptr && e.create != nullptr && e.destroy != nullptr && e.run != nullptr && e.rank != nullptr &&
+         e.size != nullptr;
 }
 
 // The module, searched once per process, opened RTLD_GLOBAL: Open MPI opens its components (mca_*.so)
@@ -41,7 +36,9 @@ const io::detail::ModuleLoad& mpi_load() {
       load.failure = "this phm was built without MPI (install libopenmpi-dev and rebuild)";
       return;
     }
-    const io::detail::ModuleSpec spec{detail::mpi_module_file, detail::mpi_entry_symbol, true, mpi_refusal};
+    const io::detail::ModuleSpec spec{detail::mpi_module_file, detail::mpi_entry_symbol, true,
+                                        io::detail::accept_table<MpiEntry, detail::mpi_module_abi,
+                                                                 detail::mpi_layout_signature, complete>};
     load = io::detail::load_module_from(spec, io::detail::backend_search_path());
   });
   return load;
