@@ -14,19 +14,13 @@ set(mat "${DATA}/io/cwru_like.mat")
 # No module anywhere: PHM_BACKEND_PATH is an empty folder and the built-in folders are skipped.
 set(ENV{PHM_BACKEND_PATH} "${dir}/empty")
 set(ENV{PHM_BACKEND_PATH_ONLY} "1")
-phm_run(features --in "${mat}" --column X097_DE_time --fs 12000 --window 64 --hop 64 --out f.csv)
-phm_check_error("missing module"
-  "cwru_like\\.mat: reading MATLAB \\.mat files \\(\\.mat\\): the backend module libphm_io_mat\\.so was not found or refused; searched: ${dir}/empty \\(no libphm_io_mat\\.so\\) \\(set PHM_BACKEND_PATH")
-if(EXISTS "${dir}/f.csv")
-  message(FATAL_ERROR "missing module: f.csv was written")
-endif()
+phm_fails("missing module"
+  "cwru_like\\.mat: reading MATLAB \\.mat files \\(\\.mat\\): the backend module libphm_io_mat\\.so was not found or refused; searched: ${dir}/empty \\(no libphm_io_mat\\.so\\) \\(set PHM_BACKEND_PATH"
+  f.csv features --in "${mat}" --column X097_DE_time --fs 12000 --window 64 --hop 64 --out f.csv)
 no_temporaries("missing module")
-phm_run(features --in "${DATA}/io/arrays.npz" --column x --fs 1000 --window 8 --hop 8 --out n.csv)
-phm_check_error("missing npz module"
-  "arrays\\.npz: reading NumPy \\.npz archives \\(\\.npz\\): the backend module libphm_io_npz\\.so was not found or refused; searched: ${dir}/empty \\(no libphm_io_npz\\.so\\) \\(set PHM_BACKEND_PATH")
-if(EXISTS "${dir}/n.csv")
-  message(FATAL_ERROR "missing npz module: n.csv was written")
-endif()
+phm_fails("missing npz module"
+  "arrays\\.npz: reading NumPy \\.npz archives \\(\\.npz\\): the backend module libphm_io_npz\\.so was not found or refused; searched: ${dir}/empty \\(no libphm_io_npz\\.so\\) \\(set PHM_BACKEND_PATH"
+  n.csv features --in "${DATA}/io/arrays.npz" --column x --fs 1000 --window 8 --hop 8 --out n.csv)
 file(WRITE "${dir}/x.csv" "t,x\n0,1\n0.001,2\n0.002,3\n0.003,4\n")
 phm_ok("csv without modules" features --in x.csv --column x --fs 1000 --window 2 --hop 2 --out g.csv)
 phm_ok("version without modules" --version)
