@@ -4,6 +4,7 @@
 #include <phm/cwt/transform.hpp>
 
 #include "fftw.hpp"
+#include "half_length.hpp"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -186,6 +187,24 @@ void copy_streaming(const std::complex<Scalar>* from, Index n, std::complex<Scal
   std::copy(from, from + n, to);
 }
 
+/// copy_streaming from the two halves of a full-rate output on the M/2 plan (even padded positions
+/// in data[0, half), odd ones in data[half, 2·half)): to[t] = W at position first + t.
+template <class Scalar>
+void copy_streaming_split(const std::complex<Scalar>* data, Index half, Index first, Index n, std::complex<Scalar>* to) {
+  const auto at = [&](Index q) { return data + (q & 1) * half + (q >> 1); };
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<Scalar, double>) {
+    if (reinterpret_cast<std::uintptr_t>(to) % 16 == 0) {
+      auto* dst = reinterpret_cast<double*>(to);
+      for (Index i = 0; i < n; ++i) _mm_stream_pd(dst + 2 * i, _mm_loadu_pd(reinterpret_cast<const double*>(at(first + i))));
+      _mm_sfence();
+      return;
+    }
+  }
+#endif
+  for (Index i = 0; i < n; ++i) to[i] = *at(first + i);
+}
+
 template <class Scalar>
 struct Cwt<Scalar>::Impl {
   using Complex = std::complex<Scalar>;
@@ -196,7 +215,51 @@ struct Cwt<Scalar>::Impl {
     Index k_hi = -1;               // last stored bin (k_hi < k_lo: empty)
     const Scalar* filter = nullptr;  // c(s)·|ψ̂(s ω_k)|/M for k in [k_lo, k_hi], in Bank::filters
     Index decimation = 1;          // multi-rate factor D (divides M)
-    std::size_t plan_slot = 0;     // inverse plan of length M/D
+    std::size_t plan_slot = 0;     // inverse plan of length M/D (unused when D = 1 and Bank::half)
+  };
+
+  /// The coefficients of one scale as the inverse FFT left them: W at padded position i·decimation
+  /// is (*this)[i], i < length; with `half` > 0 (full rate on the M/2 plan, half_length.hpp) the even
+  /// positions are data[0 … half) and the odd ones data[half … 2·half).
+  struct Samples {
+    const Complex* data = nullptr;
+    Index decimation = 1;
+    Index length = 0;
+    Index half = 0;
+
+    [[nodiscard]] Complex operator[](Index i) const { return half ? data[(i & 1) * half + (i >> 1)] : data[i]; }
+    /// to[t] = (*this)[first + t], t < count <= length − first (the full-rate output columns).
+    void copy(Index first, Index count, Complex* to) const {
+      if (half == 0) copy_streaming(data + first, count, to);
+      else copy_streaming_split(data, half, first, count, to);
+    }
+    /// g[t] = |W|² at decimated index first + t (taken modulo length: the padding wraps), t < count.
+    void norms(Index first, Index count, Scalar* g) const {
+      Index i = (first % length + length) % length;
+      Index t = 0;
+      while (t < count) {
+        if (half == 0) {  // contiguous runs up to the wrap (vectorizable)
+          const Index run = std::min(count - t, length - i);
+          for (Index r = 0; r < run; ++r) g[t + r] = std::norm(data[i + r]);
+          t += run;
+          i = 0;
+        } else if ((i & 1) != 0 || count - t < 2) {
+          g[t++] = std::norm((*this)[i]);
+          if (++i == length) i = 0;
+        } else {  // pairs (even, odd) from the two halves
+          const Index pairs = std::min((count - t) / 2, (length - i) / 2);
+          const Complex* even = data + i / 2;
+          const Complex* odd = data + half + i / 2;
+          for (Index p = 0; p < pairs; ++p) {
+            g[t + 2 * p] = std::norm(even[p]);
+            g[t + 2 * p + 1] = std::norm(odd[p]);
+          }
+          t += 2 * pairs;
+          i += 2 * pairs;
+          if (i == length) i = 0;
+        }
+      }
+    }
   };
 
   /// What depends only on the FFT length M, the scales and the options, so that transforms of
@@ -207,8 +270,14 @@ struct Cwt<Scalar>::Impl {
     Index m = 0;
     std::vector<Band> bands;
     std::unique_ptr<AlignedArray<Scalar, Scalar>> filters;  // every band's filter, back to back
-    typename F::Plan forward = nullptr;
-    std::vector<std::pair<Index, typename F::Plan>> inverse;  // (length, plan); slot 0 = length M
+    /// Length-M FFTs on the M/2 plan (half_length.hpp; M a multiple of 16): no r2c and no length-M
+    /// plan is made, `twiddles` holds e^{2πik/M}, k < M/2.
+    bool half = false;
+    std::unique_ptr<AlignedArray<Complex, Scalar>> twiddles;
+    std::size_t half_slot = 0;  // the plan of length M/2 (half)
+    std::size_t full_slot = 0;  // the plan of length M (not half)
+    typename F::Plan forward = nullptr;  // r2c of length M (not half)
+    std::vector<std::pair<Index, typename F::Plan>> inverse;  // (length, plan)
     mutable detail::ArrayPool<Scalar, Scalar> signal_pool;
     mutable detail::ArrayPool<Complex, Scalar> spectrum_pool;
     mutable detail::ArrayPool<Complex, Scalar> product_pool;
@@ -245,7 +314,16 @@ struct Cwt<Scalar>::Impl {
   CwtOptions options;
   Vector scales;
   Vector frequencies;
-  Vector coi;
+  /// The cone of influence, computed on first use (the frames never need it, and for a long
+  /// block its first touch costs page faults): coi_once guards it, so a const Cwt stays thread-safe.
+  mutable Vector coi;
+  mutable std::once_flag coi_once;
+  const Vector& cone_of_influence() const {
+    std::call_once(coi_once, [this] { fill_coi(); });
+    return coi;
+  }
+  /// Cone of influence (TC98 §3g): the e-folding time coi_factor·s equals the distance to the edge.
+  void fill_coi() const;
   bool analytic = true;
   Complex phase{1, 0};  // constant phase of ψ̂* (DOG: conj(−i^m)); 1 for the analytic wavelets
   std::shared_ptr<Bank> bank;
@@ -255,13 +333,16 @@ struct Cwt<Scalar>::Impl {
        std::shared_ptr<Bank> donor = nullptr);
   /// Argument checks of the constructor (sizes, options, scales below the Nyquist frequency).
   void validate() const;
-  /// Padding p, FFT length M and the cone of influence (TC98 §3g).
+  /// Padding p and FFT length M.
   void plan_padding();
   /// The plans, and per scale the stored filter band c(s)·|ψ̂(s ω_k)|/M, the multi-rate
   /// decimation and its plan.
   void build_bank(std::complex<double> ph);
-  /// One band's filter values c(s)·|ψ̂(s ω_k)|/M, k = k_lo … k_hi (per_unit: bins per unit of u).
-  void fill_filter(const Band& band, double per_unit, double s, std::complex<double> ph, Scalar* filter) const;
+  /// One band's filter values c(s)·|ψ̂(s ω_k)|/M, k = k_lo … k_hi, into `filter` (band.filter;
+  /// per_unit: bins per unit of u). `octave`: the filled band of the scale 2s, whose values it may
+  /// reuse, or nullptr.
+  void fill_filter(const Band& band, double per_unit, double s, std::complex<double> ph, const Band* octave,
+                   Scalar* filter) const;
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
@@ -272,7 +353,7 @@ struct Cwt<Scalar>::Impl {
     Index j_min = 0;            // first decimated index used by any window (may be −1: wraps)
     Index j_max = 0;            // last (may reach the inverse length: wraps)
     std::vector<Index> first;   // per window: first decimated index
-    std::vector<Index> offset;  // per window: start in `w`
+    std::vector<Index> offset;  // per window: start of its phase's pattern in `w`
     std::vector<Index> count;
     std::vector<double> w;      // empty for D = 1: every weight is `uniform`
     double uniform = 0.0;       // D = 1: 1/L, the plain mean
@@ -282,6 +363,71 @@ struct Cwt<Scalar>::Impl {
   mutable std::mutex pooling_mutex;
   mutable std::map<std::tuple<Index, Index, bool>, std::shared_ptr<const WeightSet>> pooling_cache;
 
+  /// The cubic pooling weights of one window whose first padded sample a has phase r0 = a mod D,
+  /// relative to its first decimated index ⌊a/D⌋ − 1: they depend on r0 alone (not on a), so the
+  /// windows of one phase share one pattern (at most D of them, instead of one per window). `cubic`
+  /// holds the four weights (times 1/L) per sub-position r/D; `local` is zeroed, (r0+L−1)/D + 4 long.
+  static void phase_pattern(Index wl, Index d, Index r0, const std::vector<std::array<double, 4>>& cubic,
+                            double* local) {
+    Index i = 0;
+    Index r = r0;
+    for (Index q = 0; q < wl; ++q) {
+      const auto& c = cubic[static_cast<std::size_t>(r)];
+      double* at = local + i;
+      at[0] += c[0];
+      at[1] += c[1];
+      at[2] += c[2];
+      at[3] += c[3];
+      if (++r == d) {
+        r = 0;
+        ++i;
+      }
+    }
+  }
+
+  /// The weights of decimation d: one pattern per phase (a mod D) met, per window its first index,
+  /// its count and which pattern it uses (plain mean 1/L when d = 1).
+  Weights weights_for(Index d, Index wl, Index hop, Index windows) const {
+    Weights wt;
+    const double inv = 1.0 / static_cast<double>(wl);
+    // Cubic weights for the D sub-positions f = r/D, r = 0 … D−1.
+    std::vector<std::array<double, 4>> cubic(static_cast<std::size_t>(d));
+    for (Index r = 0; r < d; ++r) {
+      const double f = static_cast<double>(r) / static_cast<double>(d);
+      cubic[static_cast<std::size_t>(r)] = {inv * (-f * (f - 1.0) * (f - 2.0) / 6.0),
+                                            inv * ((f + 1.0) * (f - 1.0) * (f - 2.0) / 2.0),
+                                            inv * (-(f + 1.0) * f * (f - 2.0) / 2.0),
+                                            inv * ((f + 1.0) * f * (f - 1.0) / 6.0)};
+    }
+    if (d == 1) wt.uniform = inv;  // not stored: every weight is 1/L
+    std::vector<Index> pattern_at(static_cast<std::size_t>(d), -1);  // offset in w per phase
+    wt.first.reserve(static_cast<std::size_t>(windows));
+    wt.offset.reserve(static_cast<std::size_t>(windows));
+    wt.count.reserve(static_cast<std::size_t>(windows));
+    for (Index w = 0; w < windows; ++w) {
+      const Index a = w * hop + pad;
+      // decimated indices [j0, j1] that window w reads
+      const Index j0 = d == 1 ? a : a / d - 1;
+      const Index j1 = d == 1 ? a + wl - 1 : (a + wl - 1) / d + 2;
+      Index offset = 0;
+      if (d > 1) {
+        Index& at = pattern_at[static_cast<std::size_t>(a % d)];
+        if (at < 0) {
+          at = static_cast<Index>(wt.w.size());
+          wt.w.resize(wt.w.size() + static_cast<std::size_t>(j1 - j0 + 1), 0.0);
+          phase_pattern(wl, d, a % d, cubic, wt.w.data() + at);
+        }
+        offset = at;
+      }
+      wt.first.push_back(j0);
+      wt.offset.push_back(offset);
+      wt.count.push_back(j1 - j0 + 1);
+      if (w == 0) wt.j_min = j0;
+      wt.j_max = std::max(wt.j_max, j1);
+    }
+    return wt;
+  }
+
   std::shared_ptr<const WeightSet> pooling_weights(Index wl, Index hop, Index windows, bool multirate) const {
     const auto key = std::make_tuple(wl, hop, multirate);
     {
@@ -290,59 +436,9 @@ struct Cwt<Scalar>::Impl {
       if (it != pooling_cache.end()) return it->second;
     }
     auto set = std::make_shared<WeightSet>();
-    const double inv = 1.0 / static_cast<double>(wl);
     for (const auto& band : bank->bands) {
       const Index d = multirate ? band.decimation : 1;
-      if (set->count(d)) continue;
-      Weights& wt = (*set)[d];
-      // Cubic weights for the D sub-positions f = r/D, r = 0 … D−1.
-      std::vector<std::array<double, 4>> cubic(static_cast<std::size_t>(d));
-      for (Index r = 0; r < d; ++r) {
-        const double f = static_cast<double>(r) / static_cast<double>(d);
-        cubic[static_cast<std::size_t>(r)] = {inv * (-f * (f - 1.0) * (f - 2.0) / 6.0),
-                                              inv * ((f + 1.0) * (f - 1.0) * (f - 2.0) / 2.0),
-                                              inv * (-(f + 1.0) * f * (f - 2.0) / 2.0),
-                                              inv * ((f + 1.0) * f * (f - 1.0) / 6.0)};
-      }
-      const auto span_of = [&](Index w) {  // decimated indices [j0, j1] that window w reads
-        const Index a = w * hop + pad;
-        return d == 1 ? std::pair{a, a + wl - 1} : std::pair{a / d - 1, (a + wl - 1) / d + 2};
-      };
-      std::size_t total = 0;
-      for (Index w = 0; w < windows; ++w) total += static_cast<std::size_t>(span_of(w).second - span_of(w).first + 1);
-      if (d == 1) wt.uniform = inv;  // not stored: they would be the largest part
-      else wt.w.reserve(total);      // one allocation: the weights of long blocks run to megabytes
-      wt.first.reserve(static_cast<std::size_t>(windows));
-      wt.offset.reserve(static_cast<std::size_t>(windows));
-      wt.count.reserve(static_cast<std::size_t>(windows));
-      for (Index w = 0; w < windows; ++w) {
-        const Index a = w * hop + pad;
-        const auto [j0, j1] = span_of(w);
-        const auto base = wt.w.size();
-        if (d > 1) {
-          wt.w.resize(base + static_cast<std::size_t>(j1 - j0 + 1), 0.0);
-          double* local = wt.w.data() + base;
-          Index i = a / d;
-          Index r = a % d;
-          for (Index q = a; q < a + wl; ++q) {
-            const auto& c = cubic[static_cast<std::size_t>(r)];
-            double* at = local + (i - 1 - j0);
-            at[0] += c[0];
-            at[1] += c[1];
-            at[2] += c[2];
-            at[3] += c[3];
-            if (++r == d) {
-              r = 0;
-              ++i;
-            }
-          }
-        }
-        wt.first.push_back(j0);
-        wt.offset.push_back(static_cast<Index>(base));
-        wt.count.push_back(j1 - j0 + 1);
-        if (w == 0) wt.j_min = j0;
-        wt.j_max = std::max(wt.j_max, j1);
-      }
+      if (!set->count(d)) set->emplace(d, weights_for(d, wl, hop, windows));
     }
     std::lock_guard<std::mutex> lock(pooling_mutex);
     return pooling_cache.emplace(key, std::move(set)).first->second;
@@ -397,17 +493,63 @@ struct Cwt<Scalar>::Impl {
     }
   }
 
-  /// Runs the transform of `x`, calling consume(j, out, decimation, length, scratch) for every
-  /// scale j with out[i] = W at padded position i·decimation, i < length, and scratch an array of
-  /// M + 8 values the call may use. Scales are shared among the threads; consume must only write
-  /// data belonging to scale j.
+  /// The full-rate product Z_k = X_k·c(s)·ψ̂*(s ω_k) (and the DOG's mirror bins) as the two inputs of
+  /// the M/2 inverse FFTs (half_length.hpp): A_k = Z_k + Z_{k+M/2} in z[0, M/2), B_k = (Z_k − Z_{k+M/2})·ω^k
+  /// in z[M/2, M). z must be all zero on entry.
+  void fill_split(const Band& band, const Complex* spectrum, Complex* z) const {
+    const Index h = m / 2;
+    const Complex* w = bank->twiddles->data();
+    const Scalar* f = band.filter;
+    Complex* a = z;
+    Complex* b = z + h;
+    const auto add = [&](Index q, Complex v) {
+      if (q < h) {
+        a[q] += v;
+        b[q] += detail::multiply(v, w[q]);
+      } else {
+        a[q - h] += v;
+        b[q - h] -= detail::multiply(v, w[q - h]);
+      }
+    };
+    if (analytic) {
+      const Index top = std::min(band.k_hi, h - 1);
+      for (Index k = band.k_lo; k <= top; ++k) {
+        const Complex y = spectrum[k] * f[k - band.k_lo];
+        a[k] = y;
+        b[k] = detail::multiply(y, w[k]);
+      }
+      if (band.k_hi >= h) add(h, spectrum[h] * f[h - band.k_lo]);  // the Nyquist bin
+      return;
+    }
+    for (Index k = band.k_lo; k <= band.k_hi; ++k) {
+      const Complex y = spectrum[k] * f[k - band.k_lo] * phase;
+      add(k, y);
+      if (k != 0 && 2 * k != m) add(m - k, std::conj(y));
+    }
+  }
+
+  /// The spectrum X_k, k = 0 … M/2, of the padded signal in `real` (which it overwrites).
+  void forward_fft(Scalar* real, Complex* spectrum) const {
+    if (!bank->half) {
+      F::execute_r2c(bank->forward, real, detail::as_fftw(spectrum));
+      return;
+    }
+    detail::pack_conjugate(real, m);
+    auto* packed = reinterpret_cast<Complex*>(real);
+    F::execute_c2c(bank->inverse[bank->half_slot].second, detail::as_fftw(packed), detail::as_fftw(packed));
+    detail::real_spectrum_from_half(packed, bank->twiddles->data(), m, spectrum);
+  }
+
+  /// Runs the transform of `x`, calling consume(j, samples, scratch) for every scale j (Samples: W at
+  /// every decimation-th padded position), with scratch an array of M + 8 values the call may use.
+  /// Scales are shared among the threads; consume must only write data belonging to scale j.
   template <class Consume>
   void execute(const Scalar* x, bool multirate, Consume&& consume) const {
     const auto untouched = [](auto*, std::size_t) {};
     auto real = bank->signal_pool.acquire(static_cast<std::size_t>(m), untouched);
     auto spectrum = bank->spectrum_pool.acquire(static_cast<std::size_t>(m / 2 + 1), untouched);
     fill_padded(x, real.data());
-    F::execute_r2c(bank->forward, real.data(), detail::as_fftw(spectrum.data()));
+    forward_fft(real.data(), spectrum.data());
 
     const auto scale_count = static_cast<Index>(bank->bands.size());
     const auto work = [&](Index first, Index step) {
@@ -418,11 +560,20 @@ struct Cwt<Scalar>::Impl {
       for (Index j = first; j < scale_count; j += step) {
         const Band& band = bank->bands[static_cast<std::size_t>(j)];
         const Index decimation = multirate ? band.decimation : 1;
+        if (decimation == 1 && bank->half) {
+          const auto plan = bank->inverse[bank->half_slot].second;
+          fill_split(band, spectrum.data(), z.data());
+          F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(z.data()));
+          F::execute_c2c(plan, detail::as_fftw(z.data() + m / 2), detail::as_fftw(z.data() + m / 2));
+          consume(j, Samples{z.data(), 1, m, m / 2}, scratch.data());
+          std::fill(z.data(), z.data() + m, Complex(0, 0));
+          continue;
+        }
         const Index length = m / decimation;
-        const auto plan = bank->inverse[multirate ? band.plan_slot : 0].second;
+        const auto plan = bank->inverse[decimation == 1 ? bank->full_slot : band.plan_slot].second;
         fill_product(band, spectrum.data(), length, z.data());
         F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(z.data()));
-        consume(j, static_cast<const Complex*>(z.data()), decimation, length, scratch.data());
+        consume(j, Samples{z.data(), decimation, length, 0}, scratch.data());
         std::fill(z.data(), z.data() + length, Complex(0, 0));  // the in-place FFT filled all of it
       }
       z.keep(true);
@@ -518,13 +669,17 @@ void Cwt<Scalar>::Impl::plan_padding() {
     while (m % options.fft_length_multiple != 0) m = efficient_fft_length(m + 1);
   }
   PHM_CHECK(m <= std::numeric_limits<int>::max(), where, "FFT length ", m, " exceeds FFTW's int range");
+}
 
-  // Cone of influence (TC98 §3g): e-folding time coi_factor·s equals the distance to the edge.
+template <class Scalar>
+void Cwt<Scalar>::Impl::fill_coi() const {
   coi.resize(n);
-  for (Index i = 0; i < n; ++i)
-    coi[i] = options.padding == Padding::periodic
-                 ? std::numeric_limits<double>::infinity()
-                 : static_cast<double>(std::min(i, n - 1 - i)) / (fs * wavelet.coi_factor());
+  if (options.padding == Padding::periodic) {
+    coi.setConstant(std::numeric_limits<double>::infinity());
+  } else {
+    const double per_sample = options.sampling_rate * options.wavelet.coi_factor();  // one virtual call
+    for (Index i = 0; i < n; ++i) coi[i] = static_cast<double>(std::min(i, n - 1 - i)) / per_sample;
+  }
 }
 
 template <class Scalar>
@@ -534,14 +689,19 @@ void Cwt<Scalar>::Impl::build_bank(std::complex<double> ph) {
   auto& bands = bank->bands;
   const unsigned flags = options.planner == PlannerEffort::measure ? FFTW_MEASURE : FFTW_ESTIMATE;
   std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-  {
+  bank->half = detail::uses_half_length(m);
+  if (bank->half) {
+    bank->half_slot = bank->plan_for(m / 2, flags);
+    bank->twiddles = std::make_unique<AlignedArray<Complex, Scalar>>(static_cast<std::size_t>(m / 2));
+    detail::half_length_twiddles(m, bank->twiddles->data());
+  } else {
     AlignedArray<Scalar, Scalar> in(static_cast<std::size_t>(m));
     AlignedArray<Complex, Scalar> out(static_cast<std::size_t>(m / 2 + 1));
     bank->forward = F::plan_r2c(static_cast<int>(m), in.data(), detail::as_fftw(out.data()), flags);
     if (bank->forward == nullptr)
       phm::detail::raise<runtime_error>(where, ": FFTW could not plan a forward FFT of length ", m);
+    bank->full_slot = bank->plan_for(m, flags);
   }
-  bank->plan_for(m, flags);
   const Wavelet::Band stored = options.wavelet.band(options.band_tolerance);
   const double bins_per_u = static_cast<double>(m) / (2.0 * std::numbers::pi * options.sampling_rate);  // k = u·M/(2π s f_s)
   const double nyquist_bin = static_cast<double>(m / 2);
@@ -559,28 +719,49 @@ void Cwt<Scalar>::Impl::build_bank(std::complex<double> ph) {
     Index d = 1;
     while (2 * d <= wanted && m % (2 * d) == 0) d *= 2;
     band.decimation = d;
-    band.plan_slot = bank->plan_for(m / d, flags);
+    band.plan_slot = d == 1 && bank->half ? bank->half_slot : bank->plan_for(m / d, flags);
   }
   // One array for all filters (one allocation, huge pages when large).
   bank->filters = std::make_unique<AlignedArray<Scalar, Scalar>>(total);
   Scalar* next = bank->filters->data();
-  for (Index j = 0; j < scales.size(); ++j) {
-    Band& band = bands[static_cast<std::size_t>(j)];
+  std::vector<Scalar*> writable;  // band.filter, writable while the bank is built
+  for (Band& band : bands) {
     band.filter = next;
-    fill_filter(band, bins_per_u / scales[j], scales[j], ph, next);
+    writable.push_back(next);
     next += std::max<Index>(0, band.k_hi - band.k_lo + 1);
+  }
+  // Largest scale first, so that the scale one octave up (twice as large) is done before a scale
+  // that can reuse it (fill_filter).
+  std::vector<Index> order(static_cast<std::size_t>(scales.size()));
+  for (Index j = 0; j < scales.size(); ++j) order[static_cast<std::size_t>(j)] = j;
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return scales[a] > scales[b]; });
+  std::map<double, Index> done;  // scale -> index, of the filters filled so far
+  for (const Index j : order) {
+    const auto twice = done.find(2.0 * scales[j]);
+    const Band* octave = twice == done.end() ? nullptr : &bands[static_cast<std::size_t>(twice->second)];
+    fill_filter(bands[static_cast<std::size_t>(j)], bins_per_u / scales[j], scales[j], ph, octave,
+                writable[static_cast<std::size_t>(j)]);
+    done.emplace(scales[j], j);
   }
 }
 
 template <class Scalar>
 void Cwt<Scalar>::Impl::fill_filter(const Band& band, double per_unit, double s, std::complex<double> ph,
-                                    Scalar* filter) const {
-  const double norm = (options.normalization == Normalization::l2
-                           ? std::sqrt(2.0 * std::numbers::pi * s * options.sampling_rate)
-                           : 1.0) /
-                      static_cast<double>(m);
+                                    const Band* octave, Scalar* filter) const {
+  const bool l2 = options.normalization == Normalization::l2;
+  const double norm = (l2 ? std::sqrt(2.0 * std::numbers::pi * s * options.sampling_rate) : 1.0) / static_cast<double>(m);
+  // Under L1 the factor is 1/M for every scale, and for the scale s' = 2s (exactly) bin k/2 has
+  // u' = (k/2)/(per_unit/2) = k/per_unit bit for bit, so its stored value is what bin k would compute:
+  // copied, not re-evaluated (half the bins of every scale with a scale one octave up).
+  const Band* reuse = l2 ? nullptr : octave;
   for (Index k = band.k_lo; k <= band.k_hi; ++k) {
-    double value = std::abs(options.wavelet.fourier(static_cast<double>(k) / per_unit, options.normalization)) * norm;
+    if (reuse && k % 2 == 0 && 2 * k != m && k / 2 >= reuse->k_lo && k / 2 <= reuse->k_hi) {
+      filter[k - band.k_lo] = reuse->filter[k / 2 - reuse->k_lo];
+      continue;
+    }
+    const std::complex<double> v = options.wavelet.fourier(static_cast<double>(k) / per_unit, options.normalization);
+    // |v|: hypot(x, 0) is |x| exactly (C Annex F), and the built-in analytic wavelets are real.
+    double value = (v.imag() == 0.0 ? std::abs(v.real()) : std::abs(v)) * norm;
     if (2 * k == m) {
       // Nyquist bin: the mean of ψ̂*(+π) and ψ̂*(−π) (analytic: half; DOG: the real part).
       value *= analytic ? 0.5 : std::abs(ph.real());
@@ -628,7 +809,7 @@ const Vector& Cwt<Scalar>::scales() const noexcept { return impl_->scales; }
 template <class Scalar>
 const Vector& Cwt<Scalar>::frequencies() const noexcept { return impl_->frequencies; }
 template <class Scalar>
-const Vector& Cwt<Scalar>::coi() const noexcept { return impl_->coi; }
+const Vector& Cwt<Scalar>::coi() const { return impl_->cone_of_influence(); }
 template <class Scalar>
 const CwtOptions& Cwt<Scalar>::options() const noexcept { return impl_->options; }
 
@@ -658,9 +839,9 @@ void Cwt<Scalar>::transform_into(const Eigen::Ref<const VectorX<Scalar>>& signal
   result.coefficients.resize(im.n, scale_count());
   result.scales = im.scales;
   result.frequencies = im.frequencies;
-  result.coi = im.coi;
-  im.execute(signal.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, Scalar*) {
-    copy_streaming(out + im.pad, im.n, result.coefficients.col(j).data());
+  result.coi = im.cone_of_influence();
+  im.execute(signal.data(), false, [&](Index j, const typename Impl::Samples& w, Scalar*) {
+    w.copy(im.pad, im.n, result.coefficients.col(j).data());
   });
 }
 
@@ -669,9 +850,8 @@ MatrixX<Scalar> Cwt<Scalar>::magnitude(const Eigen::Ref<const VectorX<Scalar>>& 
   const Impl& im = *impl_;
   im.check_signal(signal, "phm::cwt::Cwt::magnitude");
   MatrixX<Scalar> result(im.n, scale_count());
-  im.execute(signal.data(), false, [&](Index j, const std::complex<Scalar>* out, Index, Index, Scalar*) {
-    Scalar* column = result.col(j).data();
-    for (Index i = 0; i < im.n; ++i) column[i] = std::norm(out[im.pad + i]);
+  im.execute(signal.data(), false, [&](Index j, const typename Impl::Samples& w, Scalar*) {
+    w.norms(im.pad, im.n, result.col(j).data());
     result.col(j) = result.col(j).cwiseSqrt();
   });
   return result;
@@ -709,13 +889,10 @@ Frames<Scalar> Cwt<Scalar>::frames(const Eigen::Ref<const VectorX<Scalar>>& sign
   for (Index w = 0; w < windows; ++w) result.window_start[w] = w * options.hop;
 
   im.execute(signal.data(), options.multirate,
-             [&](Index j, const std::complex<Scalar>* out, Index d, Index length, Scalar* g) {
-               const auto& wt = weights->at(d);
+             [&](Index j, const typename Impl::Samples& samples, Scalar* g) {
+               const auto& wt = weights->at(samples.decimation);
                const Index count = wt.j_max - wt.j_min + 1;
-               for (Index i = wt.j_min, r = (wt.j_min % length + length) % length; i <= wt.j_max; ++i) {
-                 g[i - wt.j_min] = std::norm(out[r]);
-                 if (++r == length) r = 0;
-               }
+               samples.norms(wt.j_min, count, g);
                log1p_sqrt_inplace(g, count);
                for (Index w = 0; w < windows; ++w) {
                  const auto at = static_cast<std::size_t>(w);

@@ -133,8 +133,8 @@ class Cwt {
   [[nodiscard]] const Vector& frequencies() const noexcept;
   /// Fourier periods λ·s_j [s] (TC98 Table 1).
   [[nodiscard]] Vector fourier_periods() const;
-  /// Cone of influence per sample as a scale [s] (see Scalogram::coi).
-  [[nodiscard]] const Vector& coi() const noexcept;
+  /// Cone of influence per sample as a scale [s] (see Scalogram::coi); computed on first use.
+  [[nodiscard]] const Vector& coi() const;
   /// Inverse-FFT length used for scale j by the multi-rate frames (M / decimation).
   [[nodiscard]] Index multirate_length(Index j) const;
   [[nodiscard]] const CwtOptions& options() const noexcept;
