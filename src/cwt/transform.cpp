@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <memory>
@@ -83,28 +84,61 @@ Index mirror_index(Index t, Index n, bool repeat_edge) {
   return r;
 }
 
-/// In place: v[i] <- log(1 + v[i]) for v[i] = |W| >= 0. A branch-free log that the compiler
-/// vectorizes (glibc's log is a scalar call): z = 1 + |W| = 2^e·m with m in [1/√2, √2),
-/// log m = 2 atanh(s) = 2(s + s³/3 + … + s²¹/21), s = (m−1)/(m+1), |s| <= 0.1716 (truncation
-/// < 1e-17), plus the log1p rounding correction (|W| − (z − 1))/z. Absolute error ~1e-15 (tested
-/// against std::log1p). Only IEEE +, −, ×, ÷ (no FMA is enabled), so every vector width rounds alike.
+/// log(c_i) and 1/c_i at the centres c_i = 1 + (i + ½)/128 of the 128 equal parts of [1, 2)
+/// (c_i has 8 significant bits, so m − c_i is exact for m in part i).
+struct Log1pTable {
+  static constexpr int bits = 7;
+  std::array<double, 1 << bits> inverse{};
+  std::array<double, 1 << bits> log{};
+  Log1pTable() {
+    for (int i = 0; i < (1 << bits); ++i) {
+      const double x = (static_cast<double>(i) + 0.5) / static_cast<double>(1 << bits);  // exact
+      inverse[static_cast<std::size_t>(i)] = 1.0 / (1.0 + x);
+      log[static_cast<std::size_t>(i)] = std::log1p(x);
+    }
+  }
+};
+
+const Log1pTable& log1p_table() {
+  static const Log1pTable table;
+  return table;
+}
+
+/// In place: v[i] <- log(1 + v[i]) for v[i] = |W| >= 0, branch-free and without division, so that
+/// the compiler vectorizes it (glibc's log1p is a scalar call; the previous atanh-series form needed
+/// two divisions per value, the bottleneck of the frames). z = 1 + |W| = 2^e·m, m in [1, 2); the top
+/// 7 bits of m pick the table entry c (Log1pTable), r = (m − c)/c with |r| < 2^-8 (m − c exact, the
+/// product by the rounded 1/c adds < 3e-16 relative to r), and
+///   log z = e·ln2 + log c + log(1 + r),   log(1 + r) = r − r²/2 + … + r⁷/7   (truncation < r⁸/8 < 3e-20),
+/// plus the log1p rounding correction (|W| − (z − 1))/z, with 1/z taken as 2^-e/c (0.4 % off a term
+/// below 1.2e-16). ln 2 is split (fdlibm's ln2_hi has 21 trailing zero bits: e·ln2_hi is exact).
+/// Error ~1e-16 relative (tested against std::log1p to 1e-15). Only IEEE +, −, × (no FMA is
+/// enabled) and exact table reads, so every vector width rounds alike.
+constexpr double ln2_hi = 6.93147180369123816490e-01;  // 0x3FE62E42FEE00000
+constexpr double ln2_lo = 1.90821492927058770002e-10;  // ln 2 − ln2_hi
+
 template <class Scalar>
 [[gnu::always_inline]] inline void log1p_of_magnitudes(Scalar* v, Index count) {
-  constexpr double ln2 = std::numbers::ln2;
+  constexpr int shift = 52 - Log1pTable::bits;
+  const Log1pTable& table = log1p_table();
+  const double* inverse = table.inverse.data();
+  const double* logc = table.log.data();
   for (Index i = 0; i < count; ++i) {
     const double y = static_cast<double>(v[i]);
     const double z = 1.0 + y;
-    // Range reduction with integer arithmetic only (vectorizes): shift the mantissa so that
-    // m falls in [1/√2, √2) and e absorbs the difference (the musl/fdlibm log trick).
-    const std::uint64_t u = std::bit_cast<std::uint64_t>(z) + (0x3FF0000000000000ULL - 0x3FE6A09E667F3BCDULL);
-    const double e = std::bit_cast<double>(0x4330000000000000ULL | (u >> 52)) - (4503599627370496.0 + 1023.0);
-    const double m = std::bit_cast<double>((u & 0x000FFFFFFFFFFFFFULL) + 0x3FE6A09E667F3BCDULL);
-    const double s = (m - 1.0) / (m + 1.0);
-    const double s2 = s * s;
-    const double p =
-        1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9 + s2 * (1.0 / 11 + s2 * (1.0 / 13 +
-        s2 * (1.0 / 15 + s2 * (1.0 / 17 + s2 * (1.0 / 19 + s2 * (1.0 / 21))))))))));
-    v[i] = static_cast<Scalar>(e * ln2 + 2.0 * s * p + (y - (z - 1.0)) / z);
+    const std::uint64_t u = std::bit_cast<std::uint64_t>(z);
+    const std::uint64_t biased = u >> 52;  // z >= 1: no sign bit
+    const std::uint64_t part = (u >> shift) & ((1u << Log1pTable::bits) - 1);
+    const double m = std::bit_cast<double>((u & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);
+    const double c = std::bit_cast<double>(0x3FF0000000000000ULL | (part << shift) | (std::uint64_t{1} << (shift - 1)));
+    const double e = std::bit_cast<double>(0x4330000000000000ULL | biased) - (4503599627370496.0 + 1023.0);
+    const double two_to_minus_e = std::bit_cast<double>((2046 - biased) << 52);
+    const double inv_c = inverse[part];
+    const double r = (m - c) * inv_c;
+    const double poly =
+        r + r * r * (-0.5 + r * (1.0 / 3 + r * (-0.25 + r * (0.2 + r * (-1.0 / 6 + r * (1.0 / 7))))));
+    const double correction = (y - (z - 1.0)) * (two_to_minus_e * inv_c);
+    v[i] = static_cast<Scalar>(e * ln2_hi + (logc[part] + (poly + (e * ln2_lo + correction))));
   }
 }
 
@@ -126,19 +160,55 @@ void log1p_sqrt_portable(Scalar* v, Index count) {
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define PHM_CWT_AVX2_PATH 1
-/// The same operations on 256-bit vectors, for CPUs with AVX2 (chosen at run time: the library is
+/// log1p_of_magnitudes on four doubles: the same IEEE operations in the same order (the table is
+/// read by gathers), so the bytes equal the scalar path's (tested).
+[[gnu::target("avx2")]] inline __m256d log1p_avx2(__m256d y, const double* inverse, const double* logc) {
+  constexpr int shift = 52 - Log1pTable::bits;
+  const __m256i u = _mm256_castpd_si256(_mm256_add_pd(_mm256_set1_pd(1.0), y));
+  const __m256d z = _mm256_castsi256_pd(u);
+  const __m256i biased = _mm256_srli_epi64(u, 52);
+  const __m256i part = _mm256_and_si256(_mm256_srli_epi64(u, shift), _mm256_set1_epi64x((1 << Log1pTable::bits) - 1));
+  const __m256d m = _mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(u, _mm256_set1_epi64x(0x000FFFFFFFFFFFFFLL)),
+                                                        _mm256_set1_epi64x(0x3FF0000000000000LL)));
+  const __m256d c = _mm256_castsi256_pd(_mm256_or_si256(
+      _mm256_slli_epi64(part, shift), _mm256_set1_epi64x(0x3FF0000000000000LL | (std::int64_t{1} << (shift - 1)))));
+  const __m256d e = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_set1_epi64x(0x4330000000000000LL), biased)),
+                                  _mm256_set1_pd(4503599627370496.0 + 1023.0));
+  const __m256d two_to_minus_e =
+      _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_sub_epi64(_mm256_set1_epi64x(2046), biased), 52));
+  const __m256d inv_c = _mm256_i64gather_pd(inverse, part, 8);
+  const __m256d log_c = _mm256_i64gather_pd(logc, part, 8);
+  const __m256d r = _mm256_mul_pd(_mm256_sub_pd(m, c), inv_c);
+  // -0.5 + r·(1/3 + r·(−1/4 + r·(1/5 + r·(−1/6 + r·(1/7))))), innermost first (the scalar order)
+  __m256d p = _mm256_set1_pd(1.0 / 7);
+  for (const double coefficient : {-1.0 / 6, 0.2, -0.25, 1.0 / 3, -0.5})
+    p = _mm256_add_pd(_mm256_set1_pd(coefficient), _mm256_mul_pd(r, p));
+  const __m256d poly = _mm256_add_pd(r, _mm256_mul_pd(_mm256_mul_pd(r, r), p));
+  const __m256d correction = _mm256_mul_pd(_mm256_sub_pd(y, _mm256_sub_pd(z, _mm256_set1_pd(1.0))),
+                                           _mm256_mul_pd(two_to_minus_e, inv_c));
+  const __m256d tail = _mm256_add_pd(poly, _mm256_add_pd(_mm256_mul_pd(e, _mm256_set1_pd(ln2_lo)), correction));
+  return _mm256_add_pd(_mm256_mul_pd(e, _mm256_set1_pd(ln2_hi)), _mm256_add_pd(log_c, tail));
+}
+
+/// The sqrt and the log on 256-bit vectors, for CPUs with AVX2 (chosen at run time: the library is
 /// built for baseline x86-64, whose 128-bit vectors made this loop a fifth of `phm cwt --frames`).
 /// Correctly rounded sqrt at any width and no FMA: the bytes equal the portable path's (tested).
 template <class Scalar>
 [[gnu::target("avx2")]] void log1p_sqrt_avx2(Scalar* v, Index count) {
+  const Log1pTable& table = log1p_table();
   Index i = 0;
   if constexpr (std::is_same_v<Scalar, double>) {
-    for (; i + 4 <= count; i += 4) _mm256_storeu_pd(v + i, _mm256_sqrt_pd(_mm256_loadu_pd(v + i)));
+    for (; i + 4 <= count; i += 4)
+      _mm256_storeu_pd(v + i, log1p_avx2(_mm256_sqrt_pd(_mm256_loadu_pd(v + i)), table.inverse.data(), table.log.data()));
   } else {
-    for (; i + 8 <= count; i += 8) _mm256_storeu_ps(v + i, _mm256_sqrt_ps(_mm256_loadu_ps(v + i)));
+    for (; i + 4 <= count; i += 4) {
+      const __m256d y = _mm256_cvtps_pd(_mm_sqrt_ps(_mm_loadu_ps(v + i)));
+      _mm_storeu_ps(v + i, _mm256_cvtpd_ps(log1p_avx2(y, table.inverse.data(), table.log.data())));
+    }
   }
+  const Index tail = i;
   for (; i < count; ++i) v[i] = std::sqrt(v[i]);
-  log1p_of_magnitudes(v, count);
+  log1p_of_magnitudes(v + tail, count - tail);
 }
 
 #endif
@@ -297,10 +367,14 @@ struct Cwt<Scalar>::Impl {
       for (std::size_t i = 0; i < inverse.size(); ++i)
         if (inverse[i].first == length) return i;
       // In place: FFTW_ESTIMATE's in-place plans of the lengths used here run up to twice as fast
-      // as its out-of-place ones (bench/cwt.cpp, "inverse_fft").
+      // as its out-of-place ones (bench/cwt.cpp, "inverse_fft"). From 4096 to 32768 points its
+      // estimate picks buffered plans; without buffering they ran 1.3-2.1x faster (FFTW 3.3.10,
+      // 4096: 15 -> 11 us, 8192: 46 -> 22 us, 16384: 97 -> 65 us, 32768: 199 -> 134 us; at 2048
+      // and 65536 it made no gain or was slower).
+      const unsigned extra = length >= 4096 && length <= 32768 ? FFTW_NO_BUFFERING : 0u;
       AlignedArray<Complex, Scalar> in(static_cast<std::size_t>(length));
-      auto plan =
-          F::plan_backward(static_cast<int>(length), detail::as_fftw(in.data()), detail::as_fftw(in.data()), flags);
+      auto plan = F::plan_backward(static_cast<int>(length), detail::as_fftw(in.data()), detail::as_fftw(in.data()),
+                                   flags | extra);
       if (plan == nullptr)
         phm::detail::raise<runtime_error>("phm::cwt::Cwt: FFTW could not plan an inverse FFT of length ", length);
       inverse.emplace_back(length, plan);
