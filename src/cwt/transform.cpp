@@ -190,6 +190,67 @@ void log1p_sqrt_portable(Scalar* v, Index count) {
   return _mm256_add_pd(_mm256_mul_pd(e, _mm256_set1_pd(ln2_hi)), _mm256_add_pd(log_c, tail));
 }
 
+/// The last count < 8 values of the vector paths, compiled for the baseline (no FMA can be
+/// contracted into it, as AVX-512F would allow), so that every path rounds them alike.
+template <class Scalar>
+[[gnu::noinline]] void log1p_sqrt_tail(Scalar* v, Index count) {
+  for (Index i = 0; i < count; ++i) v[i] = std::sqrt(v[i]);
+  log1p_of_magnitudes(v, count);
+}
+
+// GCC 12 reports the undefined pass-through operands of its own AVX-512 intrinsics as (maybe-)uninitialized.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+/// The same on eight doubles (AVX-512F, chosen at run time where the CPU has it: measured 1.23 against
+/// 2.15 ns per value for the AVX2 path on the development machine, an AMD EPYC whose gathers are slow).
+/// AVX-512F carries FMA, which GCC would contract a·b + c into (-ffp-contract=fast is its default):
+/// fp-contract=off keeps the bytes of the other paths.
+[[gnu::target("avx512f"), gnu::optimize("fp-contract=off")]] inline __m512d log1p_avx512(__m512d y, const double* inverse, const double* logc) {
+  constexpr int shift = 52 - Log1pTable::bits;
+  const __m512i u = _mm512_castpd_si512(_mm512_add_pd(_mm512_set1_pd(1.0), y));
+  const __m512d z = _mm512_castsi512_pd(u);
+  const __m512i biased = _mm512_srli_epi64(u, 52);
+  const __m512i part = _mm512_and_si512(_mm512_srli_epi64(u, shift), _mm512_set1_epi64((1 << Log1pTable::bits) - 1));
+  const __m512d m = _mm512_castsi512_pd(_mm512_or_si512(_mm512_and_si512(u, _mm512_set1_epi64(0x000FFFFFFFFFFFFFLL)),
+                                                        _mm512_set1_epi64(0x3FF0000000000000LL)));
+  const __m512d c = _mm512_castsi512_pd(_mm512_or_si512(
+      _mm512_slli_epi64(part, shift), _mm512_set1_epi64(0x3FF0000000000000LL | (std::int64_t{1} << (shift - 1)))));
+  const __m512d e = _mm512_sub_pd(_mm512_castsi512_pd(_mm512_or_si512(_mm512_set1_epi64(0x4330000000000000LL), biased)),
+                                  _mm512_set1_pd(4503599627370496.0 + 1023.0));
+  const __m512d two_to_minus_e =
+      _mm512_castsi512_pd(_mm512_slli_epi64(_mm512_sub_epi64(_mm512_set1_epi64(2046), biased), 52));
+  const __m512d inv_c = _mm512_i64gather_pd(part, inverse, 8);
+  const __m512d log_c = _mm512_i64gather_pd(part, logc, 8);
+  const __m512d r = _mm512_mul_pd(_mm512_sub_pd(m, c), inv_c);
+  __m512d p = _mm512_set1_pd(1.0 / 7);
+  for (const double coefficient : {-1.0 / 6, 0.2, -0.25, 1.0 / 3, -0.5})
+    p = _mm512_add_pd(_mm512_set1_pd(coefficient), _mm512_mul_pd(r, p));
+  const __m512d poly = _mm512_add_pd(r, _mm512_mul_pd(_mm512_mul_pd(r, r), p));
+  const __m512d correction = _mm512_mul_pd(_mm512_sub_pd(y, _mm512_sub_pd(z, _mm512_set1_pd(1.0))),
+                                           _mm512_mul_pd(two_to_minus_e, inv_c));
+  const __m512d tail = _mm512_add_pd(poly, _mm512_add_pd(_mm512_mul_pd(e, _mm512_set1_pd(ln2_lo)), correction));
+  return _mm512_add_pd(_mm512_mul_pd(e, _mm512_set1_pd(ln2_hi)), _mm512_add_pd(log_c, tail));
+}
+
+template <class Scalar>
+[[gnu::target("avx512f"), gnu::optimize("fp-contract=off")]] void log1p_sqrt_avx512(Scalar* v, Index count) {
+  const Log1pTable& table = log1p_table();
+  Index i = 0;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    for (; i + 8 <= count; i += 8)
+      _mm512_storeu_pd(v + i, log1p_avx512(_mm512_sqrt_pd(_mm512_loadu_pd(v + i)), table.inverse.data(), table.log.data()));
+  } else {
+    for (; i + 8 <= count; i += 8) {
+      const __m512d y = _mm512_cvtps_pd(_mm256_sqrt_ps(_mm256_loadu_ps(v + i)));
+      _mm256_storeu_ps(v + i, _mm512_cvtpd_ps(log1p_avx512(y, table.inverse.data(), table.log.data())));
+    }
+  }
+  log1p_sqrt_tail(v + i, count - i);
+}
+
+#pragma GCC diagnostic pop
+
 /// The sqrt and the log on 256-bit vectors, for CPUs with AVX2 (chosen at run time: the library is
 /// built for baseline x86-64, whose 128-bit vectors made this loop a fifth of `phm cwt --frames`).
 /// Correctly rounded sqrt at any width and no FMA: the bytes equal the portable path's (tested).
@@ -206,9 +267,7 @@ template <class Scalar>
       _mm_storeu_ps(v + i, _mm256_cvtpd_ps(log1p_avx2(y, table.inverse.data(), table.log.data())));
     }
   }
-  const Index tail = i;
-  for (; i < count; ++i) v[i] = std::sqrt(v[i]);
-  log1p_of_magnitudes(v + tail, count - tail);
+  log1p_sqrt_tail(v + i, count - i);
 }
 
 #endif
@@ -216,9 +275,10 @@ template <class Scalar>
 }  // namespace
 
 namespace detail {
-/// Which log1p_sqrt_inplace path runs: true = the AVX2 one when the CPU has it (the default);
-/// false forces the portable one (tests compare the two).
+/// Which log1p_sqrt_inplace path runs: the widest the CPU has (AVX-512F, AVX2, portable) by default;
+/// cwt_use_avx512 = false stops at AVX2, cwt_use_avx2 = false forces the portable one (tests compare them).
 std::atomic<bool> cwt_use_avx2{true};
+std::atomic<bool> cwt_use_avx512{true};
 }  // namespace detail
 
 namespace {
@@ -228,7 +288,13 @@ template <class Scalar>
 void log1p_sqrt_inplace(Scalar* v, Index count) {
 #if defined(PHM_CWT_AVX2_PATH)
   static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  if (has_avx2 && detail::cwt_use_avx2.load(std::memory_order_relaxed)) {
+  static const bool has_avx512 = __builtin_cpu_supports("avx512f");
+  const bool vector = detail::cwt_use_avx2.load(std::memory_order_relaxed);
+  if (has_avx512 && vector && detail::cwt_use_avx512.load(std::memory_order_relaxed)) {
+    log1p_sqrt_avx512(v, count);
+    return;
+  }
+  if (has_avx2 && vector) {
     log1p_sqrt_avx2(v, count);
     return;
   }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <utility>
 
 namespace {
 
@@ -84,22 +85,32 @@ TEST_CASE("Cwt: pooled work arrays carry nothing between calls, paths and thread
   CHECK(cwt3.transform(a).coefficients == wa);
 }
 
-TEST_CASE("Cwt: the AVX2 and portable log(1 + |W|) paths of the frames give identical bytes", "[cwt][unit]") {
+TEST_CASE("Cwt: the AVX-512, AVX2 and portable log(1 + |W|) paths of the frames give identical bytes", "[cwt][unit]") {
+  // On a CPU without AVX-512F (or AVX2) the wider settings fall back and the checks compare a path
+  // with itself; the development machine and CI runners have both.
   const Index n = 4001;  // odd lengths leave a scalar tail after the 4- and 8-wide loops
   const Vector x = noise_and_tone(n, 3);
   const auto cwt = Cwt<double>::from_frequency_range(n, 2.0, 400.0, 8.0);
   const auto cwt_f = Cwt<float>::from_frequency_range(n, 2.0, 400.0, 8.0);
   const phm::VectorX<float> xf = x.cast<float>();
+  // Windows of one sample make every frame one log(1 + |W|) value (248,062 of them, every one compared).
+  const auto with = [&](bool avx2, bool avx512, bool multirate) {
+    phm::cwt::detail::cwt_use_avx2 = avx2;
+    phm::cwt::detail::cwt_use_avx512 = avx512;
+    const phm::cwt::FrameOptions o{multirate ? 100 : 1, multirate ? 100 : 1, multirate};
+    auto values = std::make_pair(cwt.frames(x, o).values, cwt_f.frames(xf, o).values);
+    phm::cwt::detail::cwt_use_avx2 = true;
+    phm::cwt::detail::cwt_use_avx512 = true;
+    return values;
+  };
   for (const bool multirate : {true, false}) {
     INFO("multirate " << multirate);
-    phm::cwt::detail::cwt_use_avx2 = true;
-    const auto fast = cwt.frames(x, {100, 100, multirate}).values;
-    const auto fast_f = cwt_f.frames(xf, {100, 100, multirate}).values;
-    phm::cwt::detail::cwt_use_avx2 = false;
-    const auto portable = cwt.frames(x, {100, 100, multirate}).values;
-    const auto portable_f = cwt_f.frames(xf, {100, 100, multirate}).values;
-    phm::cwt::detail::cwt_use_avx2 = true;
-    CHECK(fast == portable);
-    CHECK(fast_f == portable_f);
+    const auto widest = with(true, true, multirate);
+    const auto avx2 = with(true, false, multirate);
+    const auto portable = with(false, false, multirate);
+    CHECK(widest.first == portable.first);
+    CHECK(widest.second == portable.second);
+    CHECK(avx2.first == portable.first);
+    CHECK(avx2.second == portable.second);
   }
 }

@@ -163,9 +163,11 @@ extern template class Cwt<double>;
 extern template class Cwt<float>;
 
 namespace detail {
-/// Test hook: false makes the frames' log(1 + |W|) take its portable (baseline x86-64 / any CPU)
-/// path instead of the AVX2 one chosen at run time; the two give identical bytes (tests/cwt).
+/// Test hooks: cwt_use_avx2 = false makes the frames' log(1 + |W|) take its portable (baseline
+/// x86-64 / any CPU) path instead of the AVX-512F or AVX2 one chosen at run time; cwt_use_avx512 =
+/// false stops at AVX2. All paths give identical bytes (tests/cwt).
 extern std::atomic<bool> cwt_use_avx2;
+extern std::atomic<bool> cwt_use_avx512;
 }  // namespace detail
 
 /// The multi-rate factor D that scale `scale` [s] gets when the FFT length allows it (a multiple
