@@ -635,7 +635,8 @@ struct Cwt<Scalar>::Impl {
 
   /// The full-rate product Z_k = X_k·c(s)·ψ̂*(s ω_k) (and the DOG's mirror bins) as the two inputs of
   /// the M/2 inverse FFTs (half_length.hpp): A_k = Z_k + Z_{k+M/2} in z[0, M/2), B_k = (Z_k − Z_{k+M/2})·ω^k
-  /// in z[M/2, M). z must be all zero on entry.
+  /// in z[M/2, M). Analytic wavelets write every value (z may hold anything on entry); the DOG adds
+  /// its mirror bins (z must be all zero on entry).
   void fill_split(const Band& band, const Complex* spectrum, Complex* z) const {
     const Index h = m / 2;
     const Complex* w = bank->twiddles->data();
@@ -652,12 +653,19 @@ struct Cwt<Scalar>::Impl {
       }
     };
     if (analytic) {
+      // Outside the band both inputs are zero: written here, so that the array needs no clearing
+      // after the in-place FFTs (one pass over 2M values fewer per full-rate scale).
+      const Index lo = std::min(band.k_lo, h);
       const Index top = std::min(band.k_hi, h - 1);
+      std::fill(a, a + lo, Complex(0, 0));
+      std::fill(b, b + lo, Complex(0, 0));
       for (Index k = band.k_lo; k <= top; ++k) {
         const Complex y = spectrum[k] * f[k - band.k_lo];
         a[k] = y;
         b[k] = detail::multiply(y, w[k]);
       }
+      std::fill(a + std::max(top + 1, lo), a + h, Complex(0, 0));
+      std::fill(b + std::max(top + 1, lo), b + h, Complex(0, 0));
       if (band.k_hi >= h) add(h, spectrum[h] * f[h - band.k_lo]);  // the Nyquist bin
       return;
     }
@@ -696,26 +704,36 @@ struct Cwt<Scalar>::Impl {
       auto z = bank->product_pool.acquire(static_cast<std::size_t>(m),
                                     [](Complex* p, std::size_t count) { std::fill(p, p + count, Complex(0, 0)); });
       z.keep(false);  // until it is all zero again
+      // z[dirty, M) is zero; clear() zeroes the rest when a use needs z all zero (the products
+      // folded with +=); the analytic full-rate products write every value and need no clearing.
+      Index dirty = 0;
+      const auto clear = [&] {
+        std::fill(z.data(), z.data() + dirty, Complex(0, 0));
+        dirty = 0;
+      };
       auto scratch = bank->scratch_pool.acquire(static_cast<std::size_t>(m + 8), untouched);
       for (Index j = first; j < scale_count; j += step) {
         const Band& band = bank->bands[static_cast<std::size_t>(j)];
         const Index decimation = multirate ? band.decimation : 1;
         if (decimation == 1 && bank->half) {
           const auto plan = bank->inverse[bank->half_slot].second;
+          if (!analytic) clear();
           fill_split(band, spectrum.data(), z.data());
+          dirty = m;
           F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(z.data()));
           F::execute_c2c(plan, detail::as_fftw(z.data() + m / 2), detail::as_fftw(z.data() + m / 2));
           consume(j, Samples{z.data(), 1, m, m / 2}, scratch.data());
-          std::fill(z.data(), z.data() + m, Complex(0, 0));
           continue;
         }
         const Index length = m / decimation;
         const auto plan = bank->inverse[decimation == 1 ? bank->full_slot : band.plan_slot].second;
+        clear();
         fill_product(band, spectrum.data(), length, z.data());
         F::execute_c2c(plan, detail::as_fftw(z.data()), detail::as_fftw(z.data()));
         consume(j, Samples{z.data(), decimation, length, 0}, scratch.data());
-        std::fill(z.data(), z.data() + length, Complex(0, 0));  // the in-place FFT filled all of it
+        dirty = length;  // the in-place FFT filled all of it
       }
+      clear();
       z.keep(true);
     };
     Index threads = options.threads == 0 ? static_cast<Index>(std::max(1u, std::thread::hardware_concurrency()))
