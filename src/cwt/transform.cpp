@@ -584,6 +584,50 @@ struct Cwt<Scalar>::Impl {
     return pooling_cache.emplace(key, std::move(set)).first->second;
   }
 
+  /// out[w] = Σ_i weight_i·g[first_w − j_min + i] per window w: four windows at a time where their
+  /// counts agree, as four independent sums (each added in the one-window order, so the bytes are
+  /// those of the plain loop) rather than one chain of dependent additions.
+  static void pool(const Weights& wt, const Scalar* g, Index windows, Scalar* out) {
+    const auto weights_of = [&](Index w) { return wt.w.empty() ? nullptr : wt.w.data() + wt.offset[static_cast<std::size_t>(w)]; };
+    const auto samples_of = [&](Index w) { return g + (wt.first[static_cast<std::size_t>(w)] - wt.j_min); };
+    const auto weight = [&](const double* wp, Index i) { return wp ? wp[i] : wt.uniform; };
+    const auto single = [&](Index w) {
+      const Scalar* gp = samples_of(w);
+      const double* wp = weights_of(w);
+      double sum = 0.0;
+      for (Index i = 0; i < wt.count[static_cast<std::size_t>(w)]; ++i) sum += weight(wp, i) * static_cast<double>(gp[i]);
+      out[w] = static_cast<Scalar>(sum);
+    };
+    for (Index w = 0; w < windows; w += 4) {
+      const Index count = wt.count[static_cast<std::size_t>(w)];
+      bool equal = w + 4 <= windows;
+      for (Index v = 1; equal && v < 4; ++v) equal = wt.count[static_cast<std::size_t>(w + v)] == count;
+      if (!equal) {
+        for (Index v = w; v < std::min(w + 4, windows); ++v) single(v);
+        continue;
+      }
+      const Scalar* g0 = samples_of(w);
+      const Scalar* g1 = samples_of(w + 1);
+      const Scalar* g2 = samples_of(w + 2);
+      const Scalar* g3 = samples_of(w + 3);
+      const double* w0 = weights_of(w);
+      const double* w1 = weights_of(w + 1);
+      const double* w2 = weights_of(w + 2);
+      const double* w3 = weights_of(w + 3);
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+      for (Index i = 0; i < count; ++i) {
+        s0 += weight(w0, i) * static_cast<double>(g0[i]);
+        s1 += weight(w1, i) * static_cast<double>(g1[i]);
+        s2 += weight(w2, i) * static_cast<double>(g2[i]);
+        s3 += weight(w3, i) * static_cast<double>(g3[i]);
+      }
+      out[w] = static_cast<Scalar>(s0);
+      out[w + 1] = static_cast<Scalar>(s1);
+      out[w + 2] = static_cast<Scalar>(s2);
+      out[w + 3] = static_cast<Scalar>(s3);
+    }
+  }
+
   void check_signal(const Eigen::Ref<const VectorX<Scalar>>& signal, const char* where) const {
     PHM_CHECK(signal.size() == n, where, "signal has ", signal.size(), " samples but the transform was built for ", n);
     check_all_finite(signal, where, "signal");
@@ -1050,20 +1094,14 @@ Frames<Scalar> Cwt<Scalar>::frames(const Eigen::Ref<const VectorX<Scalar>>& sign
              [&](Index j, const typename Impl::Samples& samples, Scalar* g) {
                const auto& wt = weights->at(samples.decimation);
                const Index count = wt.j_max - wt.j_min + 1;
-               samples.norms(wt.j_min, count, g);
-               log1p_sqrt_inplace(g, count);
-               for (Index w = 0; w < windows; ++w) {
-                 const auto at = static_cast<std::size_t>(w);
-                 const Scalar* gp = g + (wt.first[at] - wt.j_min);
-                 double sum = 0.0;
-                 if (wt.w.empty()) {
-                   for (Index i = 0; i < wt.count[at]; ++i) sum += wt.uniform * static_cast<double>(gp[i]);
-                 } else {
-                   const double* wp = wt.w.data() + wt.offset[at];
-                   for (Index i = 0; i < wt.count[at]; ++i) sum += wp[i] * static_cast<double>(gp[i]);
-                 }
-                 result.values(w, j) = static_cast<Scalar>(sum);
+               // In pieces that stay in the L1 cache between the norms and their logs (elementwise:
+               // the bytes do not depend on the piece length).
+               constexpr Index piece = 2048;
+               for (Index c = 0; c < count; c += piece) {
+                 samples.norms(wt.j_min + c, std::min(piece, count - c), g + c);
+                 log1p_sqrt_inplace(g + c, std::min(piece, count - c));
                }
+               Impl::pool(wt, g, windows, result.values.col(j).data());
              });
   return result;
 }
