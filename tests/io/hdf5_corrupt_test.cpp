@@ -136,9 +136,48 @@ TEST_CASE("a zero chunk dimension, and a local heap with non-zero reserved bytes
 // A fuzz_hdf5 stack overflow (the reproducer, seed 7 of the 200,000-run run): the group
 // /bearing1/acc links to itself and its header counts one link, so libhdf5's H5Lvisit does not
 // remember it and recurses until the stack overflows (main's phm never ends: killed after 20 s).
+// The reproducer's /bearing1/acc shares its parent's B-tree, which the group B-tree walk refuses
+// first; selfref_count1.h5 (make_btree_h5.py) is the same cycle through a link to the group
+// itself, refused at 64 levels, while the valid cycle it was made from (link count 2) reads.
 TEST_CASE("a group linked into itself is refused at 64 levels instead of recursing without end", "[io][hdf5]") {
   check_refused(fixtures / "link_cycle.h5",
-                "corrupt HDF5 file: groups nested more than 64 deep at '/bearing1/acc/acc/acc/acc/acc");
+                "corrupt HDF5 file: the object header of '/bearing1/acc', message of type 0x11 at byte 1848: "
+                "the group B-tree reaches its node at byte 840 twice");
+  check_refused(fixtures / "selfref_count1.h5",
+                "corrupt HDF5 file: groups nested more than 64 deep at '/bearing1/self/self/self/self/self");
+  const io::Table t = io::read_table(fixtures / "selfref.h5", io::ReadOptions{});
+  REQUIRE(t.names() == std::vector<std::string>{"x"});
+  CHECK(t.column("x")(3) == 3.0);
+}
+
+// A group's B-tree and symbol table nodes are walked before libhdf5 iterates them
+// (make_btree_h5.py: 12 links with K = 1, a B-tree ten levels deep). Main's tool crashed on
+// btree_self.h5 (the root listing itself: SIGSEGV, a stack overflow in libhdf5), and read
+// snod_symbols.h5 (3 links in a node libhdf5 allocates for 2: a write past its array that ASan cannot
+// see inside the uninstrumented library), snod_name.h5 and btree_level.h5 without complaint.
+TEST_CASE("hdf5: a group B-tree that loops, skips levels, or overfills its nodes is refused; a deep valid one reads",
+          "[io][hdf5]") {
+  const std::string at = "corrupt HDF5 file: the object header of '/', message of type 0x11 at byte 112: ";
+  check_refused(fixtures / "btree_self.h5", at + "the group B-tree reaches its node at byte 136 twice");
+  check_refused(fixtures / "btree_level.h5",
+                at + "the group B-tree node at byte 10112 has level 8, its parent's children have level 4");
+  check_refused(fixtures / "btree_entries.h5",
+                at + "the group B-tree node at byte 136 lists 3 children, at most 2K = 2");
+  check_refused(fixtures / "snod_symbols.h5", at + "the symbol table node at byte 232 holds 3 links, at most 2K = 2");
+  check_refused(fixtures / "snod_name.h5", at + "link 0 of the symbol table node at byte 232 has its name at offset "
+                                                "1000000, which does not end within the 176-byte local heap");
+  // A node the walk passes but libhdf5 refuses (its version): H5Lvisit fails part way, which main's tool
+  // took for the end of the listing ("no dataset named '/d05' ... (present: )" on a damaged file).
+  check_refused(
+      fixtures / "snod_version.h5",
+      "corrupt HDF5 file: libhdf5 cannot list its groups after 7 links (a group's index or names are damaged)");
+  const io::Table t = io::read_table(fixtures / "group_btree.h5", io::ReadOptions{});
+  REQUIRE(t.names().size() == 12);
+  for (int k = 0; k < 12; ++k) {
+    const std::string name = (k < 10 ? "d0" : "d") + std::to_string(k);
+    CHECK(t.column(name)(0) == static_cast<double>(k));
+    CHECK(t.column(name)(1) == static_cast<double>(k) + 0.5);
+  }
 }
 
 // A fuzz_hdf5 heap-buffer-overflow (the reproducer, seed 3): a gzip dataset whose chunks declare 72
@@ -147,4 +186,58 @@ TEST_CASE("a group linked into itself is refused at 64 levels instead of recursi
 TEST_CASE("a compressed chunk that inflates to fewer bytes than a chunk is refused before H5Dread", "[io][hdf5]") {
   check_refused(fixtures / "chunk_inflate.h5",
                 "corrupt HDF5 file: chunk 0 of dataset '/x' holds 64 bytes once inflated, its chunks are 576");
+}
+
+// A fuzz_hdf5 out-of-memory (the campaign of 2026-12-17, seed 31, after 176,040 executions; the
+// reproducer byte for byte): the root group's local heap has one free block, which names itself as
+// the next. libhdf5 follows the list without looking back and allocated 32 bytes per step (1 GB in
+// 33.5 million steps; main's tool did not end in 120 s). A valid list of three blocks out of offset
+// order (make_heap_free_list_h5.py) still reads.
+TEST_CASE("a local heap whose free list returns to an earlier block is refused; a valid list reads", "[io][hdf5]") {
+  check_refused(fixtures / "heap_free_cycle.h5",
+                "corrupt HDF5 file: the free list of the local heap at byte 680 returns to an earlier block");
+  const io::Table t = io::read_table(fixtures / "heap_free_list.h5", io::ReadOptions{});
+  REQUIRE(t.names() == std::vector<std::string>{"alpha_long_name_1", "charlie_long_name_3", "echo_long_name_5"});
+  for (phm::Index i = 0; i < 8; ++i) {
+    CHECK(t.column("charlie_long_name_3")(i) == static_cast<double>(i) + 20.0);
+    CHECK(t.column("echo_long_name_5")(i) == static_cast<double>(i) + 40.0);
+  }
+}
+
+// The chunk index of layouts 1-3 is a version 1 B-tree too (node type 1), walked the same way before
+// H5Dopen: chunk_btree_self.h5 (make_btree_h5.py, 200 chunks of 2 values) lists its root as a child,
+// on which main's tool crashed (SIGSEGV, the stack overflowing in libhdf5); the valid file reads.
+TEST_CASE("hdf5: a chunk B-tree that loops is refused; a valid two-level one reads", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_btree_self.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 896: the chunk B-tree "
+                "reaches its node at byte 1400 twice");
+  const io::Table t = io::read_table(fixtures / "chunk_btree.h5", io::ReadOptions{});
+  REQUIRE(t.rows() == 400);
+  for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("x")(i) == static_cast<double>(i));
+}
+
+// libmatio reads a MATLAB v7.3 file through libhdf5 with no callback before each step, so the walk
+// covers every object reachable from the root before libmatio opens it (make_mat73_walk.py). Main's
+// tool crashed on the looping chunk B-tree (SIGSEGV) and did not end on the looping heap free list.
+TEST_CASE("MATLAB v7.3: the HDF5 walk runs before libmatio; loops in a nested object are refused", "[io][hdf5][mat]") {
+  const auto refused = [](const std::string& file, const std::string& message) {
+    INFO(file);
+    REQUIRE_THROWS_WITH(io::read_table(fixtures / file, io::ReadOptions{}), Catch::Contains(file + ": " + message));
+    std::ifstream in(fixtures / file, std::ios::binary);
+    const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::byte> bytes(raw.size());
+    std::memcpy(bytes.data(), raw.data(), raw.size());
+    io::ReadOptions o;
+    o.format = io::Format::mat;
+    REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.mat"), Catch::Contains("image.mat: " + message));
+  };
+  refused("mat73_chunk_loop.mat",
+          "corrupt HDF5 file: the object header of '/X105_DE_time', message of type 0x08 at "
+          "byte 1424: the chunk B-tree reaches its node at byte 1912 twice");
+  refused("mat73_heap_loop.mat",
+          "corrupt HDF5 file: the free list of the local heap at byte 1192 returns to an earlier "
+          "block");
+  const io::Table t = io::read_table(fixtures / "mat73_chunked.mat", io::ReadOptions{});
+  REQUIRE(t.rows() == 400);
+  for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("X105_DE_time")(i) == static_cast<double>(i));
 }
