@@ -2,9 +2,9 @@
 // even length M needs, besides its decimated inverse FFTs (lengths M/D, D >= 2), a forward real FFT
 // of length M and, for the full-rate scales, an inverse complex FFT of length M. FFTW_ESTIMATE
 // spends about as much CPU time planning those two lengths as `phm cwt --frames` spends executing
-// all its FFTs of one block (measured: 9 ms for the r2c plan of 131,072 points, 6 ms for the c2c one,
-// 3 ms for the c2c of 65,536; bench/cwt.cpp "planning"), so both are derived here from the M/2
-// plan, which the scales decimated by 2 need anyway:
+// all its FFTs of one block (measured, CPU time: 9 ms for the r2c plan of 131,072 points, 6 ms for
+// the c2c one, 3 ms for the c2c of 65,536; docs/cwt.md, "Threads and FFTW"), so both are derived here
+// from the M/2 plan, which the scales decimated by 2 need anyway:
 //   * forward real FFT (the "two for one" packing, e.g. Press et al., Numerical Recipes §12.3):
 //     z_n = x_{2n} + i x_{2n+1}, Z = DFT_{M/2}(z), then for k = 0 … M/2
 //     X_k = (Z_k + conj Z_{M/2−k})/2 − (i/2) e^{−2πik/M} (Z_k − conj Z_{M/2−k})   (indices mod M/2);
