@@ -46,12 +46,21 @@ class H5HeaderCheck {
     if (!checked_.insert(address).second) return;  // another link to an object already walked
     name_ = name;
     message_type_ = -1;
+    filtered_ = false;
+    chunk_index_ = {};
     const std::size_t at = absolute(address, 16, "its object header");
-    if (b_.substr(at, 4) == "OHDR") return header_v2(at);
-    if (static_cast<unsigned char>(b_[at]) != 1) fail(at, "unknown object header version");
-    // Version 1: version, reserved, message count (2), reference count (4), chunk size (4), padding.
-    std::vector<std::pair<std::size_t, std::size_t>> chunks{{at + 16, span(at + 16, u(at + 8, 4), "its first chunk")}};
-    walk(chunks, 1);
+    if (b_.substr(at, 4) == "OHDR") {
+      header_v2(at);
+    } else {
+      if (static_cast<unsigned char>(b_[at]) != 1) fail(at, "unknown object header version");
+      // Version 1: version, reserved, message count (2), reference count (4), chunk size (4), padding.
+      std::vector<std::pair<std::size_t, std::size_t>> chunks{
+          {at + 16, span(at + 16, u(at + 8, 4), "its first chunk")}};
+      walk(chunks, 1);
+    }
+    // The chunk index once the whole header is known: whether a filter pipeline sizes the chunks.
+    if (chunk_index_.address != 0)
+      btree(chunk_index_.address, 1, chunk_index_.key, -1, Heap{}, filtered_ ? 0 : chunk_index_.bytes);
   }
 
   /// Checks every object reachable from the root by hard links, breadth first: the groups' symbol
@@ -78,7 +87,14 @@ class H5HeaderCheck {
   std::uint64_t root_ = 0;
   std::set<std::uint64_t> checked_;   // the object headers walked so far
   std::set<std::size_t> tree_nodes_;  // the version 1 B-tree and symbol table nodes walked so far
-  bool follow_ = false;               // everything(): children are queued in pending_ as links are met
+  // The object being walked: a filter pipeline message seen; its layout's chunk B-tree, walked after
+  // the header (address 0: none; bytes 0: chunk size not checked).
+  bool filtered_ = false;
+  struct ChunkIndex {
+    std::uint64_t address = 0;
+    std::size_t key = 0, bytes = 0;
+  } chunk_index_;
+  bool follow_ = false;  // everything(): children are queued in pending_ as links are met
   std::vector<std::pair<std::uint64_t, std::string>> pending_;
 
   // The message being checked (its header's byte and type), for the refusal; -1 between messages.
@@ -178,7 +194,8 @@ class H5HeaderCheck {
 
   void message(unsigned type, unsigned flags, std::size_t p, std::size_t end, bool v1,
                std::vector<std::pair<std::size_t, std::size_t>>& chunks) {
-    if (flags & 0x02) {  // shared: a reference to the message elsewhere (IV.A.2.a), not the message
+    if (type == 0x0B) filtered_ = true;  // shared or not, the chunks are stored filtered
+    if (flags & 0x02) {                  // shared: a reference to the message elsewhere (IV.A.2.a), not the message
       (void)u(p, 2 + offsets_, end);
       return;
     }
@@ -257,7 +274,9 @@ class H5HeaderCheck {
   // The children of level 0 are symbol table nodes (groups) or chunks (not walked). `key`: the bytes
   // of a key, a heap offset (one length) for a group; for chunks their size (4), filter mask (4) and
   // one 8-byte offset per layout dimension (the dataset's rank plus one).
-  void btree(std::uint64_t address, unsigned type, std::size_t key, int level_expected, const Heap& heap) {
+  // `chunk_bytes` (chunks of an unfiltered dataset): the size every chunk key must state.
+  void btree(std::uint64_t address, unsigned type, std::size_t key, int level_expected, const Heap& heap,
+             std::size_t chunk_bytes = 0) {
     const char* tree = type == 0 ? "the group B-tree" : "the chunk B-tree";
     const std::size_t at =
         absolute(address, 8 + 2 * offsets_, type == 0 ? "a group B-tree node" : "a chunk B-tree node");
@@ -272,11 +291,11 @@ class H5HeaderCheck {
     if (k != 0 && entries > 2 * k)
       fail(at, std::string(tree) + " node at byte " + std::to_string(at) + " lists " + std::to_string(entries) +
                    " children, at most 2K = " + std::to_string(2 * k));
-    if (level == 0 && type == 1) return;
+    if (level == 0 && type == 1) return unfiltered_chunk_sizes(at, key, entries, chunk_bytes);
     for (std::size_t i = 0, p = at + 8 + 2 * offsets_ + key; i < entries; ++i, p += offsets_ + key) {
       const std::uint64_t child = u(p, offsets_);
       if (level > 0)
-        btree(child, type, key, level - 1, heap);
+        btree(child, type, key, level - 1, heap, chunk_bytes);
       else
         symbol_node(child, heap);
     }
@@ -376,7 +395,7 @@ class H5HeaderCheck {
       if (cls == 0)
         (void)u(q + 4, static_cast<std::size_t>(u(q, 4, end)), end);
       else if (cls == 2)
-        chunk_dims(dims, rank, 4, end), chunk_tree(u(p + 8, offsets_, end), rank);
+        chunk_dims(dims, rank, 4, end), chunk_tree(u(p + 8, offsets_, end), rank, 0);
       else
         (void)u(p, q - p, end);
       return;
@@ -387,7 +406,7 @@ class H5HeaderCheck {
     if (cls == 1) (void)u(q, offsets_ + lengths_, end);
     if (cls == 2 && version == 3) {
       chunk_dims(q + 1 + offsets_, u(q, 1, end), 4, end);
-      chunk_tree(u(q + 1, offsets_, end), u(q, 1, end));
+      chunk_tree(u(q + 1, offsets_, end), u(q, 1, end), chunk_bytes(q + 1 + offsets_, u(q, 1, end), end));
     }
     if (cls == 2 && version > 3) chunk_index(q, end);
   }
@@ -398,10 +417,29 @@ class H5HeaderCheck {
     for (std::size_t k = 0; k < rank; ++k)
       if (u(at + k * width, width, end) == 0) fail(at, "a chunk dimension of 0");
   }
-  // Layouts 1-3 index a dataset's chunks by a version 1 B-tree (unless no chunk is written yet).
-  void chunk_tree(std::uint64_t address, std::uint64_t dimensions) {
+  // Layouts 1-3 index a dataset's chunks by a version 1 B-tree (unless no chunk is written yet),
+  // walked once the header is done. `bytes`: a chunk's size (layout 3: the product of its dimensions,
+  // the last being the element size), or 0 where not checked (layouts 1 and 2).
+  void chunk_tree(std::uint64_t address, std::uint64_t dimensions, std::size_t bytes) {
     if (address == undefined_address()) return;
-    btree(address, 1, 8 + 8 * static_cast<std::size_t>(dimensions), -1, Heap{});
+    chunk_index_ = {address, 8 + 8 * static_cast<std::size_t>(dimensions), bytes};
+  }
+  // An unfiltered chunk is stored whole: libhdf5 1.10.8 reads the size its key states into a buffer of
+  // that size and copies a whole chunk out of it (fuzz_hdf5: a gzip dataset whose filter pipeline
+  // message was mutated away, keys of 59-75 bytes for 64-byte chunks, a heap-buffer-overflow in
+  // H5D__select_read). The last key (the upper bound) names no chunk.
+  void unfiltered_chunk_sizes(std::size_t at, std::size_t key, std::size_t entries, std::size_t chunk_bytes) {
+    for (std::size_t i = 0, p = at + 8 + 2 * offsets_; chunk_bytes != 0 && i < entries; ++i, p += key + offsets_)
+      if (const auto stored = u(p, 4); stored != chunk_bytes)
+        fail(at, "chunk " + std::to_string(i) + " of the chunk B-tree node at byte " + std::to_string(at) +
+                     " is stored in " + std::to_string(stored) +
+                     " bytes; the dataset has no filters and its chunks are " + std::to_string(chunk_bytes));
+  }
+  // The bytes of a chunk of `rank` 4-byte dimensions at `at` (0 if they overflow: not checked).
+  [[nodiscard]] std::size_t chunk_bytes(std::size_t at, std::uint64_t rank, std::size_t end) const {
+    double bytes = 1;
+    for (std::size_t k = 0; k < rank; ++k) bytes *= static_cast<double>(u(at + 4 * k, 4, end));
+    return bytes < 4294967296.0 ? static_cast<std::size_t>(bytes) : 0;
   }
   [[nodiscard]] std::uint64_t undefined_address() const {
     return offsets_ == 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * offsets_)) - 1;

@@ -241,3 +241,14 @@ TEST_CASE("MATLAB v7.3: the HDF5 walk runs before libmatio; loops in a nested ob
   REQUIRE(t.rows() == 400);
   for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("X105_DE_time")(i) == static_cast<double>(i));
 }
+
+// A fuzz_hdf5 heap-buffer-overflow (the campaign of 2026-12-17, seed 33, after 677,316 executions;
+// the reproducer byte for byte): the seed chunked.h5 with its filter pipeline message mutated away,
+// so its gzip chunks (59-75 bytes stored) became the chunks of an unfiltered dataset (64 bytes each).
+// libhdf5 read a chunk into a buffer of its stored size and copied 64 bytes out of it (in
+// H5D__select_read); main's release tool read the file and printed features of garbage (1e156).
+TEST_CASE("hdf5: an unfiltered dataset's chunks must be stored whole", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_unfiltered_size.h5",
+                "corrupt HDF5 file: the object header of '/x' (byte 1400): chunk 0 of the chunk B-tree node at byte "
+                "1400 is stored in 70 bytes; the dataset has no filters and its chunks are 64");
+}
