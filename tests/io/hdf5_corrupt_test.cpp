@@ -209,8 +209,8 @@ TEST_CASE("a local heap whose free list returns to an earlier block is refused; 
 // on which main's tool crashed (SIGSEGV, the stack overflowing in libhdf5); the valid file reads.
 TEST_CASE("hdf5: a chunk B-tree that loops is refused; a valid two-level one reads", "[io][hdf5]") {
   check_refused(fixtures / "chunk_btree_self.h5",
-                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 896: the chunk B-tree "
-                "reaches its node at byte 1400 twice");
+                "corrupt HDF5 file: the object header of '/x' (byte 1400): the chunk B-tree reaches its node at byte "
+                "1400 twice");
   const io::Table t = io::read_table(fixtures / "chunk_btree.h5", io::ReadOptions{});
   REQUIRE(t.rows() == 400);
   for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("x")(i) == static_cast<double>(i));
@@ -232,8 +232,8 @@ TEST_CASE("MATLAB v7.3: the HDF5 walk runs before libmatio; loops in a nested ob
     REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.mat"), Catch::Contains("image.mat: " + message));
   };
   refused("mat73_chunk_loop.mat",
-          "corrupt HDF5 file: the object header of '/X105_DE_time', message of type 0x08 at "
-          "byte 1424: the chunk B-tree reaches its node at byte 1912 twice");
+          "corrupt HDF5 file: the object header of '/X105_DE_time' (byte 1912): the chunk B-tree reaches its node "
+          "at byte 1912 twice");
   refused("mat73_heap_loop.mat",
           "corrupt HDF5 file: the free list of the local heap at byte 1192 returns to an earlier "
           "block");
