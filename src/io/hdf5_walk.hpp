@@ -63,8 +63,9 @@ class H5HeaderCheck {
       btree(chunk_index_.address, 1, chunk_index_.key, -1, Heap{}, filtered_ ? 0 : chunk_index_.bytes);
   }
 
-  /// Checks every object reachable from the root by hard links, breadth first: the groups' symbol
-  /// tables (their B-trees) and link messages name the children. For a reader that lets libhdf5 list
+  /// Checks every object reachable from the root by hard links, one at a time from a work list (no
+  /// recursion, each object once): the groups' symbol tables (their B-trees) and link messages name
+  /// the children. For a reader that lets libhdf5 list
   /// the file on its own (libmatio on MATLAB v7.3 files), where no callback comes before each step.
   /// Links in dense storage (a fractal heap, newer format) are not followed.
   void everything() {
