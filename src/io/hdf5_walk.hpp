@@ -516,6 +516,9 @@ class H5HeaderCheck {
     const auto head = u(p, 1, end);
     const auto cls = static_cast<unsigned>(head & 0x0f), version = static_cast<unsigned>(head >> 4);
     const std::uint64_t bits = u(p + 1, 3, end), size = u(p + 4, 4, end);
+    // HDF5 has no empty datatypes, and libhdf5 1.10.8 divides by the size when it fills a read
+    // (fuzz_hdf5: a float of 0 bytes, SIGFPE in H5D__fill_init under H5Dread).
+    if (size == 0) fail(p, "a datatype of 0 bytes");
     std::size_t q = p + 8;
     const auto skip = [&](std::uint64_t n) {
       (void)u(q, static_cast<std::size_t>(n), end), q += static_cast<std::size_t>(n);

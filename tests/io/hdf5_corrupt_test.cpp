@@ -252,3 +252,12 @@ TEST_CASE("hdf5: an unfiltered dataset's chunks must be stored whole", "[io][hdf
                 "corrupt HDF5 file: the object header of '/x' (byte 1400): chunk 0 of the chunk B-tree node at byte "
                 "1400 is stored in 70 bytes; the dataset has no filters and its chunks are 64");
 }
+
+// A fuzz_hdf5 SIGFPE (the campaign of 2026-12-17, seed 36, after 1,649,797 executions; the reproducer
+// byte for byte): chunk_btree.h5 with its dataset's float datatype declaring 0 bytes. libhdf5 divides
+// by the element size when it fills a read (H5D__fill_init under H5Dread); main's tool exited 136.
+TEST_CASE("hdf5: a datatype of 0 bytes is refused before libhdf5 divides by it", "[io][hdf5]") {
+  check_refused(
+      fixtures / "datatype_size_zero.h5",
+      "corrupt HDF5 file: the object header of '/x', message of type 0x03 at byte 848: a datatype of 0 bytes");
+}
