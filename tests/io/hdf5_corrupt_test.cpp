@@ -20,8 +20,8 @@ namespace io = phm::io;
 
 namespace {
 
-// `file` is refused with `message` after its name, read from its path and from memory.
-void check_refused(const fs::path& file, const std::string& message) {
+// `file` is refused with `message` after its name, read from its path and from memory (as `format`).
+void check_refused(const fs::path& file, const std::string& message, io::Format format = io::Format::hdf5) {
   INFO(file.filename().string());
   REQUIRE_THROWS_AS(io::read_table(file, io::ReadOptions{}), phm::invalid_argument);
   REQUIRE_THROWS_WITH(io::read_table(file, io::ReadOptions{}),
@@ -31,8 +31,9 @@ void check_refused(const fs::path& file, const std::string& message) {
   std::vector<std::byte> bytes(raw.size());
   std::memcpy(bytes.data(), raw.data(), raw.size());
   io::ReadOptions o;
-  o.format = io::Format::hdf5;
-  REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.h5"), Catch::Contains("image.h5: " + message));
+  o.format = format;
+  const std::string image = "image" + file.extension().string();
+  REQUIRE_THROWS_WITH(io::read_recording(bytes, o, image), Catch::Contains(image + ": " + message));
 }
 
 const fs::path fixtures = fs::path(PHM_TEST_DATA_DIR) / "io" / "hdf5";
@@ -220,23 +221,15 @@ TEST_CASE("hdf5: a chunk B-tree that loops is refused; a valid two-level one rea
 // covers every object reachable from the root before libmatio opens it (make_mat73_walk.py). Main's
 // tool crashed on the looping chunk B-tree (SIGSEGV) and did not end on the looping heap free list.
 TEST_CASE("MATLAB v7.3: the HDF5 walk runs before libmatio; loops in a nested object are refused", "[io][hdf5][mat]") {
-  const auto refused = [](const std::string& file, const std::string& message) {
-    INFO(file);
-    REQUIRE_THROWS_WITH(io::read_table(fixtures / file, io::ReadOptions{}), Catch::Contains(file + ": " + message));
-    std::ifstream in(fixtures / file, std::ios::binary);
-    const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::vector<std::byte> bytes(raw.size());
-    std::memcpy(bytes.data(), raw.data(), raw.size());
-    io::ReadOptions o;
-    o.format = io::Format::mat;
-    REQUIRE_THROWS_WITH(io::read_recording(bytes, o, "image.mat"), Catch::Contains("image.mat: " + message));
-  };
-  refused("mat73_chunk_loop.mat",
-          "corrupt HDF5 file: the object header of '/X105_DE_time' (byte 1912): the chunk B-tree reaches its node "
-          "at byte 1912 twice");
-  refused("mat73_heap_loop.mat",
-          "corrupt HDF5 file: the free list of the local heap at byte 1192 returns to an earlier "
-          "block");
+  check_refused(
+      fixtures / "mat73_chunk_loop.mat",
+      "corrupt HDF5 file: the object header of '/X105_DE_time' (byte 1912): the chunk B-tree reaches its node "
+      "at byte 1912 twice",
+      io::Format::mat);
+  check_refused(fixtures / "mat73_heap_loop.mat",
+                "corrupt HDF5 file: the free list of the local heap at byte 1192 returns to an earlier "
+                "block",
+                io::Format::mat);
   const io::Table t = io::read_table(fixtures / "mat73_chunked.mat", io::ReadOptions{});
   REQUIRE(t.rows() == 400);
   for (phm::Index i = 0; i < 400; ++i) CHECK(t.column("X105_DE_time")(i) == static_cast<double>(i));
