@@ -193,10 +193,17 @@ class H5HeaderCheck {
     }
   }
 
+  [[nodiscard]] static bool shareable(unsigned type) {
+    return type == 0x01 || type == 0x03 || type == 0x04 || type == 0x05 || type == 0x0B || type == 0x0C;
+  }
   void message(unsigned type, unsigned flags, std::size_t p, std::size_t end, bool v1,
                std::vector<std::pair<std::size_t, std::size_t>>& chunks) {
     if (type == 0x0B) filtered_ = true;  // shared or not, the chunks are stored filtered
-    if (flags & 0x02) {                  // shared: a reference to the message elsewhere (IV.A.2.a), not the message
+    // Shared: the body refers to the message elsewhere (IV.A.2.a). libhdf5 1.10.8 honours the flag only
+    // for the classes it can share (dataspace, datatype, both fill values, filter pipeline,
+    // attribute) and decodes any other message's body as the message itself (fuzz_hdf5: a layout
+    // flagged shared hid a chunk dimension of 0 from this walk, an FPE in H5D__chunk_set_info).
+    if ((flags & 0x02) != 0 && shareable(type)) {
       (void)u(p, 2 + offsets_, end);
       return;
     }

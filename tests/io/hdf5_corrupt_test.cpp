@@ -254,3 +254,17 @@ TEST_CASE("hdf5: a datatype of 0 bytes is refused before libhdf5 divides by it",
       fixtures / "datatype_size_zero.h5",
       "corrupt HDF5 file: the object header of '/x', message of type 0x03 at byte 848: a datatype of 0 bytes");
 }
+
+// A fuzz_hdf5 SIGFPE (the campaign of 2026-12-17, seed 37, after 2,360,229 executions; the reproducer
+// byte for byte, make_shared_flag_h5.py): a layout message flagged shared hid its chunk dimension of 0
+// from the walk, which took the body for a reference elsewhere; libhdf5 shares no layout, reads the
+// body as the layout and divides by the 0 (H5D__chunk_set_info under H5Dopen2; main's tool exited
+// 136). The same flag on a continuation must not hide the chunk it names either.
+TEST_CASE("hdf5: the shared flag hides nothing on a message libhdf5 cannot share", "[io][hdf5]") {
+  check_refused(fixtures / "layout_shared_flag.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 936: a chunk "
+                "dimension of 0");
+  check_refused(fixtures / "continuation_shared.h5",
+                "corrupt HDF5 file: the object header of '/bearing1/acc' (byte 1848): continuation chunks that "
+                "overlap or loop");
+}
