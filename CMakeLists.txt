@@ -38,7 +38,7 @@ target_include_directories(phm_phm ${phm_warning_guard} PUBLIC
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_link_libraries(phm_phm
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE FFTW3::fftw3 FFTW3::fftw3f ${phm_optional_io_libs})
+  PRIVATE FFTW3::fftw3 FFTW3::fftw3f $<BUILD_INTERFACE:FastFloat::fast_float> ${phm_optional_io_libs})
 target_compile_definitions(phm_phm PRIVATE ${phm_optional_io_defs})
 phm_set_warnings(phm_phm)
 include(cmake/backends.cmake)  # the format backend modules libphm_io_<name>.so (docs/io.md, "Backends")

@@ -5,6 +5,9 @@ find_package(Boost 1.74 REQUIRED CONFIG)   # Boost.Odeint is header-only: Boost:
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(FFTW3 REQUIRED)               # cmake/FindFFTW3.cmake (FFTW's own config is broken on Debian)
 find_package(Threads REQUIRED)
+# fast_float (libfast-float-dev, header only, private): the number reader of the CSV readers' fast
+# paths, ~15 % faster than libstdc++'s from_chars, which is the same algorithm (src/io/decimal.hpp).
+find_package(FastFloat 3 REQUIRED)
 
 # ---- Optional readers of recording formats (docs/io.md) -------------------------------
 # Each one found compiles its reader and defines PHM_HAVE_<X>; a missing one leaves a reader

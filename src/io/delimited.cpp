@@ -1,10 +1,10 @@
 // Numeric delimited text (phm/io/delimited.hpp). The hot loop parses each cell in place
-// with std::from_chars (libstdc++ 12 implements it with the Eisel-Lemire algorithm, the
-// one of fast_float), so no cell is copied; only a cell that fails the fast path is looked
-// at again, by the full grammar, to produce the error message.
+// with fast_float (decimal.hpp), so no cell is copied; only a cell that fails the fast path is
+// looked at again, by the full grammar (std::from_chars), to be accepted or reported.
 #include <phm/io.hpp>
 
 #include "column_names.hpp"
+#include "decimal.hpp"
 #include <phm/io/delimited.hpp>
 
 #include <charconv>
@@ -320,9 +320,7 @@ const char* read_cell(const char* p, const char* end, char delimiter, bool blank
   const char* q = p;
   if (q < end && *q == '-') ++q;
   if (q < end && (is_digit(*q) || *q == '.')) {
-    const auto r = std::from_chars(p, end, value);
-    if (r.ec == std::errc()) {
-      const char* e = r.ptr;
+    if (const char* e = detail::read_decimal(p, end, value)) {
       if (blanks) {
         if (e == end || is_blank(*e)) return e;
       } else {
