@@ -48,6 +48,7 @@ class H5HeaderCheck {
     message_type_ = -1;
     filtered_ = false;
     chunk_index_ = {};
+    element_size_ = 0, chunk_element_ = {};
     const std::size_t at = absolute(address, 16, "its object header");
     if (b_.substr(at, 4) == "OHDR") {
       header_v2(at);
@@ -58,6 +59,7 @@ class H5HeaderCheck {
           {at + 16, span(at + 16, u(at + 8, 4), "its first chunk")}};
       walk(chunks, 1);
     }
+    chunk_element_size();
     // The chunk index once the whole header is known: whether a filter pipeline sizes the chunks.
     if (chunk_index_.address != 0)
       btree(chunk_index_.address, 1, chunk_index_.key, -1, Heap{}, filtered_ ? 0 : chunk_index_.bytes);
@@ -95,6 +97,13 @@ class H5HeaderCheck {
     std::uint64_t address = 0;
     std::size_t key = 0, bytes = 0;
   } chunk_index_;
+  // The size its datatype message declares (0: none met, or shared) and its chunked layout's last
+  // dimension with the layout message's byte (value 0: none), compared once the header is known.
+  std::uint64_t element_size_ = 0;
+  struct {
+    std::size_t at = 0;
+    std::uint64_t value = 0;
+  } chunk_element_;
   bool follow_ = false;  // everything(): children are queued in pending_ as links are met
   std::vector<std::pair<std::uint64_t, std::string>> pending_;
 
@@ -212,7 +221,7 @@ class H5HeaderCheck {
         (void)dataspace(p, end);
         break;
       case 0x03:
-        (void)datatype(p, end, 0);
+        element_size_ = datatype(p, end, 0).size;
         break;
       case 0x04:  // old fill value: size, value
         (void)u(p + 4, static_cast<std::size_t>(u(p, 4, end)), end);
@@ -424,6 +433,17 @@ class H5HeaderCheck {
     if (rank < 1 || rank > 33) fail(at, "a chunked layout of rank " + std::to_string(rank));
     for (std::size_t k = 0; k < rank; ++k)
       if (u(at + k * width, width, end) == 0) fail(at, "a chunk dimension of 0");
+    chunk_element_ = {message_at_, u(at + (rank - 1) * width, width, end)};
+  }
+  // A chunked layout's last dimension is the size of one element (IV.A.2.i), which every writer
+  // stores; libhdf5 1.10.8 does not compare the two and takes offsets in a chunk from the dimension
+  // (fuzz_hdf5: 0x4f000008 for 8-byte doubles, which also hid the stored chunks' sizes from the
+  // check below, a heap-buffer-overflow in H5D__select_read).
+  void chunk_element_size() {
+    if (chunk_element_.value == 0 || element_size_ == 0 || chunk_element_.value == element_size_) return;
+    message_at_ = chunk_element_.at, message_type_ = 0x08;
+    fail(chunk_element_.at, "a chunked layout whose last dimension (" + std::to_string(chunk_element_.value) +
+                                ") is not the size of an element (" + std::to_string(element_size_) + " bytes)");
   }
   // Layouts 1-3 index a dataset's chunks by a version 1 B-tree (unless no chunk is written yet),
   // walked once the header is done. `bytes`: a chunk's size (layout 3: the product of its dimensions,

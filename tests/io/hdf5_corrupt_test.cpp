@@ -113,9 +113,13 @@ TEST_CASE("a compact dataset storing fewer bytes than it declares is refused, wh
 // bytes each, for which libhdf5 asked for a 2 GB conversion buffer inside H5Dread (76 s in main's
 // release tool); and the same file with 8-byte floats, whose chunk index claims 160 MB stored in
 // 4.5 kB, so the filtered dataset's allowance (1032 x stored) let it through. Both refused before
-// H5Dread.
+// H5Dread. The reproducer's layout still says 8-byte elements, which the walk refuses first (session 9);
+// element_size_wide.h5 makes the two agree, for the bound on element sizes.
 TEST_CASE("a dataset of oversized elements, or claiming more stored bytes than the file, is refused", "[io][hdf5]") {
   check_refused(fixtures / "element_size_oom.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 936: a chunked layout "
+                "whose last dimension (8) is not the size of an element (268435464 bytes)");
+  check_refused(fixtures / "element_size_wide.h5",
                 "dataset '/x' has elements of 268435464 bytes; phm reads integers and floats of at most 16 bytes");
   check_refused(fixtures / "chunk_claims.h5",
                 "corrupt HDF5 file: dataset '/x' claims 168 MB stored in a file of 4.52 kB");
@@ -267,4 +271,15 @@ TEST_CASE("hdf5: the shared flag hides nothing on a message libhdf5 cannot share
   check_refused(fixtures / "continuation_shared.h5",
                 "corrupt HDF5 file: the object header of '/bearing1/acc' (byte 1848): continuation chunks that "
                 "overlap or loop");
+}
+
+// A fuzz_hdf5 heap-buffer-overflow (session 9, seed 41, after 77,499 executions; the reproducer byte
+// for byte): chunk_unfiltered_size.h5 with the layout's last chunk dimension, the element size, set
+// to 0x4f000008 for 8-byte doubles. The product of the dimensions passed the walk's 4 GB bound, so
+// the chunks stored short were not compared with a chunk's 64 bytes, and libhdf5, which takes the
+// dimension on trust, copied past a chunk's buffer in H5D__select_read.
+TEST_CASE("hdf5: a chunked layout's last dimension must be the element size", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_element_size.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 936: a chunked layout "
+                "whose last dimension (1325400072) is not the size of an element (8 bytes)");
 }

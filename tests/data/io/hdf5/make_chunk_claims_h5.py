@@ -18,3 +18,11 @@ raw = bytearray(Path("element_size_oom.h5").read_bytes())
 assert len(raw) == 4522 and struct.unpack_from("<I", raw, 860)[0] == 268435464, "the reproducer changed"
 struct.pack_into("<I", raw, 860, 8)
 Path("chunk_claims.h5").write_bytes(bytes(raw))
+
+# element_size_wide.h5: element_size_oom.h5 with the layout's last chunk dimension (byte 959: the
+# element size, IV.A.2.i) made to agree with the 268,435,464-byte datatype, so that the walk's
+# rule that they agree passes and the reader's bound on element sizes is what refuses it.
+raw = bytearray(Path("element_size_oom.h5").read_bytes())
+assert raw[944:947] == bytes([3, 2, 2]) and struct.unpack_from("<I", raw, 959)[0] == 8, "the reproducer changed"
+struct.pack_into("<I", raw, 959, 268435464)
+Path("element_size_wide.h5").write_bytes(bytes(raw))
