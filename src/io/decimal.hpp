@@ -2,8 +2,8 @@
 // cells): a plain decimal number read in place with fast_float (libfast-float-dev), which is what
 // libstdc++ 12's std::from_chars implements too (the Eisel-Lemire algorithm with an exact
 // fallback), without its wrapper: 845 vs 724 MB/s on shortest-round-trip doubles, and parse_csv
-// 4.9x -> >5x numpy.loadtxt (docs/io.md, "Fast CSV"). Both are correctly rounded, so the bits are
-// those of the general path (parse_number); tests/io/csv_fast_path_test.cpp checks them.
+// 4.9x -> 5.7x numpy.loadtxt (docs/io.md, "Text" and "Session 9"). Both are correctly rounded, so
+// the bits are those of the general path (parse_number); tests/io/csv_fast_path_test.cpp checks them.
 #pragma once
 
 #include <fast_float/fast_float.h>
