@@ -189,9 +189,12 @@ std::size_t inflated_size(std::vector<unsigned char>& in, std::size_t size, std:
 
 // libhdf5 1.10.8 copies a whole chunk out of its unfiltered buffer without comparing their sizes
 // (fuzz_hdf5: a 295-byte deflate stream inflating to 75 bytes for a 256-byte chunk, a heap buffer
-// overflow in H5D__select_read). For the pipelines phm can undo itself (deflate, with shuffle and
-// fletcher32, undone in reverse order and skipped per chunk by its filter mask), every chunk is
-// inflated first and must give the chunk's size. Other filters are left to libhdf5.
+// overflow in H5D__select_read; a pipeline of fletcher32 alone, 75 bytes stored for a chunk of
+// 1.5 GB, the same overflow). For the pipelines phm can undo itself (deflate, shuffle and
+// fletcher32, undone in reverse order and skipped per chunk by its filter mask), every chunk must
+// give the chunk's size once undone: deflate is inflated (so only with it are the chunks read),
+// shuffle keeps the size, fletcher32 removes its 4 bytes. Other filters are left to libhdf5, and
+// unfiltered chunks to the walk of the chunk B-tree (hdf5_walk.hpp).
 void check_chunks_inflate(hid_t dataset, hid_t plist, hid_t type, const std::string& path, std::string_view where) {
   const int filters = H5Pget_nfilters(plist);
   std::vector<H5Z_filter_t> ids;
@@ -202,11 +205,14 @@ void check_chunks_inflate(hid_t dataset, hid_t plist, hid_t type, const std::str
     if (ids.back() != H5Z_FILTER_DEFLATE && ids.back() != H5Z_FILTER_SHUFFLE && ids.back() != H5Z_FILTER_FLETCHER32)
       return;
   }
-  if (std::find(ids.begin(), ids.end(), H5Z_FILTER_DEFLATE) == ids.end()) return;
+  if (ids.empty()) return;
+  const bool deflate = std::find(ids.begin(), ids.end(), H5Z_FILTER_DEFLATE) != ids.end();
   hsize_t dims[H5S_MAX_RANK];
   const int rank = H5Pget_chunk(plist, H5S_MAX_RANK, dims);
-  std::size_t chunk = H5Tget_size(type);
-  for (int k = 0; k < rank; ++k) chunk *= static_cast<std::size_t>(dims[k]);
+  // In doubles: dimensions of a crafted layout may overflow 64 bits in product; a chunk passing the
+  // bound below fits easily.
+  double chunk_bytes = static_cast<double>(H5Tget_size(type));
+  for (int k = 0; k < rank; ++k) chunk_bytes *= static_cast<double>(dims[k]);
   hsize_t count = 0;
   const auto unreadable = [&] {
     detail::raise<invalid_argument>(where, ": corrupt HDF5 file: cannot read the chunks of dataset '", path, "'");
@@ -224,12 +230,15 @@ void check_chunks_inflate(hid_t dataset, hid_t plist, hid_t type, const std::str
     if (H5Dget_chunk_info(dataset, space.id, c, offset, &mask, &address, &stored) < 0 ||
         H5Dget_chunk_storage_size(dataset, offset, &stored) < 0)
       unreadable();
-    if (static_cast<double>(chunk) > 1032.0 * static_cast<double>(stored) + 1024.0)  // deflate's bound, no allocation
+    if (chunk_bytes > 1032.0 * static_cast<double>(stored) + 1024.0)  // deflate's bound, no allocation
       detail::raise<invalid_argument>(where, ": corrupt HDF5 file: chunk ", c, " of dataset '", path, "' stores ",
-                                      stored, " bytes for a chunk of ", chunk);
-    raw.resize(static_cast<std::size_t>(stored));
-    if (H5Dread_chunk(dataset, H5P_DEFAULT, offset, &mask, raw.data()) < 0) unreadable();
-    std::size_t size = raw.size();
+                                      stored, " bytes for a chunk of ", chunk_bytes);
+    const auto chunk = static_cast<std::size_t>(chunk_bytes);
+    std::size_t size = static_cast<std::size_t>(stored);
+    if (deflate) {
+      raw.resize(size);
+      if (H5Dread_chunk(dataset, H5P_DEFAULT, offset, &mask, raw.data()) < 0) unreadable();
+    }
     for (auto i = ids.size(); i-- > 0;) {
       if ((mask >> i) & 1U) continue;
       if (ids[i] == H5Z_FILTER_FLETCHER32) size = size < 4 ? 0 : size - 4;
@@ -237,7 +246,8 @@ void check_chunks_inflate(hid_t dataset, hid_t plist, hid_t type, const std::str
     }
     if (size != chunk)
       detail::raise<invalid_argument>(where, ": corrupt HDF5 file: chunk ", c, " of dataset '", path, "' holds ", size,
-                                      " bytes once inflated, its chunks are ", chunk);
+                                      deflate ? " bytes once inflated" : " bytes once its filters are undone",
+                                      ", its chunks are ", chunk);
   }
 }
 #else

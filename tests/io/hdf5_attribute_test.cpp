@@ -147,4 +147,9 @@ TEST_CASE("hdf5: valid deflate, shuffle and fletcher32 chunks pass the inflation
   REQUIRE(e.rows() == 500);
   CHECK(e.column("edges:2")(499) == 999.0);
   CHECK(e.column("edges:1")(321) == 642.0);
+  o.variables = {"fletcher", "shuffle"};  // pipelines without deflate: checked by their sizes alone
+  const io::Table n = io::read_table(data / "filters.h5", o);
+  REQUIRE(n.rows() == 1000);
+  CHECK(n.column("fletcher")(999) == 999.0 / 4);
+  CHECK(n.column("shuffle")(777) == 777.0);
 }

@@ -283,3 +283,17 @@ TEST_CASE("hdf5: a chunked layout's last dimension must be the element size", "[
                 "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 936: a chunked layout "
                 "whose last dimension (1325400072) is not the size of an element (8 bytes)");
 }
+
+// A fuzz_hdf5 heap-buffer-overflow (session 9, seed 42, after 706,132 executions; the reproducer byte
+// for byte, chunk_fletcher_only.h5): a gzip dataset whose filter became fletcher32 alone and whose
+// chunk dimension became 0x0b000008 (a 1.5 GB chunk for 75 stored bytes). The chunk check ran only
+// for pipelines with deflate, so libhdf5 copied a chunk out of a 75-byte buffer (H5D__select_read).
+// Now every pipeline of deflate, shuffle and fletcher32 is checked; without deflate the sizes alone
+// tell (fletcher_short.h5, make_filters_h5.py: a valid file with one chunk key 8 bytes short).
+TEST_CASE("hdf5: chunks of a pipeline without deflate are checked too", "[io][hdf5]") {
+  check_refused(fixtures / "chunk_fletcher_only.h5",
+                "corrupt HDF5 file: chunk 0 of dataset '/x' stores 75 bytes for a chunk of 1476395072");
+  check_refused(fixtures / "fletcher_short.h5",
+                "corrupt HDF5 file: chunk 0 of dataset '/x' holds 1016 bytes once its filters are undone, its chunks "
+                "are 1024");
+}
