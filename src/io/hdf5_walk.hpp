@@ -48,7 +48,7 @@ class H5HeaderCheck {
     message_type_ = -1;
     filtered_ = false;
     chunk_index_ = {};
-    element_size_ = 0, chunk_element_ = {};
+    element_size_ = 0, chunk_element_ = {}, elements_ = -1;
     const std::size_t at = absolute(address, 16, "its object header");
     if (b_.substr(at, 4) == "OHDR") {
       header_v2(at);
@@ -60,6 +60,7 @@ class H5HeaderCheck {
       walk(chunks, 1);
     }
     chunk_element_size();
+    chunk_size_bound();
     // The chunk index once the whole header is known: whether a filter pipeline sizes the chunks.
     if (chunk_index_.address != 0)
       btree(chunk_index_.address, 1, chunk_index_.key, -1, Heap{}, filtered_ ? 0 : chunk_index_.bytes);
@@ -103,7 +104,9 @@ class H5HeaderCheck {
   struct {
     std::size_t at = 0;
     std::uint64_t value = 0;
+    double bytes = 0;  // the product of every chunk dimension
   } chunk_element_;
+  double elements_ = -1;  // the elements its dataspace message declares (-1: none met, or shared)
   bool follow_ = false;  // everything(): children are queued in pending_ as links are met
   std::vector<std::pair<std::uint64_t, std::string>> pending_;
 
@@ -218,7 +221,7 @@ class H5HeaderCheck {
     }
     switch (type) {
       case 0x01:
-        (void)dataspace(p, end);
+        elements_ = dataspace(p, end);
         break;
       case 0x03:
         element_size_ = datatype(p, end, 0).size;
@@ -433,7 +436,25 @@ class H5HeaderCheck {
     if (rank < 1 || rank > 33) fail(at, "a chunked layout of rank " + std::to_string(rank));
     for (std::size_t k = 0; k < rank; ++k)
       if (u(at + k * width, width, end) == 0) fail(at, "a chunk dimension of 0");
-    chunk_element_ = {message_at_, u(at + (rank - 1) * width, width, end)};
+    double bytes = 1;
+    for (std::size_t k = 0; k < rank; ++k) bytes *= static_cast<double>(u(at + k * width, width, end));
+    chunk_element_ = {message_at_, u(at + (rank - 1) * width, width, end), bytes};
+  }
+  // libhdf5 allocates a whole chunk to read any part of it, a chunk never written included (it is
+  // filled with the fill value): fuzz_hdf5, a 1.5 GB chunk for a 32-double dataset without stored
+  // chunks in a 3.8 kB file. A chunk may be as large as the dataset's extent, as what the file could
+  // inflate to (1032 x its size, deflate's bound) or 64 MiB (HDF5 suggests about 1 MiB; h5py's own
+  // choice stays below 1 MiB), whichever is largest.
+  void chunk_size_bound() {
+    if (chunk_element_.bytes == 0 || element_size_ == 0 || elements_ < 0) return;
+    const double extent = elements_ * static_cast<double>(element_size_);
+    const double bound = std::max({67108864.0, extent, 1032.0 * file_size() + 1024.0});
+    if (chunk_element_.bytes <= bound) return;
+    const auto count = [](double v) { return v < 1e19 ? std::to_string(static_cast<std::uint64_t>(v)) : std::to_string(v); };
+    message_at_ = chunk_element_.at, message_type_ = 0x08;
+    fail(chunk_element_.at, "chunks of " + count(chunk_element_.bytes) + " bytes for a dataset of " + count(extent) +
+                                " bytes in a file of " + std::to_string(b_.size()) +
+                                " (libhdf5 allocates a whole chunk to read any part of it)");
   }
   // A chunked layout's last dimension is the size of one element (IV.A.2.i), which every writer
   // stores; libhdf5 1.10.8 does not compare the two and takes offsets in a chunk from the dimension

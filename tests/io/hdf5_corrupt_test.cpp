@@ -289,11 +289,25 @@ TEST_CASE("hdf5: a chunked layout's last dimension must be the element size", "[
 // chunk dimension became 0x0b000008 (a 1.5 GB chunk for 75 stored bytes). The chunk check ran only
 // for pipelines with deflate, so libhdf5 copied a chunk out of a 75-byte buffer (H5D__select_read).
 // Now every pipeline of deflate, shuffle and fletcher32 is checked; without deflate the sizes alone
-// tell (fletcher_short.h5, make_filters_h5.py: a valid file with one chunk key 8 bytes short).
+// tell (fletcher_short.h5, make_filters_h5.py: a valid file with one chunk key 8 bytes short). The
+// reproducer itself is now refused earlier, by the walk's bound on a chunk's size (below).
 TEST_CASE("hdf5: chunks of a pipeline without deflate are checked too", "[io][hdf5]") {
   check_refused(fixtures / "chunk_fletcher_only.h5",
-                "corrupt HDF5 file: chunk 0 of dataset '/x' stores 75 bytes for a chunk of 1476395072");
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 936: chunks of "
+                "1476395072 bytes for a dataset of 256 bytes in a file of 5961");
   check_refused(fixtures / "fletcher_short.h5",
                 "corrupt HDF5 file: chunk 0 of dataset '/x' holds 1016 bytes once its filters are undone, its chunks "
                 "are 1024");
+}
+
+// A fuzz_hdf5 out-of-memory (session 9, seed 43, after 3,811,774 executions; the reproducer byte for
+// byte, chunk_oversized.h5): the gzip dataset of 32 doubles with chunks of 184,549,384 elements and
+// a chunk B-tree listing none. libhdf5 allocates a whole chunk (1.5 GB) to fill a read of chunks never
+// written. A chunk may be as large as the dataset, as 1032 x the file or 64 MiB, whichever is largest.
+TEST_CASE("hdf5: a chunk far larger than the dataset and the file is refused before libhdf5 allocates it",
+          "[io][hdf5]") {
+  check_refused(fixtures / "chunk_oversized.h5",
+                "corrupt HDF5 file: the object header of '/x', message of type 0x08 at byte 936: chunks of "
+                "1476395072 bytes for a dataset of 256 bytes in a file of 3792 (libhdf5 allocates a whole chunk "
+                "to read any part of it)");
 }
