@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -45,14 +46,40 @@ bool numeric_class(matio_classes c) {
          c == MAT_C_UINT16 || c == MAT_C_INT32 || c == MAT_C_UINT32 || c == MAT_C_INT64 || c == MAT_C_UINT64;
 }
 
-Variable mat_variable(mat_t* mat, const std::string& name, std::string_view where) {
-  matvar_t* v = Mat_VarRead(mat, name.c_str());
+// libmatio 1.5.23's Mat_VarFree frees nothing of a function handle (class 16), neither its list of
+// functions nor the arrays in that list (mat.c; LeakSanitizer, fuzz_mat: every file holding one
+// leaked them). So phm frees them, in a handle found anywhere in a variable (cells and struct fields
+// hold arrays of their own, which Mat_VarFree frees), and then the variable with Mat_VarFree.
+void free_functions(matvar_t* v) {
+  if (v == nullptr || v->data == nullptr || v->data_size != sizeof(matvar_t*)) return;
+  if (v->class_type != MAT_C_FUNCTION && v->class_type != MAT_C_CELL && v->class_type != MAT_C_STRUCT) return;
+  auto** children = static_cast<matvar_t**>(v->data);
+  for (std::size_t i = 0; i < v->nbytes / sizeof(matvar_t*); ++i) {
+    free_functions(children[i]);
+    if (v->class_type == MAT_C_FUNCTION) Mat_VarFree(children[i]);
+  }
+  if (v->class_type == MAT_C_FUNCTION) {
+    std::free(v->data);
+    v->data = nullptr;
+  }
+}
+void free_matvar(matvar_t* v) {
+  free_functions(v);
+  Mat_VarFree(v);
+}
+
+// Variable `index` of the file, read whole. Not Mat_VarRead by name: it lists the variables before
+// the one named with libmatio's own Mat_VarFree (above); phm skips them itself.
+Variable mat_variable(mat_t* mat, std::size_t index, const std::string& name, std::string_view where) {
+  Mat_Rewind(mat);
+  for (std::size_t k = 0; k < index; ++k) free_matvar(Mat_VarReadNextInfo(mat));
+  matvar_t* v = Mat_VarReadNext(mat);
   if (v == nullptr)
     detail::raise<invalid_argument>(where, ": cannot read variable '", name, "' (corrupt or truncated file",
                                     matio_message.empty() ? "" : ": " + matio_message, ")");
   struct Freer {
     matvar_t* v;
-    ~Freer() { Mat_VarFree(v); }
+    ~Freer() { free_matvar(v); }
   } freer{v};
   if (!numeric_class(v->class_type) || v->isComplex || v->rank != 2 || v->data == nullptr)
     detail::raise<invalid_argument>(where, ": variable '", name, "' is not a real numeric vector or matrix (",
@@ -142,6 +169,30 @@ double mat5_struct_fields(std::string_view bytes, std::size_t at, std::size_t en
   return static_cast<double>(count / name_length);
 }
 
+// A function handle (class 16) holds as many arrays after its name as its dimensions multiply to:
+// libmatio 1.5.23 reads that many with Mat_VarReadNextInfo from wherever the name ends (mat5.c,
+// ReadNextFunctionHandle), the variables after it if they are missing, and when one of those reads
+// fails it frees its list but not the arrays already read (fuzz_mat: a 1 x 1 handle with nothing
+// after its name, two arrays leaked). Each must be an array element (miMATRIX, or miCOMPRESSED) of
+// the handle's own body.
+template <class Refuse>
+void check_mat5_functions(std::string_view bytes, std::size_t begin, std::size_t name_at, std::size_t body_end,
+                          double functions, bool swap, const Refuse& refuse) {
+  const std::uint32_t name_type = mat_u32(bytes, name_at, swap);
+  std::size_t at = name_at + 8;
+  if ((name_type >> 16) == 0) at += (static_cast<std::size_t>(mat_u32(bytes, name_at + 4, swap)) + 7) / 8 * 8;
+  double arrays = 0;
+  for (; at + 8 <= body_end; at += 8) {
+    const std::uint32_t type = mat_u32(bytes, at, swap);
+    if ((type >> 16) != 0) continue;  // a small element: its bytes are in its tag
+    if (type == 14 || type == 15) ++arrays;
+    at += std::min<std::size_t>((static_cast<std::size_t>(mat_u32(bytes, at + 4, swap)) + 7) / 8 * 8, body_end - at - 8);
+  }
+  if (arrays < functions)
+    refuse(begin, "is a function handle of ", functions, " functions holding ", arrays,
+           " arrays after its name (libmatio would read the rest from the variables after it)");
+}
+
 // What libmatio reads of an array's header is fixed, not walked by the tags (mat5.c,
 // Mat_VarReadNextInfo5 and ReadNextCell of 1.5.23): the array flags tag and 8 bytes whatever the tag
 // declares, the dimensions tag, the dimensions only if that tag says miINT32 (rank = bytes / 4, padded
@@ -180,6 +231,7 @@ void check_mat5_header(std::string_view bytes, std::size_t begin, std::size_t en
   if (name_at + 8 <= end && (mat_u32(bytes, name_at, swap) >> 16) == 0 &&
       mat_u32(bytes, name_at + 4, swap) > begin + body - name_at - 8)
     refuse(begin, "declares a name of ", mat_u32(bytes, name_at + 4, swap), " bytes in ", begin + body - name_at - 8);
+  if (cls == 16 && end >= begin + body) check_mat5_functions(bytes, begin, name_at, begin + body, elements, swap, refuse);
   if (cls != 1 && cls != 2 && cls != 16) return;  // only cells, structs and function handles list elements
   double listed = elements;
   if (cls == 2 && name_at + 8 <= end) listed *= mat5_struct_fields(bytes, name_at, end, swap);
@@ -420,16 +472,18 @@ Table read_mat_checked(const char* name, const MatLayout& layout, const std::str
     ~Closer() { Mat_Close(m); }
   } closer{mat};
   std::vector<std::string> names, numeric;
-  std::vector<double> items;  // declared items of each name, what Mat_VarRead allocates (x its class size)
-  while (matvar_t* info = Mat_VarReadNextInfo(mat)) {
+  std::vector<double> items;  // declared items of each name, what reading it allocates (x its class size)
+  std::vector<std::size_t> positions;  // of each name among the file's variables (some have none)
+  for (std::size_t position = 0; matvar_t* info = Mat_VarReadNextInfo(mat); ++position) {
     if (info->name != nullptr) {
       names.emplace_back(info->name);
+      positions.push_back(position);
       double n = 1;
       for (int k = 0; k < info->rank; ++k) n *= static_cast<double>(info->dims[k]);
       items.push_back(info->rank > 0 ? n : 0.0);
       if (numeric_class(info->class_type) && !info->isComplex) numeric.emplace_back(info->name);
     }
-    Mat_VarFree(info);
+    free_matvar(info);
   }
   // Each stored item takes at least one byte of its element, so a variable declaring more items
   // than the largest element can hold is corrupt; it is refused before libmatio allocates for it.
@@ -456,7 +510,10 @@ Table read_mat_checked(const char* name, const MatLayout& layout, const std::str
   check_memory(total, where + ": its " + std::to_string(chosen.size()) + " variables together",
                "select fewer variables");
   std::vector<Variable> vars;
-  for (const auto& n : chosen) vars.push_back(mat_variable(mat, n, where));
+  for (const auto& n : chosen) {
+    const auto index = static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+    vars.push_back(mat_variable(mat, positions[index], n, where));
+  }
   return assemble(std::move(vars), o.variables.empty(), where);
 }
 

@@ -84,3 +84,18 @@ TEST_CASE("a compressed .mat array's dimensions are read as libmatio inflates th
   require_refused("mat_compressed_dims.mat", "(inside the compressed element at byte 128): corrupt .mat file: the array "
                                              "at byte 8 declares 1107296256 bytes of dimensions, it has 646");
 }
+
+TEST_CASE("a .mat function handle must hold its functions in its own body", "[io][mat]") {
+  // Before: libmatio read the handle's one function from the variable after it, failed on the one
+  // after that, and leaked the arrays it had read (fuzz_mat, LeakSanitizer: 322 bytes).
+  require_refused("mat_function_leak.mat",
+                  "corrupt .mat file: the array at byte 192 is a function handle of 1 functions holding 0 arrays "
+                  "after its name (libmatio would read the rest from the variables after it)");
+  // The shape MATLAB writes: the function inside the handle, a numeric variable after it.
+  for (const auto& table :
+       {phm::io::read_table(fixture("mat_function_handle.mat")), from_memory("mat_function_handle.mat")}) {
+    REQUIRE(table.names() == std::vector<std::string>{"x"});
+    REQUIRE(table.rows() == 8);
+    REQUIRE(table.column("x")[7] == 8.0);
+  }
+}
