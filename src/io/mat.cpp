@@ -49,7 +49,9 @@ bool numeric_class(matio_classes c) {
 // libmatio 1.5.23's Mat_VarFree frees nothing of a function handle (class 16), neither its list of
 // functions nor the arrays in that list (mat.c; LeakSanitizer, fuzz_mat: every file holding one
 // leaked them). So phm frees them, in a handle found anywhere in a variable (cells and struct fields
-// hold arrays of their own, which Mat_VarFree frees), and then the variable with Mat_VarFree.
+// hold arrays of their own, which Mat_VarFree frees), and then the variable with Mat_VarFree. Only
+// in v5 files, where a handle's data is the list ReadNextFunctionHandle makes; v7.3 handles are not
+// read into lists by libmatio's info calls.
 void free_functions(matvar_t* v) {
   if (v == nullptr || v->data == nullptr || v->data_size != sizeof(matvar_t*)) return;
   if (v->class_type != MAT_C_FUNCTION && v->class_type != MAT_C_CELL && v->class_type != MAT_C_STRUCT) return;
@@ -63,8 +65,8 @@ void free_functions(matvar_t* v) {
     v->data = nullptr;
   }
 }
-void free_matvar(matvar_t* v) {
-  free_functions(v);
+void free_matvar(mat_t* mat, matvar_t* v) {
+  if (Mat_GetVersion(mat) == MAT_FT_MAT5) free_functions(v);
   Mat_VarFree(v);
 }
 
@@ -72,15 +74,16 @@ void free_matvar(matvar_t* v) {
 // the one named with libmatio's own Mat_VarFree (above); phm skips them itself.
 Variable mat_variable(mat_t* mat, std::size_t index, const std::string& name, std::string_view where) {
   Mat_Rewind(mat);
-  for (std::size_t k = 0; k < index; ++k) free_matvar(Mat_VarReadNextInfo(mat));
+  for (std::size_t k = 0; k < index; ++k) free_matvar(mat, Mat_VarReadNextInfo(mat));
   matvar_t* v = Mat_VarReadNext(mat);
   if (v == nullptr)
     detail::raise<invalid_argument>(where, ": cannot read variable '", name, "' (corrupt or truncated file",
                                     matio_message.empty() ? "" : ": " + matio_message, ")");
   struct Freer {
+    mat_t* mat;
     matvar_t* v;
-    ~Freer() { free_matvar(v); }
-  } freer{v};
+    ~Freer() { free_matvar(mat, v); }
+  } freer{mat, v};
   if (!numeric_class(v->class_type) || v->isComplex || v->rank != 2 || v->data == nullptr)
     detail::raise<invalid_argument>(where, ": variable '", name, "' is not a real numeric vector or matrix (",
                                     v->isComplex ? "complex" : v->rank != 2 ? "more than 2 dimensions" : "class ",
@@ -483,7 +486,7 @@ Table read_mat_checked(const char* name, const MatLayout& layout, const std::str
       items.push_back(info->rank > 0 ? n : 0.0);
       if (numeric_class(info->class_type) && !info->isComplex) numeric.emplace_back(info->name);
     }
-    free_matvar(info);
+    free_matvar(mat, info);
   }
   // Each stored item takes at least one byte of its element, so a variable declaring more items
   // than the largest element can hold is corrupt; it is refused before libmatio allocates for it.
