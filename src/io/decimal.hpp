@@ -13,12 +13,14 @@
 
 namespace phm::io::detail {
 
-/// Reads the decimal number starting at `p` (callers have seen a digit or '.', after at most one
-/// '-', so no "inf" or "nan" text is read) into `value`; returns where it ends, or nullptr when
-/// there is no number or it is beyond the double range. fast_float 3.9 reports no range error: an
-/// overflow reads as an infinity (refused here, for the general path to report), an underflow as
-/// ±0, which is parse_number's answer for it too.
+/// Reads the plain decimal number starting at `p` (a digit or '.' first, after at most one '-', so
+/// no "inf" or "nan" text is read) into `value`; returns where it ends, or nullptr when there is no
+/// such number or it is beyond the double range. fast_float 3.9 reports no range error: an overflow
+/// reads as an infinity (refused here, for the general path to report), an underflow as ±0, which
+/// is parse_number's answer for it too.
 inline const char* read_decimal(const char* p, const char* end, double& value) noexcept {
+  const char* first = p < end && *p == '-' ? p + 1 : p;
+  if (first == end || !((*first >= '0' && *first <= '9') || *first == '.')) return nullptr;
   const auto r = fast_float::from_chars(p, end, value);
   if (r.ec != std::errc() || std::isinf(value)) return nullptr;
   return r.ptr;

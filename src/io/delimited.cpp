@@ -317,16 +317,12 @@ namespace {
 // full grammar (parse_number) to be accepted or reported. Returns where the cell ends.
 const char* read_cell(const char* p, const char* end, char delimiter, bool blanks, double& value, std::size_t line,
                       std::size_t column, std::string_view source) {
-  const char* q = p;
-  if (q < end && *q == '-') ++q;
-  if (q < end && (is_digit(*q) || *q == '.')) {
-    if (const char* e = detail::read_decimal(p, end, value)) {
-      if (blanks) {
-        if (e == end || is_blank(*e)) return e;
-      } else {
-        while (e < end && is_blank(*e)) ++e;
-        if (e == end || *e == delimiter) return e;
-      }
+  if (const char* e = detail::read_decimal(p, end, value)) {
+    if (blanks) {
+      if (e == end || is_blank(*e)) return e;
+    } else {
+      while (e < end && is_blank(*e)) ++e;
+      if (e == end || *e == delimiter) return e;
     }
   }
   const char* e = p;

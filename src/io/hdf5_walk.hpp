@@ -426,7 +426,10 @@ class H5HeaderCheck {
     if (cls == 1) (void)u(q, offsets_ + lengths_, end);
     if (cls == 2 && version == 3) {
       chunk_dims(q + 1 + offsets_, u(q, 1, end), 4, end);
-      chunk_tree(u(q + 1, offsets_, end), u(q, 1, end), chunk_bytes(q + 1 + offsets_, u(q, 1, end), end));
+      // A chunk's size: the product chunk_dims() just took (the last dimension being the element
+      // size); not checked if it passes 4 GB.
+      const double bytes = chunk_element_.bytes;
+      chunk_tree(u(q + 1, offsets_, end), u(q, 1, end), bytes < 4294967296.0 ? static_cast<std::size_t>(bytes) : 0);
     }
     if (cls == 2 && version > 3) chunk_index(q, end);
   }
@@ -483,12 +486,6 @@ class H5HeaderCheck {
         fail(at, "chunk " + std::to_string(i) + " of the chunk B-tree node at byte " + std::to_string(at) +
                      " is stored in " + std::to_string(stored) +
                      " bytes; the dataset has no filters and its chunks are " + std::to_string(chunk_bytes));
-  }
-  // The bytes of a chunk of `rank` 4-byte dimensions at `at` (0 if they overflow: not checked).
-  [[nodiscard]] std::size_t chunk_bytes(std::size_t at, std::uint64_t rank, std::size_t end) const {
-    double bytes = 1;
-    for (std::size_t k = 0; k < rank; ++k) bytes *= static_cast<double>(u(at + 4 * k, 4, end));
-    return bytes < 4294967296.0 ? static_cast<std::size_t>(bytes) : 0;
   }
   [[nodiscard]] std::uint64_t undefined_address() const {
     return offsets_ == 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * offsets_)) - 1;

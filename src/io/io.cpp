@@ -286,9 +286,6 @@ class RecordReader {
 // One pass over the bytes instead of splitting into fields first: 1.8x -> >5x numpy.loadtxt.
 const char* numeric_row(const char* p, const char* const end, std::size_t n, double* row) noexcept {
   for (std::size_t j = 0; j < n; ++j) {
-    const char* first = p;
-    if (first < end && *first == '-') ++first;
-    if (first == end || !((*first >= '0' && *first <= '9') || *first == '.')) return nullptr;
     p = detail::read_decimal(p, end, row[j]);
     if (p == nullptr) return nullptr;
     if (j + 1 < n) {
